@@ -1,0 +1,10 @@
+# cli/: the batch command line, one file per command; main.cpp dispatches.
+file(GLOB cli_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER cli_srcs EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(tl_cli_lib STATIC ${cli_srcs})
+target_include_directories(tl_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+# Modes register themselves through static objects: link their libraries whole.
+target_link_libraries(tl_cli_lib PUBLIC tl_core tl_gpu "$<LINK_LIBRARY:WHOLE_ARCHIVE,tl_mix>")
+add_executable(timelight main.cpp)
+target_link_libraries(timelight PRIVATE tl_cli_lib)
+set_target_properties(timelight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

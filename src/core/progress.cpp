@@ -1,0 +1,62 @@
+#include "core/progress.h"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+
+namespace tl {
+
+bool Progress::step(const std::string& stage, double done, double total) {
+    show(stage, total > 0 ? done / total : 0.0);
+    return !cancelled();
+}
+
+TerminalProgress::TerminalProgress(bool enabled) : m_enabled(enabled && isatty(STDERR_FILENO)) {}
+
+TerminalProgress::~TerminalProgress() {
+    if (m_drawn) std::fputc('\n', stderr);
+}
+
+void TerminalProgress::show(const std::string& stage, double fraction) {
+    if (!m_enabled) return;
+    std::lock_guard lock(m_mutex);
+    auto now = std::chrono::steady_clock::now();
+    bool finished = fraction >= 1.0;
+    if (stage == m_lastStage && !finished && now - m_lastDraw < std::chrono::milliseconds(100)) return;
+    if (m_drawn && stage != m_lastStage) std::fputc('\n', stderr);
+    m_lastStage = stage;
+    m_lastDraw = now;
+    constexpr int kWidth = 40;
+    int filled = static_cast<int>(fraction * kWidth + 0.5);
+    filled = filled < 0 ? 0 : (filled > kWidth ? kWidth : filled);
+    std::fprintf(stderr, "\r%-24.24s [%.*s%*s] %3d%%", stage.c_str(), filled,
+                 "########################################", kWidth - filled, "",
+                 static_cast<int>(fraction * 100 + 0.5));
+    std::fflush(stderr);
+    m_drawn = true;
+}
+
+namespace {
+std::atomic<Progress*> g_guarded{nullptr};
+std::atomic<bool> g_interrupted{false};
+void onInterrupt(int) {
+    g_interrupted.store(true);
+    if (Progress* p = g_guarded.load()) p->cancel();
+}
+}  // namespace
+
+InterruptGuard::InterruptGuard(Progress& progress) {
+    g_interrupted.store(false);
+    g_guarded.store(&progress);
+    std::signal(SIGINT, onInterrupt);
+}
+
+InterruptGuard::~InterruptGuard() {
+    std::signal(SIGINT, SIG_DFL);
+    g_guarded.store(nullptr);
+}
+
+bool InterruptGuard::interrupted() { return g_interrupted.load(); }
+
+}  // namespace tl

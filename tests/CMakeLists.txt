@@ -1,0 +1,26 @@
+# tests/ mirrors src/: one GoogleTest executable per folder, labelled by layer for `ctest -L`.
+add_library(tl_testsupport STATIC support/test_support.cpp)
+target_link_libraries(tl_testsupport PUBLIC tl_core GTest::gtest)
+target_include_directories(tl_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_precompile_headers(tl_testsupport REUSE_FROM tl_core)
+target_compile_definitions(tl_testsupport PUBLIC
+  TL_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+  TL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  TL_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+file(GLOB core_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/core/*)
+foreach(d ${core_dirs})
+  if(IS_DIRECTORY ${d})
+    tl_add_test_folder(${d} core DEPS tl_core)
+  endif()
+endforeach()
+
+if(NOT TL_CORE_ONLY)
+  tl_add_test_folder(${CMAKE_CURRENT_SOURCE_DIR}/gpu gpu DEPS tl_gpu)
+  tl_add_test_folder(${CMAKE_CURRENT_SOURCE_DIR}/mix mix DEPS tl_mix)
+  tl_add_test_folder(${CMAKE_CURRENT_SOURCE_DIR}/cli cli DEPS tl_cli_lib)
+  if(TARGET tl_cli_tests)
+    add_dependencies(tl_cli_tests timelight)
+    target_compile_definitions(tl_cli_tests PRIVATE TL_EXE="$<TARGET_FILE:timelight>")
+  endif()
+endif()

@@ -1,0 +1,66 @@
+#include "core/image/image.h"
+
+#include <gtest/gtest.h>
+
+#include "support/test_support.h"
+
+namespace tl {
+
+TEST(Image, RowsAre64ByteAlignedAndZeroed) {
+    Image img(33, 7, 3, PixelType::Half);
+    EXPECT_EQ(img.stride() % 64, 0u);
+    EXPECT_GE(img.stride(), 33u * 3 * 2);
+    for (int y = 0; y < 7; ++y) EXPECT_EQ(reinterpret_cast<std::uintptr_t>(img.row<half>(y)) % 64, 0u);
+    EXPECT_EQ(float(img.at<half>(32, 6, 2)), 0.f);
+}
+
+TEST(Image, MatInteropSharesMemory) {
+    Image img(16, 8, 4, PixelType::Float);
+    cv::Mat m = toMat(img.view());
+    EXPECT_EQ(m.type(), CV_32FC4);
+    m.at<cv::Vec4f>(3, 5)[2] = 0.75f;  // row 3, column 5
+    EXPECT_EQ(img.at<float>(5, 3, 2), 0.75f);
+    ImageView back = viewOf(m);
+    EXPECT_EQ(back.data(), img.view().data());
+    EXPECT_EQ(back.spec(), img.spec());
+}
+
+TEST(Image, HalfMatIsCv16F) {
+    Image img(4, 4, 2, PixelType::Half);
+    EXPECT_EQ(toMat(img.view()).type(), CV_MAKETYPE(CV_16F, 2));
+}
+
+TEST(Image, ViewOfRefusesUnsupportedDepths) {
+    cv::Mat m(4, 4, CV_64FC1);
+    EXPECT_TRUE(viewOf(m).empty());
+    cv::Mat five(4, 4, CV_8UC(5));
+    EXPECT_TRUE(viewOf(five).empty());
+}
+
+TEST(Image, ConvertU8ToFloatNormalizesAndBack) {
+    Image img(3, 1, 1, PixelType::U8);
+    img.at<std::uint8_t>(0, 0) = 0;
+    img.at<std::uint8_t>(1, 0) = 128;
+    img.at<std::uint8_t>(2, 0) = 255;
+    Image f = convert(img.view(), PixelType::Float);
+    EXPECT_FLOAT_EQ(f.at<float>(1, 0), 128.f / 255.f);
+    EXPECT_FLOAT_EQ(f.at<float>(2, 0), 1.f);
+    Image back = convert(f.view(), PixelType::U8);
+    EXPECT_TRUE(identical(back.view(), img.view()));
+}
+
+TEST(Image, CropViewsTheSameMemory) {
+    Image img(10, 10, 1, PixelType::U16);
+    img.at<std::uint16_t>(6, 7) = 4242;
+    ConstImageView c = img.view().crop(5, 5, 3, 3);
+    EXPECT_EQ(c.at<std::uint16_t>(1, 2), 4242);
+}
+
+TEST(Image, IdenticalComparesValuesNotPadding) {
+    Image a(5, 3, 3, PixelType::U8), b(5, 3, 3, PixelType::U8);
+    EXPECT_TRUE(identical(a.view(), b.view()));
+    b.at<std::uint8_t>(4, 2, 2) = 1;
+    EXPECT_FALSE(identical(a.view(), b.view()));
+}
+
+}  // namespace tl

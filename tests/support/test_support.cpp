@@ -1,0 +1,81 @@
+#include "support/test_support.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <sstream>
+
+#include <unistd.h>
+
+namespace tl::test {
+
+ScratchDir::ScratchDir() {
+    static std::atomic<int> counter{0};
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = info ? std::string(info->test_suite_name()) + "." + info->name() : "scratch";
+    for (auto& c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.') c = '_';
+    m_path = fs::path(TL_BINARY_DIR) / "test-scratch" /
+             (name + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
+    fs::remove_all(m_path);
+    fs::create_directories(m_path);
+}
+
+ScratchDir::~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(m_path, ec);
+}
+
+fs::path sharedDataDir() {
+    fs::path p(TL_SHARED_DATA_DIR);
+    if (const char* env = std::getenv("TL_SHARED_DATA")) p = env;
+    return fs::is_directory(p) ? fs::canonical(p) : fs::path();
+}
+
+::testing::AssertionResult imagesNear(ConstImageView a, ConstImageView b, float tol) {
+    if (!(a.spec() == b.spec())) {
+        return ::testing::AssertionFailure()
+               << "specs differ: " << a.width() << "x" << a.height() << "x" << a.channels() << " "
+               << pixelTypeName(a.type()) << " vs " << b.width() << "x" << b.height() << "x"
+               << b.channels() << " " << pixelTypeName(b.type());
+    }
+    float worst = -1.f;
+    int wx = 0, wy = 0, wc = 0;
+    float va = 0, vb = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x)
+            for (int c = 0; c < a.channels(); ++c) {
+                float fa = sampleAsFloat(a, x, y, c), fb = sampleAsFloat(b, x, y, c);
+                float d = std::fabs(fa - fb);
+                if (std::isnan(fa) != std::isnan(fb)) d = INFINITY;
+                if (d > worst) { worst = d; wx = x; wy = y; wc = c; va = fa; vb = fb; }
+            }
+    if (worst <= tol) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << "worst difference " << worst << " > " << tol << " at (" << wx
+                                         << ", " << wy << ") channel " << wc << ": " << va << " vs " << vb;
+}
+
+double psnr(ConstImageView a, ConstImageView b, double peak) {
+    double se = 0;
+    std::size_t n = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x)
+            for (int c = 0; c < a.channels(); ++c) {
+                double d = sampleAsFloat(a, x, y, c) - sampleAsFloat(b, x, y, c);
+                se += d * d;
+                ++n;
+            }
+    double mse = se / std::max<std::size_t>(n, 1);
+    return mse <= 0 ? 200.0 : 10.0 * std::log10(peak * peak / mse);
+}
+
+std::vector<fs::path> listFiles(const fs::path& dir) {
+    std::vector<fs::path> out;
+    if (!fs::is_directory(dir)) return out;
+    for (auto& e : fs::directory_iterator(dir))
+        if (e.is_regular_file()) out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+}  // namespace tl::test
