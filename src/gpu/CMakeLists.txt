@@ -12,4 +12,3 @@ target_include_directories(tl_glad PUBLIC ${GLAD_DIR}/include)
 target_compile_options(tl_glad PRIVATE -w)
 
 tl_add_layer(tl_gpu ${CMAKE_CURRENT_SOURCE_DIR} DEPS tl_core tl_glad PkgConfig::OSMESA glfw ${CMAKE_DL_LIBS})
-target_compile_definitions(tl_gpu PUBLIC TL_SHADER_DIR="${TL_SHADER_DIR}")
