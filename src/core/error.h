@@ -27,8 +27,10 @@ struct Error {
 /// Exit status of the command line for an error kind.
 int exitStatus(ErrorKind kind);
 
-/// Quote a path the way every message does: "shot.json".
+/// Quote a path the way every message does: "shot.json". (The non-const overload keeps std::quoted,
+/// found by argument-dependent lookup, from being chosen for mutable strings.)
 std::string quoted(const std::string& path);
+inline std::string quoted(std::string& path) { return quoted(static_cast<const std::string&>(path)); }
 
 /// A value or an Error; a small stand-in for std::expected (C++23).
 template <class T>

@@ -1,0 +1,56 @@
+#pragma once
+// Modes register themselves here (a static ModeRegistrar in the mode's render.cpp), so the
+// command line dispatches `render` on a document's "mode" and `demo` over every mode without
+// knowing any of them. Each entry renders a loaded document to an output path and can write its
+// demo projects into a folder.
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/document/document.h"
+#include "core/progress.h"
+
+namespace tl {
+
+/// An inclusive range of output frame numbers (--frames A-B).
+struct FrameRange {
+    int first = 0;
+    int last = 0;
+    bool contains(int f) const { return f >= first && f <= last; }
+};
+
+struct RenderOptions {
+    std::optional<FrameRange> frames;  // output frames; ignored for stills
+    std::string gpu = "auto";          // auto | osmesa | none (gpu::parseGpuChoice)
+    bool noPrepare = false;            // a missing preparation step is an error, not run
+    bool quiet = false;
+};
+
+struct RenderJob {
+    const LoadedDocument& document;
+    std::string output;
+    RenderOptions options;
+};
+
+struct ModeInfo {
+    std::string name;     // the document's "mode"
+    std::string summary;  // one line for --help
+    std::function<Status(const RenderJob&, Progress&)> render;
+    /// Write this mode's demo inputs and projects into `folder`; returns the project paths.
+    std::function<Expected<std::vector<std::string>>(const std::filesystem::path& folder, Progress&)> makeDemo;
+};
+
+void registerMode(ModeInfo mode);
+const ModeInfo* findMode(const std::string& name);
+std::vector<const ModeInfo*> registeredModes();  // sorted by name
+
+struct ModeRegistrar {
+    explicit ModeRegistrar(ModeInfo mode) { registerMode(std::move(mode)); }
+};
+
+/// Parse "A-B" (or "A") into a range; nullopt when malformed or B < A.
+std::optional<FrameRange> parseFrameRange(const std::string& text);
+
+}  // namespace tl
