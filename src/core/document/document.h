@@ -63,7 +63,7 @@ struct MediaRef {
     bool operator==(const MediaRef&) const = default;
 };
 
-template <class V, class Self>
+template <class V, FieldsOf<MediaRef> Self>
 void visitFields(V& v, Self& m) {
     v.required("path", m.path, "Media file, movie or sequence pattern, relative to the project");
     v.field("color_space", m.colorSpace, "Transfer of the stored values (srgb, rec709, linear, gammaN)");

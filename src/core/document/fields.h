@@ -2,7 +2,7 @@
 // One field list drives JSON load/save and validation (and, in the studio, sliders and presets):
 // a type declares its fields once,
 //
-//   template <class V, class Self> void visitFields(V& v, Self& p) {
+//   template <class V, FieldsOf<PsfParams> Self> void visitFields(V& v, Self& p) {
 //       v.field("grow_px", p.growPx, Range{0.f, 8.f}, "Kernel margin (px)");
 //       v.required("path", p.path, "Input media");
 //   }
@@ -12,6 +12,7 @@
 // and what was expected:  "shot.json": /effects/grow_px is 9; expected 0 to 8.
 #include <nlohmann/json.hpp>
 
+#include <concepts>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -23,6 +24,10 @@
 #include "core/error.h"
 
 namespace tl {
+
+/// Constrains a visitFields overload to one type, const or not (the writer visits const objects).
+template <class Self, class T>
+concept FieldsOf = std::same_as<std::remove_const_t<Self>, T>;
 
 template <class T>
 struct Range {
@@ -59,13 +64,13 @@ public:
     const Status& status() const { return m_status; }
 
     template <class T>
-    void field(const char* key, T& v, const char* /*description*/ = "") { read(key, v, false, nullptr); }
+    void field(const char* key, T& v, const char* /*description*/ = "") { read(key, v, false, static_cast<const Range<double>*>(nullptr)); }
     template <class T, class R>
     void field(const char* key, T& v, Range<R> range, const char* /*description*/ = "") {
         read(key, v, false, &range);
     }
     template <class T>
-    void required(const char* key, T& v, const char* /*description*/ = "") { read(key, v, true, nullptr); }
+    void required(const char* key, T& v, const char* /*description*/ = "") { read(key, v, true, static_cast<const Range<double>*>(nullptr)); }
     /// An enum stored as one of a few strings.
     template <class E>
     void choice(const char* key, E& v, std::initializer_list<std::pair<const char*, E>> names, const char* = "") {
