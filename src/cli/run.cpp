@@ -1,35 +1,60 @@
 #include <cstdio>
-#include <cstring>
 #include <string>
 
 #include "cli/commands.h"
+#include "core/document/mode_registry.h"
 
 namespace tl::cli {
 
 namespace {
-const char* kHelp =
-    "usage: timelight COMMAND [ARGS]\n"
-    "\n"
-    "  render PROJECT.json -o OUT   render any mode to an image, a movie or a sequence pattern\n"
-    "  demo [--batch] [-o DIR]      make the bundled sample inputs and render the demo projects\n"
-    "  --version                    print the version\n"
-    "  --help, COMMAND --help       print help\n";
+std::string help() {
+    std::string modes;
+    for (const ModeInfo* m : registeredModes()) modes += "  " + m->name + std::string(12 - std::min<std::size_t>(m->name.size(), 11), ' ') + m->summary + "\n";
+    return "usage: timelight COMMAND [ARGS]\n"
+           "\n"
+           "commands:\n"
+           "  render PROJECT.json -o OUT   render a project: OUT is an image (.png .tif .exr .jpg),\n"
+           "                               a movie (.mp4 .mov .mkv) or a sequence (out_%05d.exr)\n"
+           "      [--frames A-B] [--gpu auto|osmesa|none] [--threads N] [--quiet] [--no-prepare]\n"
+           "  demo [--batch] [-o DIR]      make the sample inputs and render every demo project\n"
+           "                               to DIR (default ./demo-out)\n"
+           "  --version                    print the version\n"
+           "  --help, COMMAND --help       print help\n"
+           "\n"
+           "project modes:\n" + modes +
+           "\n"
+           "exit status: 0 done, 1 bad input, 2 bad usage, 3 internal failure, 130 interrupted\n";
+}
 }  // namespace
+
+int fail(const Error& e) {
+    std::fprintf(stderr, "timelight: %s\n", e.message.c_str());
+    return exitStatus(e.kind);
+}
+
+int usage(const std::string& command, const std::string& message) {
+    std::fprintf(stderr, "timelight %s: %s (see timelight %s --help)\n", command.c_str(), message.c_str(), command.c_str());
+    return 2;
+}
 
 int run(int argc, char** argv) {
     if (argc < 2) {
-        std::fputs(kHelp, stderr);
+        // The studio arrives with its own issue; until then the bare command explains itself.
+        std::fputs(help().c_str(), stderr);
         return 2;
     }
     std::string cmd = argv[1];
-    if (cmd == "--help" || cmd == "-h") {
-        std::fputs(kHelp, stdout);
+    Args rest(argv + 2, argv + argc);
+    if (cmd == "--help" || cmd == "-h" || cmd == "help") {
+        std::fputs(help().c_str(), stdout);
         return 0;
     }
     if (cmd == "--version") {
         std::printf("timelight %s\n", TL_VERSION);
         return 0;
     }
+    if (cmd == "render") return renderCommand(rest);
+    if (cmd == "demo") return demoCommand(rest);
     std::fprintf(stderr, "timelight: unknown command '%s' (see timelight --help)\n", cmd.c_str());
     return 2;
 }

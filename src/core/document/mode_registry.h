@@ -34,12 +34,18 @@ struct RenderJob {
     RenderOptions options;
 };
 
+/// A demo project a mode wrote, and the output file name (inside the demo folder) to render it to.
+struct DemoProject {
+    std::string project;
+    std::string output;
+};
+
 struct ModeInfo {
     std::string name;     // the document's "mode"
     std::string summary;  // one line for --help
     std::function<Status(const RenderJob&, Progress&)> render;
-    /// Write this mode's demo inputs and projects into `folder`; returns the project paths.
-    std::function<Expected<std::vector<std::string>>(const std::filesystem::path& folder, Progress&)> makeDemo;
+    /// Write this mode's demo inputs and projects into `folder`; returns what to render.
+    std::function<Expected<std::vector<DemoProject>>(const std::filesystem::path& folder, Progress&)> makeDemo;
 };
 
 void registerMode(ModeInfo mode);

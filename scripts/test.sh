@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The whole test suite: set up, build (Release), run every test through ctest, then build the
+# core layer's tests with AddressSanitizer + UndefinedBehaviorSanitizer and run them too.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+bash scripts/build.sh
+jobs=$(nproc)
+
+echo "== tests (Release) =="
+(cd build && ctest -j "$jobs" --output-on-failure --timeout 600)
+
+echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer: core) =="
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTL_SANITIZE=ON -DTL_CORE_ONLY=ON > build-asan.log 2>&1 \
+  || { cat build-asan.log; exit 1; }
+rm -f build-asan.log
+cmake --build build-asan -j "$jobs"
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+   ctest -j "$jobs" --output-on-failure --timeout 900)

@@ -1,0 +1,140 @@
+// The command-line contract, through the real executable: exit codes, messages, chunked renders.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+#include "core/document/document.h"
+#include "core/io/image_io.h"
+#include "support/test_support.h"
+
+namespace tl {
+
+namespace {
+
+struct Run {
+    int status = -1;
+    std::string err;
+};
+
+/// Run timelight with arguments (shell-quoted by the caller), capturing stderr.
+Run timelight(const std::string& args) {
+    std::string cmd = std::string(TL_EXE) + " " + args + " 2>&1 >/dev/null";
+    Run r;
+    FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    std::array<char, 4096> buf;
+    while (std::fgets(buf.data(), buf.size(), p)) r.err += buf.data();
+    int st = pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+}
+
+std::string q(const std::string& s) { return "'" + s + "'"; }
+
+/// A 24-frame 96x54 PNG clip (sRGB, 16-bit) whose pixels vary with frame and position.
+void writeClip(const test::ScratchDir& dir) {
+    for (int f = 0; f < 24; ++f) {
+        Image img(96, 54, 3, PixelType::U16);
+        for (int y = 0; y < 54; ++y)
+            for (int x = 0; x < 96; ++x)
+                for (int c = 0; c < 3; ++c)
+                    img.at<std::uint16_t>(x, y, c) = static_cast<std::uint16_t>((x * 613 + y * 877 + f * 2029 + c * 5003) % 65536);
+        char name[32];
+        std::snprintf(name, sizeof name, "in_%03d.png", f);
+        ASSERT_TRUE(writeImage(dir.file(name), img).ok());
+    }
+}
+
+}  // namespace
+
+TEST(Cli, VersionAndHelp) {
+    EXPECT_EQ(timelight("--version").status, 0);
+    EXPECT_EQ(timelight("--help").status, 0);
+    EXPECT_EQ(timelight("render --help").status, 0);
+    Run bare = timelight("");
+    EXPECT_EQ(bare.status, 2);
+    EXPECT_NE(bare.err.find("usage"), std::string::npos);
+    EXPECT_EQ(timelight("frobnicate").status, 2);
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+    test::ScratchDir dir;
+    EXPECT_EQ(timelight("render").status, 2);
+    EXPECT_EQ(timelight("render p.json").status, 2);                       // no -o
+    EXPECT_EQ(timelight("render p.json -o x.png --frames 9-3").status, 2);
+    EXPECT_EQ(timelight("render p.json -o x.png --gpu vulkan").status, 2);
+    EXPECT_EQ(timelight("render p.json -o x.png --threads 0").status, 2);
+    EXPECT_EQ(timelight("render p.json -o x.png --bogus").status, 2);
+}
+
+TEST(Cli, BadInputExitsOneWithOneLineNamingTheFile) {
+    test::ScratchDir dir;
+    Run missing = timelight("render " + q(dir.file("none.json")) + " -o " + q(dir.file("x.png")));
+    EXPECT_EQ(missing.status, 1);
+    EXPECT_NE(missing.err.find("none.json"), std::string::npos);
+    EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1);
+
+    std::ofstream(dir.file("bad.json")) << "{ \"timelight\": 1, \"mode\": ";
+    Run bad = timelight("render " + q(dir.file("bad.json")) + " -o " + q(dir.file("x.png")));
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_NE(bad.err.find("not valid JSON"), std::string::npos);
+
+    std::ofstream(dir.file("alien.json")) << R"({"timelight": 1, "mode": "watercolour"})";
+    Run alien = timelight("render " + q(dir.file("alien.json")) + " -o " + q(dir.file("x.png")));
+    EXPECT_EQ(alien.status, 1);
+    EXPECT_NE(alien.err.find("watercolour"), std::string::npos);
+
+    std::ofstream(dir.file("newer.json")) << R"({"timelight": 7, "mode": "mix"})";
+    Run newer = timelight("render " + q(dir.file("newer.json")) + " -o " + q(dir.file("x.png")));
+    EXPECT_EQ(newer.status, 1);
+    EXPECT_NE(newer.err.find("newer timelight"), std::string::npos);
+
+    std::ofstream(dir.file("nomedia.json")) << R"({"timelight": 1, "mode": "mix", "input": {"path": "gone.mp4"}})";
+    Run nomedia = timelight("render " + q(dir.file("nomedia.json")) + " -o " + q(dir.file("x.png")));
+    EXPECT_EQ(nomedia.status, 1);
+    EXPECT_NE(nomedia.err.find("gone.mp4"), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
+}
+
+TEST(Cli, ChunkedRenderIsBitIdenticalToAWholeRender) {
+    test::ScratchDir dir;
+    writeClip(dir);
+    ASSERT_TRUE(saveDocument(dir.file("mix.json"), "mix",
+                             {{"input", {{"path", "in_%03d.png"}}}, {"window", 5}, {"step", 1},
+                              {"weights", {0.1, 0.4, 1.0, 0.4, 0.1}}})
+                    .ok());
+    std::filesystem::create_directories(dir.path() / "whole");
+    std::filesystem::create_directories(dir.path() / "chunks");
+    std::string project = q(dir.file("mix.json"));
+    ASSERT_EQ(timelight("render " + project + " -o " + q(dir.file("whole/f_%04d.exr")) + " --threads 1 --quiet").status, 0);
+    ASSERT_EQ(timelight("render " + project + " -o " + q(dir.file("chunks/f_%04d.exr")) + " --frames 0-6 --threads 2 --quiet").status, 0);
+    ASSERT_EQ(timelight("render " + project + " -o " + q(dir.file("chunks/f_%04d.exr")) + " --frames 7-13 --threads 2 --quiet").status, 0);
+    ASSERT_EQ(timelight("render " + project + " -o " + q(dir.file("chunks/f_%04d.exr")) + " --frames 14-19 --threads 1 --quiet --gpu none").status, 0);
+    auto whole = test::listFiles(dir.path() / "whole");
+    auto chunks = test::listFiles(dir.path() / "chunks");
+    ASSERT_EQ(whole.size(), 20u);  // 24 frames, window 5, step 1
+    ASSERT_EQ(chunks.size(), 20u);
+    for (std::size_t i = 0; i < whole.size(); ++i) {
+        EXPECT_EQ(whole[i].filename(), chunks[i].filename());
+        auto a = readImage(whole[i].string()), b = readImage(chunks[i].string());
+        ASSERT_TRUE(a.ok() && b.ok());
+        EXPECT_TRUE(identical(a->view(), b->view())) << whole[i].filename();
+    }
+}
+
+TEST(Cli, DemoBatchRendersEveryDemoProject) {
+    test::ScratchDir dir;
+    Run r = timelight("demo --batch -o " + q(dir.file("demo")));
+    ASSERT_EQ(r.status, 0) << r.err;
+    auto still = readImage(dir.file("demo/mix-long-exposure.png"));
+    ASSERT_TRUE(still.ok()) << still.error().message;
+    EXPECT_EQ(still->width(), 320);
+    EXPECT_TRUE(std::filesystem::file_size(dir.file("demo/mix-trail.mp4")) > 1000);
+    EXPECT_NE(r.err.find("rendered 2 projects"), std::string::npos) << r.err;
+}
+
+}  // namespace tl
