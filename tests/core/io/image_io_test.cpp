@@ -77,7 +77,10 @@ TEST(ImageIo, RadianceHdrKeepsBrightValuesWithinItsPrecision) {
 
 TEST(ImageIo, JpegRoundTripIsClose) {
     test::ScratchDir dir;
-    Image img = ramp(64, 48, 3, PixelType::U8);
+    Image img(64, 48, 3, PixelType::U8);  // smooth, as photographs are
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) img.at<std::uint8_t>(x, y, c) = static_cast<std::uint8_t>(x * 2 + y * 2 + c * 10);
     ASSERT_TRUE(writeImage(dir.file("a.jpg"), img).ok());
     auto back = readImage(dir.file("a.jpg"));
     ASSERT_TRUE(back.ok());
@@ -182,8 +185,8 @@ TEST(ImageIoBadInput, HugeHeaderIsRefusedBeforeAllocating) {
 
 TEST(ImageIoBadInput, FailedWriteLeavesTheOldFileAndNoTemporary) {
     test::ScratchDir dir;
-    Image old(2, 2, 3, PixelType::U8);
-    old.at<std::uint8_t>(0, 0) = 77;
+    Image old(8, 8, 3, PixelType::U8);
+    toMat(old.view()).setTo(cv::Scalar(77, 77, 77));
     ASSERT_TRUE(writeImage(dir.file("keep.jpg"), old).ok());
     Image four(2, 2, 4, PixelType::U8);
     EXPECT_FALSE(writeImage(dir.file("keep.jpg"), four).ok());  // JPEG cannot hold 4 channels
@@ -191,7 +194,7 @@ TEST(ImageIoBadInput, FailedWriteLeavesTheOldFileAndNoTemporary) {
     EXPECT_EQ(test::listFiles(dir.path()).size(), 1u);
     auto back = readImage(dir.file("keep.jpg"));
     ASSERT_TRUE(back.ok());
-    EXPECT_NEAR(back->at<std::uint8_t>(0, 0), 77, 20);
+    EXPECT_NEAR(back->at<std::uint8_t>(0, 0), 77, 2);
 }
 
 TEST(AtomicFile, WriteReplacesAndLeavesNoTemporary) {
