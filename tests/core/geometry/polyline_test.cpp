@@ -53,7 +53,6 @@ TEST(Polyline, ResamplingByLengthSpacesPointsEvenlyAlongTheCurve) {
     EXPECT_NEAR(glm::distance(r[3], glm::vec2(9, 0)), 0.0f, 1e-5f);
     EXPECT_NEAR(glm::distance(r[4], glm::vec2(10, 2)), 0.0f, 1e-5f);
     // Arc-length spacing (not chord): all intervals 3 but the last, which is 2.
-    auto cum = cumulativeLengths(r);  // straight within each piece except at the corner
     EXPECT_NEAR(polylineLength(Polyline(r.begin() + 4, r.end())), 8.0f, 1e-5f);
 }
 
