@@ -8,6 +8,8 @@
 #include "core/io/frame_sink.h"
 #include "core/io/frame_source.h"
 #include "core/io/image_io.h"
+#include "gpu/select.h"
+#include "gpu/weighted_sum.h"
 #include "mix/document.h"
 #include "mix/sample_clip.h"
 
@@ -69,6 +71,11 @@ Status renderMix(const RenderJob& job, Progress& progress) {
     auto sink = FrameSink::open(job.output, info.width, info.height, fps);
     if (!sink) return sink.error();
 
+    auto choice = gpu::parseGpuChoice(job.options.gpu);
+    if (!choice) return choice.error();
+    auto context = gpu::acquire(*choice, !job.options.quiet);  // null: the CPU path
+    if (!context) return context.error();
+
     std::vector<float> weights = effectiveWeights(d);
     ColorSpace cs = d.input.effectiveColorSpace();
     Image out(info.width, info.height, info.channels, PixelType::Float);
@@ -87,6 +94,8 @@ Status renderMix(const RenderJob& job, Progress& progress) {
         }
         if (views.empty()) {
             out = Image(info.width, info.height, info.channels, PixelType::Float);
+        } else if (*context) {
+            if (Status s = gpu::weightedSum(**context, views, used, out.view()); !s) return s;
         } else if (!weightedSum(views, used, out.view())) {
             return Error::internal("mix: the frames of the window differ in size.");
         }

@@ -15,15 +15,15 @@ namespace tl {
 
 namespace {
 
-struct Run {
+struct CliRun {
     int status = -1;
     std::string err;
 };
 
-/// Run timelight with arguments (shell-quoted by the caller), capturing stderr.
-Run timelight(const std::string& args) {
+/// CliRun timelight with arguments (shell-quoted by the caller), capturing stderr.
+CliRun timelight(const std::string& args) {
     std::string cmd = std::string(TL_EXE) + " " + args + " 2>&1 >/dev/null";
-    Run r;
+    CliRun r;
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return r;
     std::array<char, 4096> buf;
@@ -55,7 +55,7 @@ TEST(Cli, VersionAndHelp) {
     EXPECT_EQ(timelight("--version").status, 0);
     EXPECT_EQ(timelight("--help").status, 0);
     EXPECT_EQ(timelight("render --help").status, 0);
-    Run bare = timelight("");
+    CliRun bare = timelight("");
     EXPECT_EQ(bare.status, 2);
     EXPECT_NE(bare.err.find("usage"), std::string::npos);
     EXPECT_EQ(timelight("frobnicate").status, 2);
@@ -73,28 +73,28 @@ TEST(Cli, UsageErrorsExitTwo) {
 
 TEST(Cli, BadInputExitsOneWithOneLineNamingTheFile) {
     test::ScratchDir dir;
-    Run missing = timelight("render " + q(dir.file("none.json")) + " -o " + q(dir.file("x.png")));
+    CliRun missing = timelight("render " + q(dir.file("none.json")) + " -o " + q(dir.file("x.png")));
     EXPECT_EQ(missing.status, 1);
     EXPECT_NE(missing.err.find("none.json"), std::string::npos);
     EXPECT_EQ(std::count(missing.err.begin(), missing.err.end(), '\n'), 1);
 
     std::ofstream(dir.file("bad.json")) << "{ \"timelight\": 1, \"mode\": ";
-    Run bad = timelight("render " + q(dir.file("bad.json")) + " -o " + q(dir.file("x.png")));
+    CliRun bad = timelight("render " + q(dir.file("bad.json")) + " -o " + q(dir.file("x.png")));
     EXPECT_EQ(bad.status, 1);
     EXPECT_NE(bad.err.find("not valid JSON"), std::string::npos);
 
     std::ofstream(dir.file("alien.json")) << R"({"timelight": 1, "mode": "watercolour"})";
-    Run alien = timelight("render " + q(dir.file("alien.json")) + " -o " + q(dir.file("x.png")));
+    CliRun alien = timelight("render " + q(dir.file("alien.json")) + " -o " + q(dir.file("x.png")));
     EXPECT_EQ(alien.status, 1);
     EXPECT_NE(alien.err.find("watercolour"), std::string::npos);
 
     std::ofstream(dir.file("newer.json")) << R"({"timelight": 7, "mode": "mix"})";
-    Run newer = timelight("render " + q(dir.file("newer.json")) + " -o " + q(dir.file("x.png")));
+    CliRun newer = timelight("render " + q(dir.file("newer.json")) + " -o " + q(dir.file("x.png")));
     EXPECT_EQ(newer.status, 1);
     EXPECT_NE(newer.err.find("newer timelight"), std::string::npos);
 
     std::ofstream(dir.file("nomedia.json")) << R"({"timelight": 1, "mode": "mix", "input": {"path": "gone.mp4"}})";
-    Run nomedia = timelight("render " + q(dir.file("nomedia.json")) + " -o " + q(dir.file("x.png")));
+    CliRun nomedia = timelight("render " + q(dir.file("nomedia.json")) + " -o " + q(dir.file("x.png")));
     EXPECT_EQ(nomedia.status, 1);
     EXPECT_NE(nomedia.err.find("gone.mp4"), std::string::npos);
     EXPECT_FALSE(std::filesystem::exists(dir.file("x.png")));
@@ -128,13 +128,33 @@ TEST(Cli, ChunkedRenderIsBitIdenticalToAWholeRender) {
 
 TEST(Cli, DemoBatchRendersEveryDemoProject) {
     test::ScratchDir dir;
-    Run r = timelight("demo --batch -o " + q(dir.file("demo")));
+    CliRun r = timelight("demo --batch -o " + q(dir.file("demo")));
     ASSERT_EQ(r.status, 0) << r.err;
     auto still = readImage(dir.file("demo/mix-long-exposure.png"));
     ASSERT_TRUE(still.ok()) << still.error().message;
     EXPECT_EQ(still->width(), 320);
     EXPECT_TRUE(std::filesystem::file_size(dir.file("demo/mix-trail.mp4")) > 1000);
     EXPECT_NE(r.err.find("rendered 2 projects"), std::string::npos) << r.err;
+}
+
+}  // namespace tl
+
+namespace tl {
+
+TEST(Cli, OsmesaRenderMatchesTheCpuRender) {
+    test::ScratchDir dir;
+    writeClip(dir);
+    ASSERT_TRUE(saveDocument(dir.file("mix.json"), "mix", {{"input", {{"path", "in_%03d.png"}}}, {"window", 3}, {"step", 3}}).ok());
+    CliRun gpu = timelight("render " + q(dir.file("mix.json")) + " -o " + q(dir.file("gpu_%02d.exr")) + " --gpu osmesa --quiet");
+    if (gpu.status != 0 && gpu.err.find("OSMesa") != std::string::npos) GTEST_SKIP() << "no OSMesa context: " << gpu.err;
+    ASSERT_EQ(gpu.status, 0) << gpu.err;
+    ASSERT_EQ(timelight("render " + q(dir.file("mix.json")) + " -o " + q(dir.file("cpu_%02d.exr")) + " --gpu none --quiet").status, 0);
+    for (int i = 0; i < 8; ++i) {
+        std::string n = (i < 10 ? "0" : "") + std::to_string(i) + ".exr";
+        auto a = readImage(dir.file("gpu_" + n)), b = readImage(dir.file("cpu_" + n));
+        ASSERT_TRUE(a.ok() && b.ok()) << n;
+        EXPECT_IMAGES_NEAR(a->view(), b->view(), 1e-3f);
+    }
 }
 
 }  // namespace tl
