@@ -82,6 +82,39 @@ TEST(WeightedSum, MatchesTheReferenceBitForBitForEveryInputType) {
     }
 }
 
+TEST(WeightedSum, LongSumsOverWideRowsMatchTheReferenceBitForBit) {
+    // K = 30 takes the inputs in several chunks (partial sums wait in the row buffer), and rows
+    // of 601 × 4 samples span more than one segment.
+    for (PixelType type : {PixelType::Half, PixelType::U8}) {
+        std::vector<Image> in;
+        std::vector<float> w;
+        for (int k = 0; k < 30; ++k) {
+            in.push_back(makeFrame(k, 601, 3, 4, type));
+            w.push_back(0.05f * float(k % 7) - 0.1f);
+        }
+        for (PixelType outType : {PixelType::Float, PixelType::Half}) {
+            Image out(601, 3, 4, outType);
+            ASSERT_TRUE(weightedSum(viewsOf(in), w, out));
+            Image ref = referenceSum(in, w);
+            EXPECT_TRUE(identical(out, outType == PixelType::Float ? std::move(ref) : convert(ref, PixelType::Half)))
+                << pixelTypeName(type) << " → " << pixelTypeName(outType);
+        }
+    }
+}
+
+TEST(WeightedSum, LargeOutputsWrittenPastTheCacheMatchTheReference) {
+    // 4 MiB and more of output goes out with streaming stores.
+    std::vector<Image> in;
+    for (int k = 0; k < 2; ++k) in.push_back(makeFrame(k, 1024, 512, 4, PixelType::Half));
+    const std::vector<float> w = {0.75f, -0.5f};
+    Image ref = referenceSum(in, w);
+    Image outFloat(1024, 512, 4, PixelType::Float), outHalf(1024, 512, 4, PixelType::Half);
+    ASSERT_TRUE(weightedSum(viewsOf(in), w, outFloat));
+    ASSERT_TRUE(weightedSum(viewsOf(in), w, outHalf));
+    EXPECT_TRUE(identical(outFloat, ref));
+    EXPECT_TRUE(identical(outHalf, convert(ref, PixelType::Half)));
+}
+
 TEST(WeightedSum, HalfOutputIsTheFloatSumRoundedToHalf) {
     std::vector<Image> in;
     for (int k = 0; k < 3; ++k) in.push_back(makeFrame(k, 97, 61, 4, PixelType::Half));
