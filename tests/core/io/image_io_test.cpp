@@ -154,33 +154,44 @@ TEST(ImageIoBadInput, TextFileNamedPngIsRefused) {
     EXPECT_NE(r.error().message.find("notes.png"), std::string::npos);
 }
 
+namespace {
+/// CRC-32 as PNG chunks use it (ISO 3309), so a doctored header still passes libpng's checks.
+std::uint32_t pngCrc(const std::string& bytes, std::size_t from, std::size_t count) {
+    std::uint32_t c = 0xffffffffu;
+    for (std::size_t i = from; i < from + count; ++i) {
+        c ^= static_cast<unsigned char>(bytes[i]);
+        for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xedb88320u ^ (c >> 1) : c >> 1;
+    }
+    return c ^ 0xffffffffu;
+}
+}  // namespace
+
 TEST(ImageIoBadInput, HugeHeaderIsRefusedBeforeAllocating) {
-    // A valid 8-bit PNG header (IHDR) claiming 100000 x 100000 pixels and no data.
+    // A valid 8-bit PNG whose IHDR (with a correct CRC) claims 100000 x 100000 pixels.
     test::ScratchDir dir;
     Image small(1, 1, 1, PixelType::U8);
     ASSERT_TRUE(writeImage(dir.file("small.png"), small).ok());
     std::ifstream in(dir.file("small.png"), std::ios::binary);
     std::string bytes((std::istreambuf_iterator<char>(in)), {});
-    // IHDR width/height live at bytes 16..23, big endian; the CRC is left stale, which libpng
-    // may tolerate or reject: either way the answer must be a clear refusal.
+    ASSERT_EQ(bytes.substr(12, 4), "IHDR");
     auto put = [&](std::size_t at, std::uint32_t v) {
         for (int i = 0; i < 4; ++i) bytes[at + i] = static_cast<char>((v >> (24 - 8 * i)) & 0xff);
     };
-    put(16, 100000);
-    put(20, 100000);
+    put(16, 100000);                      // width
+    put(20, 100000);                      // height
+    put(29, pngCrc(bytes, 12, 17));       // CRC over "IHDR" + 13 data bytes
     std::ofstream(dir.file("huge.png"), std::ios::binary) << bytes;
     auto r = readImage(dir.file("huge.png"));
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.error().message.find("huge.png"), std::string::npos);
+    EXPECT_EQ(r.error().message, "\"" + dir.file("huge.png") +
+                                     "\": the header claims 100000x100000 pixels, over the limit of 268435456 pixels.");
 
-    // The same claim in a format without a checksum, TIFF, reaches the pixel limit check.
-    Image one(1, 1, 1, PixelType::U8);
-    ASSERT_TRUE(writeImage(dir.file("one.tif"), one).ok());
+    // The limit is configurable.
     ReadLimits tiny;
     tiny.maxPixels = 0;
-    auto refused = readImage(dir.file("one.tif"), tiny);
+    auto refused = readImage(dir.file("small.png"), tiny);
     ASSERT_FALSE(refused.ok());
-    EXPECT_NE(refused.error().message.find("over the limit"), std::string::npos);
+    EXPECT_NE(refused.error().message.find("over the limit of 0 pixels"), std::string::npos);
 }
 
 TEST(ImageIoBadInput, FailedWriteLeavesTheOldFileAndNoTemporary) {

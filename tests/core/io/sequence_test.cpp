@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "core/io/image_io.h"
 #include "support/test_support.h"
 
@@ -69,6 +71,32 @@ TEST(ImageSequence, ZeroBasedPrintfSequenceReadsInAnyOrder) {
         auto f = (*seq)->read(n);
         ASSERT_TRUE(f.ok());
         EXPECT_EQ(f->at<std::uint8_t>(1, 1), n * 10);
+    }
+}
+
+TEST(ImageSequence, TwoHundredRandomReadsOfA120FramePngSequenceAreExact) {
+    // Each frame encodes its own number in its first pixels; reads in random order must get
+    // exactly the frame asked for.
+    test::ScratchDir dir;
+    for (int n = 0; n < 120; ++n) {
+        Image img(16, 9, 3, PixelType::U16);
+        img.at<std::uint16_t>(0, 0, 0) = static_cast<std::uint16_t>(n * 521);
+        img.at<std::uint16_t>(15, 8, 2) = static_cast<std::uint16_t>(65535 - n);
+        char name[32];
+        std::snprintf(name, sizeof name, "clip.%04d.png", 1001 + n);
+        ASSERT_TRUE(writeImage(dir.file(name), img).ok());
+    }
+    auto seq = openFrameSource(dir.file("clip.####.png"));
+    ASSERT_TRUE(seq.ok()) << seq.error().message;
+    ASSERT_EQ((*seq)->info().frameCount, 120);
+    std::mt19937 rng(20261212);
+    std::uniform_int_distribution<int> pick(0, 119);
+    for (int i = 0; i < 200; ++i) {
+        int n = i == 0 ? 119 : i == 1 ? 0 : pick(rng);
+        auto f = (*seq)->read(n);
+        ASSERT_TRUE(f.ok());
+        EXPECT_EQ(f->at<std::uint16_t>(0, 0, 0), n * 521);
+        EXPECT_EQ(f->at<std::uint16_t>(15, 8, 2), 65535 - n);
     }
 }
 

@@ -250,6 +250,35 @@ TEST(VideoRoundTrip, ProResKeepsMoreThanEightBits) {
     EXPECT_IMAGES_NEAR(*img, ramp, 0.004f);
 }
 
+TEST(VideoRoundTrip, ProResKeepsFlatColours) {
+    // Eight flat colours in bands 40 pixels wide: checks the colour matrix, the video range and
+    // the 4:2:2 chroma away from the band edges.
+    const std::uint16_t colours[8][3] = {{65535, 0, 0},     {0, 65535, 0},     {0, 0, 65535},     {65535, 65535, 0},
+                                         {0, 65535, 65535}, {65535, 0, 65535}, {40000, 20000, 9000}, {3000, 30000, 50000}};
+    Image src(kW, kH, 3, PixelType::U16);
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x)
+            for (int c = 0; c < 3; ++c) src.at<std::uint16_t>(x, y, c) = colours[x / 40][c];
+    ScratchDir dir;
+    const std::string path = dir.file("colours.mov");
+    auto w = VideoWriter::create(path, kW, kH);
+    ASSERT_TRUE(w.ok()) << w.error().message;
+    ASSERT_TRUE((*w)->write(src).ok());
+    ASSERT_TRUE((*w)->finish().ok());
+    auto r = VideoReader::open(path);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    auto img = (*r)->read(0);
+    ASSERT_TRUE(img.ok()) << img.error().message;
+    for (int band = 0; band < 8; ++band) {
+        ConstImageView inner = img->view().crop(band * 40 + 8, 0, 24, kH);
+        ConstImageView want = src.view().crop(band * 40 + 8, 0, 24, kH);
+        EXPECT_IMAGES_NEAR(inner, want, 0.01f) << "band " << band;
+    }
+    if (std::getenv("TL_KEEP")) fs::copy_file(path, "/tmp/colours.mov", fs::copy_options::overwrite_existing);
+    {
+    }
+}
+
 TEST(VideoRoundTrip, H264AtHighQualityIsClose) {
     ScratchDir dir;
     const std::string path = dir.file("h264.mp4");
@@ -298,6 +327,18 @@ TEST_P(ProgramMadeClip, RandomReadsEqualASequentialDecode) {
     }
     // testsrc changes every frame; neighbouring frames must differ or the check proves nothing.
     EXPECT_FALSE(identical(frames[10], frames[11]));
+
+    // Colour conversion agrees with the ffmpeg program's own (another chroma filter, so not exact).
+    const bool deep = pc.type == PixelType::U16;
+    const std::string raw = dir.file("frame7.rgb");
+    const std::string dump = "ffmpeg -nostdin -v error -y -i '" + path + "' -vf 'select=eq(n\\,7)' -frames:v 1 -f rawvideo " +
+                             "-pix_fmt " + (deep ? "rgb48le" : "rgb24") + " '" + raw + "'";
+    ASSERT_EQ(std::system(dump.c_str()), 0) << dump;
+    Image ref(320, 180, 3, pc.type);
+    std::ifstream in(raw, std::ios::binary);
+    for (int y = 0; y < 180; ++y) in.read(reinterpret_cast<char*>(ref.view().rowBytes(y)), ref.spec().rowBytes());
+    ASSERT_TRUE(in.good()) << "short dump from " << dump;
+    EXPECT_GT(test::psnr(frames[7], ref), 30.0) << test::imagesNear(frames[7], ref, 0.0f).message() << " " << test::imagesNear(frames[7].view().crop(100, 100, 1, 1), ref.view().crop(100, 100, 1, 1), 0.0f).message();
 
     auto rnd = VideoReader::open(path);
     ASSERT_TRUE(rnd.ok()) << rnd.error().message;
@@ -542,3 +583,18 @@ TEST(MediaIdentity, MoviePathsAreKnownByExtension) {
 
 }  // namespace
 }  // namespace tl
+namespace tl {
+TEST(Debug, Deep) {
+    ScratchDir dir;
+    const std::string path = dir.file("t.mp4");
+    std::system(("ffmpeg -nostdin -v error -y -f lavfi -i testsrc=size=320x180:rate=24 -frames:v 8 -c:v libx264 -pix_fmt yuv420p10le '" + path + "'").c_str());
+    auto r = VideoReader::open(path);
+    auto a = (*r)->read(7);
+    setenv("TL_NO_DEEP", "1", 1);
+    auto r2 = VideoReader::open(path);
+    auto b = (*r2)->read(7);
+    unsetenv("TL_NO_DEEP");
+    for (int y : {130, 131, 132, 133})
+    for (int x = 150; x < 166; ++x) printf("%d,%d: %5d %5d %5d | %5d %5d %5d\n", x, y, a->at<std::uint16_t>(x,y,0), a->at<std::uint16_t>(x,y,1), a->at<std::uint16_t>(x,y,2), b->at<std::uint16_t>(x,y,0), b->at<std::uint16_t>(x,y,1), b->at<std::uint16_t>(x,y,2));
+}
+}
