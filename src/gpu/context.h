@@ -31,6 +31,9 @@ struct GlVersion {
 /// What compute needs: glDispatchCompute, SSBOs, image load/store, KHR_debug.
 inline constexpr GlVersion kRequiredGl{4, 3};
 
+/// A provider (e.g. app/'s QOpenGLContext one) derives from Context, implements getProcAddress,
+/// doMakeCurrent and doDoneCurrent, calls initialize() once its native context is current, and
+/// calls releaseResources() first thing in its destructor, with the context current.
 class Context {
 public:
     virtual ~Context();

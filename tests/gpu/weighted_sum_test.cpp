@@ -45,7 +45,7 @@ Image cpuSum(const std::vector<ConstImageView>& in, const std::vector<float>& w,
 TEST_F(GpuFixture, WeightedSumMatchesTheCpuTwin) {
     auto pass = WeightedSumPass::create();
     ASSERT_TRUE(pass) << pass.error().message;
-    for (PixelType inType : {PixelType::Half, PixelType::Float, PixelType::U8}) {
+    for (PixelType inType : {PixelType::Half, PixelType::Float, PixelType::U8, PixelType::U16}) {
         for (int k : {1, 3, 9}) {
             std::vector<Image> frames;
             std::vector<ConstImageView> views;
