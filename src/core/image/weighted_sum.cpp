@@ -228,7 +228,9 @@ bool weightedSum(std::span<const ConstImageView> inputs, std::span<const float> 
         case PixelType::Half: rows = hasF16c() ? rowsF16c : rowsGeneric<half>; break;
         case PixelType::Float: rows = rowsGeneric<float>; break;
     }
-    parallelFor(out.height(), [&](int y0, int y1) { rows(job, y0, y1); });
+    constexpr int kRowsPerTask = 16;
+    const int tasks = (out.height() + kRowsPerTask - 1) / kRowsPerTask;
+    parallelFor(tasks, [&](int t0, int t1) { rows(job, t0 * kRowsPerTask, std::min(out.height(), t1 * kRowsPerTask)); });
     return true;
 }
 
