@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstdlib>
 
 #include "gpu/gl.h"
@@ -74,6 +75,7 @@ TEST(GpuChoice, AutoPicksARealGpuOrFallsBackToTheCpuSayingSoOnce) {
         EXPECT_FALSE((*first)->isSoftware()) << (*first)->describe();
         EXPECT_EQ(said, "");
     } else {
+        std::printf("  auto fell back: %s", said.c_str());
         const std::string line = "timelight: no OpenGL 4.3 context (";
         EXPECT_EQ(said.find(line), 0u) << said;
         EXPECT_EQ(said.find(line, 1), std::string::npos) << "said twice: " << said;
