@@ -111,11 +111,14 @@ Context* Context::current() { return t_current; }
 
 bool Context::makeCurrent() {
     if (!doMakeCurrent()) return false;
-    t_current = this;
     if (s_loadedFor != this) {
-        if (!gladLoadGLUserPtr(loadThrough, this)) return false;
+        if (!gladLoadGLUserPtr(loadThrough, this)) {
+            doDoneCurrent();
+            return false;
+        }
         s_loadedFor = this;
     }
+    t_current = this;
     return true;
 }
 
