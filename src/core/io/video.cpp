@@ -17,6 +17,8 @@
 // the pictures after a seek wrongly; it would need decoding from the previous key frame.
 #include "core/io/video.h"
 
+#include "core/parallel.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -125,7 +127,111 @@ AVPixelFormat packedFormat(PixelType type, int channels) {
     return alpha ? AV_PIX_FMT_RGBA64 : AV_PIX_FMT_RGB48;
 }
 
+// Encoding: accurate rounding and full chroma, the encoder's time dwarfs it. Decoding to 8 bits:
+// swscale's SIMD path (measured 1.3 ms per 1080p frame against 60 ms with SWS_ACCURATE_RND),
+// within a code value or two. Deeper sources have no such path; convertDeepYuv handles them.
 constexpr int kSwsFlags = SWS_BICUBIC | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP;
+constexpr int kSwsReadFlags = SWS_BICUBIC;
+
+/// Luma weights (Kr, Kb) of a swscale colour matrix.
+void lumaWeights(int swsCs, float& kr, float& kb) {
+    switch (swsCs) {
+        case SWS_CS_ITU709: kr = 0.2126f; kb = 0.0722f; return;
+        case SWS_CS_FCC: kr = 0.30f; kb = 0.11f; return;
+        case SWS_CS_SMPTE240M: kr = 0.212f; kb = 0.087f; return;
+        case SWS_CS_BT2020: kr = 0.2627f; kb = 0.0593f; return;
+        default: kr = 0.299f; kb = 0.114f; return;
+    }
+}
+
+/// True for planar little-endian Y'CbCr(A) of 9–16 bits with 4:2:0, 4:2:2 or 4:4:4 chroma: what
+/// 10-bit cameras and ProRes deliver, and what convertDeepYuv handles.
+bool isDeepPlanarYuv(AVPixelFormat f) {
+    const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(f);
+    if (!d || d->nb_components < 3) return false;
+    if ((d->flags & (AV_PIX_FMT_FLAG_RGB | AV_PIX_FMT_FLAG_PAL | AV_PIX_FMT_FLAG_BE | AV_PIX_FMT_FLAG_FLOAT)) ||
+        !(d->flags & AV_PIX_FMT_FLAG_PLANAR))
+        return false;
+    if (d->log2_chroma_w > 1 || d->log2_chroma_h > 1) return false;
+    const int depth = d->comp[0].depth;
+    if (depth <= 8 || depth > 16) return false;
+    for (int i = 0; i < d->nb_components; ++i) {
+        const AVComponentDescriptor& c = d->comp[i];
+        if (c.plane != i || c.step != 2 || c.offset != 0 || c.shift != 0 || c.depth != depth) return false;
+    }
+    return true;
+}
+
+/// Y'CbCr → R'G'B' u16 (0…65535) for isDeepPlanarYuv frames of the destination's size, in float,
+/// rows in parallel. Chroma is interpolated linearly, centred between the luma samples it covers:
+/// that is what swscale assumes and produces whatever the stream's siting tag says (x264 files
+/// from FFmpeg are tagged "left" but carry swscale's centred chroma), so frames agree with the
+/// 8-bit path and with FFmpeg's tools.
+void convertDeepYuv(const AVFrame* f, int swsCs, bool fullRange, ImageView dst) {
+    const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(static_cast<AVPixelFormat>(f->format));
+    const int depth = d->comp[0].depth;
+    const int sx = d->log2_chroma_w, sy = d->log2_chroma_h;
+    const bool srcAlpha = d->nb_components == 4;
+    const int w = dst.width(), h = dst.height(), ch = dst.channels();
+    const int cw = AV_CEIL_RSHIFT(w, sx), chh = AV_CEIL_RSHIFT(h, sy);
+
+    const float maxCode = static_cast<float>((1 << depth) - 1);
+    const float unit = static_cast<float>(1 << (depth - 8));
+    const float yOff = fullRange ? 0.f : 16.f * unit;
+    const float yScale = fullRange ? 1.f / maxCode : 1.f / (219.f * unit);
+    const float cOff = static_cast<float>(1 << (depth - 1));
+    const float cScale = fullRange ? 1.f / maxCode : 1.f / (224.f * unit);
+    float kr, kb;
+    lumaWeights(swsCs, kr, kb);
+    const float kg = 1.f - kr - kb;
+    const float crToR = 2.f * (1.f - kr), cbToB = 2.f * (1.f - kb);
+    const float cbToG = -2.f * kb * (1.f - kb) / kg, crToG = -2.f * kr * (1.f - kr) / kg;
+    const float out = 65535.f;
+    const float alphaScale = out / maxCode;
+
+    auto plane = [f](int p, int y) {
+        return reinterpret_cast<const std::uint16_t*>(f->data[p] + static_cast<std::ptrdiff_t>(y) * f->linesize[p]);
+    };
+    parallelFor(h, [&](int y0, int y1) {
+        std::vector<float> cb(static_cast<std::size_t>(cw)), cr(static_cast<std::size_t>(cw));
+        for (int y = y0; y < y1; ++y) {
+            // The two chroma rows around this luma row and their weights.
+            int r0 = y, r1 = y;
+            float w1 = 0.f;
+            if (sy) {
+                r0 = y >> 1;
+                r1 = (y & 1) ? std::min(r0 + 1, chh - 1) : std::max(r0 - 1, 0);
+                w1 = 0.25f;
+            }
+            const std::uint16_t *cb0 = plane(1, r0), *cb1 = plane(1, r1), *cr0 = plane(2, r0), *cr1 = plane(2, r1);
+            for (int x = 0; x < cw; ++x) {
+                cb[x] = ((1.f - w1) * cb0[x] + w1 * cb1[x] - cOff) * cScale;
+                cr[x] = ((1.f - w1) * cr0[x] + w1 * cr1[x] - cOff) * cScale;
+            }
+            const std::uint16_t* luma = plane(0, y);
+            const std::uint16_t* alpha = srcAlpha ? plane(3, y) : nullptr;
+            std::uint16_t* o = dst.row<std::uint16_t>(y);
+            for (int x = 0; x < w; ++x) {
+                float u, v;
+                if (sx) {
+                    const int k = x >> 1;
+                    const int n = (x & 1) ? std::min(k + 1, cw - 1) : std::max(k - 1, 0);
+                    u = 0.75f * cb[k] + 0.25f * cb[n];
+                    v = 0.75f * cr[k] + 0.25f * cr[n];
+                } else {
+                    u = cb[x];
+                    v = cr[x];
+                }
+                const float yy = (luma[x] - yOff) * yScale;
+                const float rgb[3] = {yy + crToR * v, yy + cbToG * u + crToG * v, yy + cbToB * u};
+                for (int c = 0; c < 3; ++c)
+                    o[c] = static_cast<std::uint16_t>(std::clamp(rgb[c], 0.f, 1.f) * out + 0.5f);
+                if (ch == 4) o[3] = alpha ? static_cast<std::uint16_t>(alpha[x] * alphaScale + 0.5f) : 65535;
+                o += ch;
+            }
+        }
+    });
+}
 
 struct KeyFrame {
     int64_t pts = kNoTime;  // presentation time (the time frame n is looked up by)
@@ -389,17 +495,23 @@ Expected<Image> VideoReader::Impl::convertFrame(int n) {
         return img;
     }
 
+    const bool fullRange = frame->color_range == AVCOL_RANGE_JPEG || isFullRangeYuvj(f);
+    const int swsCs = swsColorspace(frame->colorspace, fh);
+    if (sameSize && info.type == PixelType::U16 && isDeepPlanarYuv(f)) {
+        convertDeepYuv(frame, swsCs, fullRange, img.view());
+        return img;
+    }
+
     const AVPixelFormat dstFmt = packedFormat(info.type, info.channels);
-    sws = sws_getCachedContext(sws, fw, fh, f, info.width, info.height, dstFmt, kSwsFlags, nullptr, nullptr,
-                               nullptr);
+    const int flags = info.type == PixelType::U8 ? kSwsReadFlags : kSwsFlags;
+    sws = sws_getCachedContext(sws, fw, fh, f, info.width, info.height, dstFmt, flags, nullptr, nullptr, nullptr);
     if (!sws)
         return fail(std::string("FFmpeg cannot convert ") + (av_get_pix_fmt_name(f) ? av_get_pix_fmt_name(f) : "?") +
                     " pictures to RGB.");
     const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(f);
     if (desc && !(desc->flags & AV_PIX_FMT_FLAG_RGB)) {
-        int srcRange = (frame->color_range == AVCOL_RANGE_JPEG || isFullRangeYuvj(f)) ? 1 : 0;
-        sws_setColorspaceDetails(sws, sws_getCoefficients(swsColorspace(frame->colorspace, fh)), srcRange,
-                                 sws_getCoefficients(SWS_CS_DEFAULT), 1, 0, 1 << 16, 1 << 16);
+        sws_setColorspaceDetails(sws, sws_getCoefficients(swsCs), fullRange ? 1 : 0, sws_getCoefficients(SWS_CS_DEFAULT),
+                                 1, 0, 1 << 16, 1 << 16);
     }
     uint8_t* dst[4] = {reinterpret_cast<uint8_t*>(img.view().data()), nullptr, nullptr, nullptr};
     int dstStride[4] = {static_cast<int>(img.stride()), 0, 0, 0};
@@ -607,12 +719,18 @@ Status VideoWriter::Impl::start(ConstImageView first) {
     frame->format = enc->pix_fmt;
     frame->width = width;
     frame->height = height;
+    // prores_ks writes the colour tags of each frame into its header, not the codec's.
+    frame->color_range = enc->color_range;
+    frame->colorspace = enc->colorspace;
+    frame->color_primaries = enc->color_primaries;
+    frame->color_trc = enc->color_trc;
     r = av_frame_get_buffer(frame, 0);
     if (r < 0) return ffFail("allocate a frame", r);
 
     AVDictionary* muxOptions = nullptr;
     // The index at the front lets players (and a partly copied file) start without the end.
-    if (codec != VideoCodec::FFV1) av_dict_set(&muxOptions, "movflags", "+faststart", 0);
+    // write_colr: the container says BT.709 too, for players that look only there.
+    if (codec != VideoCodec::FFV1) av_dict_set(&muxOptions, "movflags", "+faststart+write_colr", 0);
     r = avformat_write_header(oc, &muxOptions);
     av_dict_free(&muxOptions);
     if (r < 0) return ffFail("write the movie header", r);

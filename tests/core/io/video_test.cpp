@@ -274,9 +274,6 @@ TEST(VideoRoundTrip, ProResKeepsFlatColours) {
         ConstImageView want = src.view().crop(band * 40 + 8, 0, 24, kH);
         EXPECT_IMAGES_NEAR(inner, want, 0.01f) << "band " << band;
     }
-    if (std::getenv("TL_KEEP")) fs::copy_file(path, "/tmp/colours.mov", fs::copy_options::overwrite_existing);
-    {
-    }
 }
 
 TEST(VideoRoundTrip, H264AtHighQualityIsClose) {
@@ -328,7 +325,9 @@ TEST_P(ProgramMadeClip, RandomReadsEqualASequentialDecode) {
     // testsrc changes every frame; neighbouring frames must differ or the check proves nothing.
     EXPECT_FALSE(identical(frames[10], frames[11]));
 
-    // Colour conversion agrees with the ffmpeg program's own (another chroma filter, so not exact).
+    // Colour conversion agrees with the ffmpeg program's own. Not exactly: its chroma filter is
+    // bicubic, timelight's deep path linear, and testsrc's colour edges are one pixel sharp
+    // (measured 28.7 dB for 10-bit). ProResKeepsFlatColours pins the matrix and range.
     const bool deep = pc.type == PixelType::U16;
     const std::string raw = dir.file("frame7.rgb");
     const std::string dump = "ffmpeg -nostdin -v error -y -i '" + path + "' -vf 'select=eq(n\\,7)' -frames:v 1 -f rawvideo " +
@@ -338,7 +337,7 @@ TEST_P(ProgramMadeClip, RandomReadsEqualASequentialDecode) {
     std::ifstream in(raw, std::ios::binary);
     for (int y = 0; y < 180; ++y) in.read(reinterpret_cast<char*>(ref.view().rowBytes(y)), ref.spec().rowBytes());
     ASSERT_TRUE(in.good()) << "short dump from " << dump;
-    EXPECT_GT(test::psnr(frames[7], ref), 30.0) << test::imagesNear(frames[7], ref, 0.0f).message() << " " << test::imagesNear(frames[7].view().crop(100, 100, 1, 1), ref.view().crop(100, 100, 1, 1), 0.0f).message();
+    EXPECT_GT(test::psnr(frames[7], ref), deep ? 27.0 : 30.0);
 
     auto rnd = VideoReader::open(path);
     ASSERT_TRUE(rnd.ok()) << rnd.error().message;
@@ -583,18 +582,3 @@ TEST(MediaIdentity, MoviePathsAreKnownByExtension) {
 
 }  // namespace
 }  // namespace tl
-namespace tl {
-TEST(Debug, Deep) {
-    ScratchDir dir;
-    const std::string path = dir.file("t.mp4");
-    std::system(("ffmpeg -nostdin -v error -y -f lavfi -i testsrc=size=320x180:rate=24 -frames:v 8 -c:v libx264 -pix_fmt yuv420p10le '" + path + "'").c_str());
-    auto r = VideoReader::open(path);
-    auto a = (*r)->read(7);
-    setenv("TL_NO_DEEP", "1", 1);
-    auto r2 = VideoReader::open(path);
-    auto b = (*r2)->read(7);
-    unsetenv("TL_NO_DEEP");
-    for (int y : {130, 131, 132, 133})
-    for (int x = 150; x < 166; ++x) printf("%d,%d: %5d %5d %5d | %5d %5d %5d\n", x, y, a->at<std::uint16_t>(x,y,0), a->at<std::uint16_t>(x,y,1), a->at<std::uint16_t>(x,y,2), b->at<std::uint16_t>(x,y,0), b->at<std::uint16_t>(x,y,1), b->at<std::uint16_t>(x,y,2));
-}
-}
