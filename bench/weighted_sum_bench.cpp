@@ -7,6 +7,7 @@
 //   build-gpu/bench/weighted_sum_bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -137,7 +138,8 @@ void BM_WeightedSumOSMesa(benchmark::State& state) {
 }
 BENCHMARK(BM_WeightedSumOSMesa)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Keeps each run's bytes/s for the summary.
+// Keeps each run's bytes/s for the summary: the median over --benchmark_repetitions, which on a
+// shared machine is steadier than the mean.
 class Summary : public benchmark::ConsoleReporter {
 public:
     void ReportRuns(const std::vector<Run>& runs) override {
@@ -145,10 +147,18 @@ public:
         for (const Run& r : runs) {
             if (r.run_type != Run::RT_Iteration || r.error_occurred) continue;
             auto it = r.counters.find("bytes_per_second");
-            if (it != r.counters.end()) rates[r.benchmark_name()] = it->second.value;
+            if (it != r.counters.end()) samples[r.benchmark_name()].push_back(it->second.value);
         }
     }
-    std::map<std::string, double> rates;
+    std::map<std::string, double> medians() const {
+        std::map<std::string, double> m;
+        for (auto [name, v] : samples) {
+            std::sort(v.begin(), v.end());
+            m[name] = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+        }
+        return m;
+    }
+    std::map<std::string, std::vector<double>> samples;
 };
 
 }  // namespace
@@ -159,11 +169,13 @@ int main(int argc, char** argv) {
     Summary summary;
     benchmark::RunSpecifiedBenchmarks(&summary);
 
+    const std::map<std::string, double> rates = summary.medians();
     double copy = 0.0;
     for (const char* name : {"BM_CopyMemcpy/real_time", "BM_CopyParallel2/real_time"})
-        if (auto it = summary.rates.find(name); it != summary.rates.end()) copy = std::max(copy, it->second);
-    std::printf("\nbytes (read + written) per second over the copy bandwidth (the faster of the two copies)\n");
-    for (const auto& [name, rate] : summary.rates)
+        if (auto it = rates.find(name); it != rates.end()) copy = std::max(copy, it->second);
+    std::printf("\nbytes (read + written) per second (median of the repetitions) over the copy bandwidth "
+                "(the faster of the two copies)\n");
+    for (const auto& [name, rate] : rates)
         std::printf("  %-44s %7.2f GB/s  %s\n", name.c_str(), rate / 1e9,
                     copy > 0.0 ? (std::to_string(int(100.0 * rate / copy + 0.5)) + "%").c_str() : "");
     tl::gpu::releaseAcquired();
