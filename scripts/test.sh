@@ -16,4 +16,5 @@ cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTL_SANITIZ
 rm -f build-asan.log
 cmake --build build-asan -j "$jobs"
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+   LSAN_OPTIONS=suppressions="$PWD/../tests/sanitizers/lsan.supp" \
    ctest -j "$jobs" --output-on-failure --timeout 900)
