@@ -562,7 +562,12 @@ Expected<std::unique_ptr<VideoReader>> VideoReader::open(const std::string& path
     r = avcodec_parameters_to_context(impl->dec, par);
     if (r < 0) return impl->fail("FFmpeg could not set up the decoder (" + avError(r) + ").");
     impl->dec->pkt_timebase = st->time_base;
-    impl->dec->thread_count = 0;  // as many as the machine has
+    impl->dec->thread_count = threadCount();  // --threads sets this pool too
+    // Frame threads delay the first picture after a seek by one frame per thread; intra-only
+    // codecs (ProRes, FFV1, DNxHD) split each frame into slices instead, so a random read costs
+    // one decode.
+    if (const AVCodecDescriptor* cd = avcodec_descriptor_get(par->codec_id); cd && (cd->props & AV_CODEC_PROP_INTRA_ONLY))
+        impl->dec->thread_type = FF_THREAD_SLICE;
     r = avcodec_open2(impl->dec, codec, nullptr);
     if (r < 0) return impl->fail("FFmpeg could not open the " + std::string(codec->name) + " decoder (" + avError(r) + ").");
 
@@ -672,7 +677,7 @@ Status VideoWriter::Impl::start(ConstImageView first) {
     enc->time_base = av_inv_q(rate);
     enc->framerate = rate;
     enc->sample_aspect_ratio = AVRational{1, 1};
-    enc->thread_count = 0;
+    enc->thread_count = threadCount();
     const bool alpha = first.channels() == 4;
     const bool deep = first.type() != PixelType::U8;
     switch (codec) {
