@@ -13,21 +13,9 @@ namespace {
 
 using test::GpuFixture;
 
-float pattern(int frame, int x, int y, int c) {
-    std::uint32_t h = std::uint32_t(frame + 1) * 73856093u ^ std::uint32_t(x) * 19349663u ^
-                      std::uint32_t(y) * 83492791u ^ std::uint32_t(c) * 2654435761u;
-    h ^= h >> 13;
-    h *= 0x5bd1e995u;
-    h ^= h >> 15;
-    return float(h & 0xffff) / 65536.0f * 2.0f - 0.5f;
-}
-
+// Frame `frame`: a deterministic pseudo-random pattern in [-0.5, 1.5).
 Image makeFrame(int frame, int w, int h, int channels, PixelType type) {
-    Image f(w, h, channels, PixelType::Float);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < channels; ++c) f.at<float>(x, y, c) = pattern(frame, x, y, c);
-    return type == PixelType::Float ? std::move(f) : convert(f, type);
+    return tl::test::noiseImage(frame + 1, w, h, channels, type, -0.5f, 1.5f);
 }
 
 std::vector<float> weightsFor(int k) {

@@ -69,6 +69,23 @@ double psnr(ConstImageView a, ConstImageView b, double peak) {
     return mse <= 0 ? 200.0 : 10.0 * std::log10(peak * peak / mse);
 }
 
+float noiseSample(int seed, int x, int y, int c, float lo, float hi) {
+    std::uint32_t h = std::uint32_t(seed) * 73856093u ^ std::uint32_t(x) * 19349663u ^
+                      std::uint32_t(y) * 83492791u ^ std::uint32_t(c) * 2654435761u;
+    h ^= h >> 13;
+    h *= 0x5bd1e995u;
+    h ^= h >> 15;
+    return lo + float(h & 0xffff) / 65536.0f * (hi - lo);
+}
+
+Image noiseImage(int seed, int w, int h, int channels, PixelType type, float lo, float hi) {
+    Image f(w, h, channels, PixelType::Float);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < channels; ++c) f.at<float>(x, y, c) = noiseSample(seed, x, y, c, lo, hi);
+    return type == PixelType::Float ? std::move(f) : convert(f.view(), type);
+}
+
 std::vector<fs::path> listFiles(const fs::path& dir) {
     std::vector<fs::path> out;
     if (!fs::is_directory(dir)) return out;

@@ -33,6 +33,11 @@ fs::path sharedDataDir();
 /// PSNR in dB over all samples, values taken as float (integers normalized to 0…1).
 double psnr(ConstImageView a, ConstImageView b, double peak = 1.0);
 
+/// A deterministic pseudo-random image: sample (x, y, c) of `seed` is a hash mapped to [lo, hi),
+/// made in float and converted to `type`.
+float noiseSample(int seed, int x, int y, int c, float lo, float hi);
+Image noiseImage(int seed, int w, int h, int channels, PixelType type, float lo, float hi);
+
 /// Files in a folder, sorted.
 std::vector<fs::path> listFiles(const fs::path& dir);
 

@@ -13,22 +13,9 @@
 namespace tl {
 namespace {
 
-// A deterministic pseudo-random pattern in [-1, 2), so the sums exercise sign and rounding.
-float pattern(int frame, int x, int y, int c) {
-    std::uint32_t h = std::uint32_t(frame) * 73856093u ^ std::uint32_t(x) * 19349663u ^
-                      std::uint32_t(y) * 83492791u ^ std::uint32_t(c) * 2654435761u;
-    h ^= h >> 13;
-    h *= 0x5bd1e995u;
-    h ^= h >> 15;
-    return float(h & 0xffff) / 65536.0f * 3.0f - 1.0f;
-}
-
+// Frame `frame`: a deterministic pseudo-random pattern in [-1, 2), so the sums exercise sign and rounding.
 Image makeFrame(int frame, int w, int h, int channels, PixelType type) {
-    Image f(w, h, channels, PixelType::Float);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < channels; ++c) f.at<float>(x, y, c) = pattern(frame, x, y, c);
-    return type == PixelType::Float ? std::move(f) : convert(f, type);
+    return test::noiseImage(frame, w, h, channels, type, -1.0f, 2.0f);
 }
 
 std::vector<ConstImageView> viewsOf(const std::vector<Image>& images) {
