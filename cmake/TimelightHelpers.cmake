@@ -1,8 +1,12 @@
-# tl_add_layer(NAME DIR [DEPS ...]): a static library made of every .cpp under DIR, so adding a
-# source file needs no edit here. Headers are included as "core/image/image.h" from src/.
+# tl_add_layer(NAME DIR [DEPS ...] [EXCLUDE subdir ...]): a static library made of every .cpp
+# under DIR (but the EXCLUDEd subfolders), so adding a source file needs no edit here. Headers
+# are included as "core/image/image.h" from src/.
 function(tl_add_layer name dir)
-  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPS;EXCLUDE" ${ARGN})
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${dir}/*.cpp ${dir}/*.c)
+  foreach(ex ${ARG_EXCLUDE})
+    list(FILTER srcs EXCLUDE REGEX "^${dir}/${ex}/")
+  endforeach()
   if(NOT srcs)  # a layer with headers only, so far
     add_library(${name} INTERFACE)
     target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR}/src)
