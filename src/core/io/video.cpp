@@ -267,12 +267,15 @@ struct VideoReader::Impl {
     bool draining = false;        // the end of the file was sent to the decoder
     int decoded = -1;             // the last frame the decoder returned (or key − 1 after a seek)
     int decodeError = 0;          // the last error FFmpeg reported since the seek
-    int cachedIndex = -1;
-    Image cached;
+    // The last picture returned, kept by reference (no copy): reading the same frame again
+    // costs a colour conversion, not a seek and a GOP of decoding.
+    AVFrame* last = nullptr;
+    int lastIndex = -1;
 
     ~Impl() {
         sws_freeContext(sws);
         av_frame_free(&frame);
+        av_frame_free(&last);
         av_packet_free(&pkt);
         avcodec_free_context(&dec);
         avformat_close_input(&fmt);
@@ -302,6 +305,7 @@ struct VideoReader::Impl {
     Status scan();
     Status seek(int k, int target);
     Expected<Image> decodeTo(int n);
+    /// The RGB image of `last`, frame n.
     Expected<Image> convertFrame(int n);
 };
 
@@ -413,9 +417,10 @@ Expected<Image> VideoReader::Impl::decodeTo(int n) {
             int idx = counting ? nextCount++ : indexOfTime(frameTime(frame));
             if (idx >= 0) decoded = idx;
             if (idx == n) {
-                auto img = convertFrame(n);
-                av_frame_unref(frame);
-                return img;
+                av_frame_unref(last);
+                av_frame_move_ref(last, frame);
+                lastIndex = n;
+                return convertFrame(n);
             }
             av_frame_unref(frame);
             if (idx > n) {
@@ -453,19 +458,19 @@ Expected<Image> VideoReader::Impl::decodeTo(int n) {
 }
 
 Expected<Image> VideoReader::Impl::convertFrame(int n) {
-    const int fw = frame->width, fh = frame->height;
+    const int fw = last->width, fh = last->height;
     if (fw <= 0 || fh <= 0 || static_cast<std::uint64_t>(fw) * fh > limits.maxPixels)
         return fail("frame " + std::to_string(n) + " is " + std::to_string(fw) + "x" + std::to_string(fh) +
                     ", beyond the limit of " + std::to_string(limits.maxPixels) + " pixels.");
     Image img(info.width, info.height, info.channels, info.type);
-    const auto f = static_cast<AVPixelFormat>(frame->format);
+    const auto f = static_cast<AVPixelFormat>(last->format);
     const bool sameSize = fw == info.width && fh == info.height;
     const bool alpha = info.channels == 4;
 
     // FFV1's RGB layouts are unpacked by hand: exact, and cheaper than swscale.
     if (sameSize && info.type == PixelType::U8 && (f == AV_PIX_FMT_BGR0 || f == AV_PIX_FMT_BGRA)) {
         for (int y = 0; y < fh; ++y) {
-            const std::uint8_t* s = frame->data[0] + static_cast<std::ptrdiff_t>(y) * frame->linesize[0];
+            const std::uint8_t* s = last->data[0] + static_cast<std::ptrdiff_t>(y) * last->linesize[0];
             std::uint8_t* d = img.row<std::uint8_t>(y);
             for (int x = 0; x < fw; ++x, s += 4) {
                 *d++ = s[2];
@@ -479,8 +484,8 @@ Expected<Image> VideoReader::Impl::convertFrame(int n) {
     if (sameSize && info.type == PixelType::U16 && (f == AV_PIX_FMT_GBRP16 || f == AV_PIX_FMT_GBRAP16)) {
         for (int y = 0; y < fh; ++y) {
             auto plane = [&](int p) {
-                return reinterpret_cast<const std::uint16_t*>(frame->data[p] +
-                                                              static_cast<std::ptrdiff_t>(y) * frame->linesize[p]);
+                return reinterpret_cast<const std::uint16_t*>(last->data[p] +
+                                                              static_cast<std::ptrdiff_t>(y) * last->linesize[p]);
             };
             const std::uint16_t *g = plane(0), *b = plane(1), *r = plane(2);
             const std::uint16_t* a = f == AV_PIX_FMT_GBRAP16 ? plane(3) : nullptr;
@@ -495,10 +500,10 @@ Expected<Image> VideoReader::Impl::convertFrame(int n) {
         return img;
     }
 
-    const bool fullRange = frame->color_range == AVCOL_RANGE_JPEG || isFullRangeYuvj(f);
-    const int swsCs = swsColorspace(frame->colorspace, fh);
+    const bool fullRange = last->color_range == AVCOL_RANGE_JPEG || isFullRangeYuvj(f);
+    const int swsCs = swsColorspace(last->colorspace, fh);
     if (sameSize && info.type == PixelType::U16 && isDeepPlanarYuv(f)) {
-        convertDeepYuv(frame, swsCs, fullRange, img.view());
+        convertDeepYuv(last, swsCs, fullRange, img.view());
         return img;
     }
 
@@ -515,7 +520,7 @@ Expected<Image> VideoReader::Impl::convertFrame(int n) {
     }
     uint8_t* dst[4] = {reinterpret_cast<uint8_t*>(img.view().data()), nullptr, nullptr, nullptr};
     int dstStride[4] = {static_cast<int>(img.stride()), 0, 0, 0};
-    sws_scale(sws, frame->data, frame->linesize, 0, fh, dst, dstStride);
+    sws_scale(sws, last->data, last->linesize, 0, fh, dst, dstStride);
     return img;
 }
 
@@ -558,7 +563,8 @@ Expected<std::unique_ptr<VideoReader>> VideoReader::open(const std::string& path
     impl->dec = avcodec_alloc_context3(codec);
     impl->pkt = av_packet_alloc();
     impl->frame = av_frame_alloc();
-    if (!impl->dec || !impl->pkt || !impl->frame) return Error::internal(quoted(path) + ": out of memory.");
+    impl->last = av_frame_alloc();
+    if (!impl->dec || !impl->pkt || !impl->frame || !impl->last) return Error::internal(quoted(path) + ": out of memory.");
     r = avcodec_parameters_to_context(impl->dec, par);
     if (r < 0) return impl->fail("FFmpeg could not set up the decoder (" + avError(r) + ").");
     impl->dec->pkt_timebase = st->time_base;
@@ -604,7 +610,7 @@ Expected<Image> VideoReader::read(int index) {
     if (index < 0 || index >= count)
         return m.fail("frame " + std::to_string(index) + " is out of range; the movie has " + std::to_string(count) +
                       " frames (0-" + std::to_string(count - 1) + ").");
-    if (index == m.cachedIndex) return m.cached.clone();
+    if (index == m.lastIndex) return m.convertFrame(index);
     // Going forward through the decoder beats a seek unless a key frame lies past the next
     // frame on the way: from there, decoding costs the same after a seek.
     const int k = m.keyFor(index);
@@ -612,11 +618,7 @@ Expected<Image> VideoReader::read(int index) {
     if (!forward) {
         if (auto s = m.seek(k, index); !s) return s.error();
     }
-    auto img = m.decodeTo(index);
-    if (!img) return img;
-    m.cached = img->clone();
-    m.cachedIndex = index;
-    return img;
+    return m.decodeTo(index);
 }
 
 // ---------------------------------------------------------------------------------------------
