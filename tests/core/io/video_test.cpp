@@ -153,6 +153,22 @@ TEST(VideoReader, SequentialReadsMatchTheIndex) {
     }
 }
 
+TEST(VideoReader, RereadingAFrameGivesTheSamePixels) {
+    ScratchDir dir;
+    const std::string path = dir.file("again.mp4");
+    ASSERT_TRUE(writeClip(path, 30, PixelType::U8).ok());
+    auto r = VideoReader::open(path);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    auto a = (*r)->read(20);
+    auto b = (*r)->read(20);  // the kept picture
+    auto c = (*r)->read(21);
+    auto d = (*r)->read(20);  // one back: a seek and a decode
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok() && d.ok());
+    EXPECT_TRUE(identical(*a, *b));
+    EXPECT_TRUE(identical(*a, *d));
+    EXPECT_FALSE(identical(*a, *c));
+}
+
 TEST(VideoRoundTrip, Ffv1IsBitExactForU8) {
     ScratchDir dir;
     const std::string path = dir.file("u8.mkv");
