@@ -1,0 +1,609 @@
+#include "solvers/multigrid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+#include "core/parallel.h"
+
+namespace tl::solvers::mg {
+
+namespace {
+
+// ---- the coarse-to-fine pass (dissertation 4.3.4) -------------------------------------------
+
+enum Dir { kLeft = 0, kRight = 1, kTop = 2, kBottom = 3 };
+
+/// One level above the finest: per cell a fixed flag, the four directional influences
+/// (infl[(cell * 4 + dir) * C + c], what the cell emits towards -x, +x, -y, +y) and two value
+/// buffers for Jacobi (fixed cells hold the mean of their influences in both).
+template <int C>
+struct InfluenceLevel {
+    int w = 0, h = 0;
+    std::vector<std::uint8_t> fixed;
+    std::vector<float> infl, a, b;
+    void resize(int width, int height) {
+        w = width;
+        h = height;
+        const std::size_t n = std::size_t(w) * h;
+        fixed.assign(n, 0);
+        infl.assign(n * 4 * C, 0.0f);
+        a.assign(n * C, 0.0f);
+        b.assign(n * C, 0.0f);
+    }
+};
+
+/// The weighting rule of Fig. 4.6 for one direction: each of the two rows (or columns) facing
+/// the edge contributes its near cell with weight 1 when that is a constraint, else its far cell
+/// with weight 0.5, else nothing; the influence is the weighted mean. Pointers are null where a
+/// cell holds no constraint.
+template <int C>
+inline void combine(const float* nearA, const float* farA, const float* nearB, const float* farB, float* out) {
+    const float* pa = nearA ? nearA : farA;
+    const float* pb = nearB ? nearB : farB;
+    const float wa = nearA ? 1.0f : (farA ? 0.5f : 0.0f);
+    const float wb = nearB ? 1.0f : (farB ? 0.5f : 0.0f);
+    const float inv = 1.0f / (wa + wb);  // the block holds a constraint, so wa + wb > 0
+    for (int c = 0; c < C; ++c) {
+        const float va = pa ? wa * pa[c] : 0.0f;
+        const float vb = pb ? wb * pb[c] : 0.0f;
+        out[c] = (va + vb) * inv;
+    }
+}
+
+/// Collapse 2 × 2 blocks of a finer level into `out`. get(x, y, dir) is the influence a finer
+/// cell emits in a direction, or null when the cell is outside or holds no constraint.
+template <int C, class Get>
+void downsample(Get get, InfluenceLevel<C>& out) {
+    parallelFor(out.h, [&](int j0, int j1) {
+        for (int j = j0; j < j1; ++j) {
+            for (int i = 0; i < out.w; ++i) {
+                const int x0 = 2 * i, x1 = 2 * i + 1, y0 = 2 * j, y1 = 2 * j + 1;
+                const std::size_t cell = std::size_t(j) * out.w + i;
+                if (!get(x0, y0, kLeft) && !get(x1, y0, kLeft) && !get(x0, y1, kLeft) && !get(x1, y1, kLeft)) {
+                    out.fixed[cell] = 0;
+                    continue;
+                }
+                out.fixed[cell] = 1;
+                float* I = &out.infl[cell * 4 * C];
+                combine<C>(get(x0, y0, kLeft), get(x1, y0, kLeft), get(x0, y1, kLeft), get(x1, y1, kLeft), I + kLeft * C);
+                combine<C>(get(x1, y0, kRight), get(x0, y0, kRight), get(x1, y1, kRight), get(x0, y1, kRight),
+                           I + kRight * C);
+                combine<C>(get(x0, y0, kTop), get(x0, y1, kTop), get(x1, y0, kTop), get(x1, y1, kTop), I + kTop * C);
+                combine<C>(get(x0, y1, kBottom), get(x0, y0, kBottom), get(x1, y1, kBottom), get(x1, y0, kBottom),
+                           I + kBottom * C);
+                for (int c = 0; c < C; ++c) {
+                    const float m = 0.25f * (I[c] + I[C + c] + I[2 * C + c] + I[3 * C + c]);
+                    out.a[cell * C + c] = m;
+                    out.b[cell * C + c] = m;
+                }
+            }
+        }
+    });
+}
+
+/// Jacobi on a coarse level: a free cell becomes the mean of what its four neighbours show it —
+/// a constraint's influence facing it, else the neighbour's value; outside the image, its own
+/// value (zero flux). The result ends in lvl.a.
+template <int C>
+void jacobiCoarse(InfluenceLevel<C>& lvl, int iterations) {
+    const int w = lvl.w, h = lvl.h;
+    for (int it = 0; it < iterations; ++it) {
+        const float* src = lvl.a.data();
+        float* dst = lvl.b.data();
+        const std::uint8_t* fx = lvl.fixed.data();
+        const float* infl = lvl.infl.data();
+        parallelFor(h, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                for (int x = 0; x < w; ++x) {
+                    const std::size_t cell = std::size_t(y) * w + x;
+                    if (fx[cell]) continue;
+                    const float* self = src + cell * C;
+                    auto look = [&](bool inside, std::size_t n, int dir) -> const float* {
+                        if (!inside) return self;
+                        return fx[n] ? infl + (n * 4 + dir) * C : src + n * C;
+                    };
+                    const float* l = look(x > 0, cell - 1, kRight);
+                    const float* r = look(x < w - 1, cell + 1, kLeft);
+                    const float* t = look(y > 0, cell - w, kBottom);
+                    const float* b = look(y < h - 1, cell + w, kTop);
+                    for (int c = 0; c < C; ++c) dst[cell * C + c] = 0.25f * ((l[c] + r[c]) + (t[c] + b[c]));
+                }
+            }
+        });
+        std::swap(lvl.a, lvl.b);
+    }
+}
+
+/// The value a free child (x, y) of a coarse cell starts from (replication): the parent's value,
+/// or, when the parent is a constraint block, the mean of the two influences it emits towards
+/// the child's corner (not of all four: the far ones may come from a region the child is walled
+/// off from, e.g. the inside of an enclosing stroke).
+template <int C>
+inline void parentValue(const InfluenceLevel<C>& parent, int x, int y, float* out) {
+    const std::size_t pc = std::size_t(y / 2) * parent.w + x / 2;
+    if (!parent.fixed[pc]) {
+        for (int c = 0; c < C; ++c) out[c] = parent.a[pc * C + c];
+        return;
+    }
+    const float* h = parent.infl.data() + (pc * 4 + ((x & 1) ? kRight : kLeft)) * C;
+    const float* v = parent.infl.data() + (pc * 4 + ((y & 1) ? kBottom : kTop)) * C;
+    for (int c = 0; c < C; ++c) out[c] = 0.5f * (h[c] + v[c]);
+}
+
+/// Free cells of a coarse level take their parent's value.
+template <int C>
+void upsampleCoarse(const InfluenceLevel<C>& parent, InfluenceLevel<C>& lvl) {
+    parallelFor(lvl.h, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y)
+            for (int x = 0; x < lvl.w; ++x) {
+                const std::size_t cell = std::size_t(y) * lvl.w + x;
+                if (!lvl.fixed[cell]) parentValue<C>(parent, x, y, &lvl.a[cell * C]);
+            }
+    });
+}
+
+/// Jacobi on the finest level: free pixels become the mean of their four neighbours (a pixel
+/// outside the image reads as the pixel itself), constraints are copied.
+template <int C>
+void jacobiFine(const float* src, std::ptrdiff_t ss, float* dst, std::ptrdiff_t ds, const std::uint8_t* fixed, int w,
+                int h) {
+    parallelFor(h, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* s = src + y * ss;
+            const float* up = y > 0 ? s - ss : s;
+            const float* dn = y < h - 1 ? s + ss : s;
+            float* d = dst + y * ds;
+            const std::uint8_t* f = fixed + std::size_t(y) * w;
+            auto edge = [&](int x) {
+                const float* l = s + std::max(x - 1, 0) * C;
+                const float* r = s + std::min(x + 1, w - 1) * C;
+                for (int c = 0; c < C; ++c)
+                    d[x * C + c] = f[x] ? s[x * C + c] : 0.25f * ((l[c] + r[c]) + (up[x * C + c] + dn[x * C + c]));
+            };
+            edge(0);
+            for (int x = 1; x < w - 1; ++x) {
+                const bool keep = f[x] != 0;
+                for (int c = 0; c < C; ++c) {
+                    const int k = x * C + c;
+                    const float avg = 0.25f * ((s[k - C] + s[k + C]) + (up[k] + dn[k]));
+                    d[k] = keep ? s[k] : avg;
+                }
+            }
+            if (w > 1) edge(w - 1);
+        }
+    });
+}
+
+template <int C>
+bool pass(const Field& f, const PassSettings& s, Progress& progress) {
+    const int w = f.width, h = f.height;
+    auto iterationsFor = [&](int lw, int lh) { return std::max(lw, lh) <= s.smallSize ? s.jacobiSmall : s.jacobiLarge; };
+
+    // Levels 1…L: halve (rounding up) until 2 × 2.
+    std::vector<InfluenceLevel<C>> levels;
+    {
+        int lw = w, lh = h;
+        while (lw > 2 || lh > 2) {
+            lw = (lw + 1) / 2;
+            lh = (lh + 1) / 2;
+            levels.emplace_back();
+            levels.back().resize(lw, lh);
+        }
+    }
+    const int total = int(levels.size()) * 2 + 1;
+    int done = 0;
+
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+        if (l == 0) {
+            auto get = [&](int x, int y, int) -> const float* {
+                if (x >= w || y >= h || !f.fixed[std::size_t(y) * w + x]) return nullptr;
+                return f.data + y * f.stride + x * C;
+            };
+            downsample<C>(get, levels[0]);
+        } else {
+            const InfluenceLevel<C>& fine = levels[l - 1];
+            auto get = [&](int x, int y, int dir) -> const float* {
+                if (x >= fine.w || y >= fine.h) return nullptr;
+                const std::size_t cell = std::size_t(y) * fine.w + x;
+                return fine.fixed[cell] ? fine.infl.data() + (cell * 4 + dir) * C : nullptr;
+            };
+            downsample<C>(get, levels[l]);
+        }
+        if (!progress.step("diffusion", ++done, total)) return false;
+    }
+
+    // The smallest level (at most 2 × 2): relax to convergence from zero.
+    if (!levels.empty()) {
+        InfluenceLevel<C>& top = levels.back();
+        jacobiCoarse<C>(top, 64);
+        for (std::size_t l = levels.size() - 1; l-- > 0;) {
+            upsampleCoarse<C>(levels[l + 1], levels[l]);
+            jacobiCoarse<C>(levels[l], iterationsFor(levels[l].w, levels[l].h));
+            if (!progress.step("diffusion", ++done, total)) return false;
+        }
+    }
+
+    // The finest level: replicate level 1 into the free pixels, then Jacobi.
+    int iterations = iterationsFor(w, h);
+    if (!levels.empty()) {
+        const InfluenceLevel<C>& parent = levels[0];
+        parallelFor(h, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                float* row = f.data + y * f.stride;
+                const std::uint8_t* fr = f.fixed + std::size_t(y) * w;
+                for (int x = 0; x < w; ++x)
+                    if (!fr[x]) parentValue<C>(parent, x, y, row + x * C);
+            }
+        });
+    } else {
+        // A field of at most 2 × 2 is its own smallest level.
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                if (!f.fixed[std::size_t(y) * w + x])
+                    for (int c = 0; c < C; ++c) f.data[y * f.stride + x * C + c] = 0.0f;
+        iterations = 64;
+    }
+    if (iterations > 0) {
+        std::vector<float> scratch(std::size_t(w) * h * C);
+        const std::ptrdiff_t ss = std::ptrdiff_t(w) * C;
+        for (int it = 0; it < iterations; ++it) {
+            if (it % 2 == 0)
+                jacobiFine<C>(f.data, f.stride, scratch.data(), ss, f.fixed, w, h);
+            else
+                jacobiFine<C>(scratch.data(), ss, f.data, f.stride, f.fixed, w, h);
+        }
+        if (iterations % 2 == 1)
+            for (int y = 0; y < h; ++y)
+                std::copy_n(scratch.data() + y * ss, std::size_t(w) * C, f.data + y * f.stride);
+    }
+    return progress.step("diffusion", ++done, total);
+}
+
+// ---- residual-correction V-cycles -----------------------------------------------------------
+
+/// One grid of the V-cycle hierarchy: v (the unknown: the solution on the finest grid, the
+/// correction on coarser ones), rhs, fixed flags, ε scaled to the grid's spacing.
+struct Grid {
+    float* v = nullptr;
+    std::ptrdiff_t vs = 0;
+    const float* rhs = nullptr;  // null: 0
+    std::ptrdiff_t rs = 0;
+    const std::uint8_t* fixed = nullptr;
+    int w = 0, h = 0;
+    float eps = 0.0f;
+};
+
+template <int C>
+inline void neighbourSum(const Grid& g, int x, int y, float* acc, int& n) {
+    const float* row = g.v + y * g.vs;
+    n = 0;
+    if (x > 0) {
+        for (int c = 0; c < C; ++c) acc[c] += row[(x - 1) * C + c];
+        ++n;
+    }
+    if (x < g.w - 1) {
+        for (int c = 0; c < C; ++c) acc[c] += row[(x + 1) * C + c];
+        ++n;
+    }
+    if (y > 0) {
+        for (int c = 0; c < C; ++c) acc[c] += row[x * C + c - g.vs];
+        ++n;
+    }
+    if (y < g.h - 1) {
+        for (int c = 0; c < C; ++c) acc[c] += row[x * C + c + g.vs];
+        ++n;
+    }
+}
+
+/// Red-black Gauss–Seidel: u_p = (rhs_p + Σ u_q) / (n_p + ε) on free cells, red (x + y even)
+/// then black.
+template <int C>
+void smooth(const Grid& g, int sweeps) {
+    for (int s = 0; s < sweeps; ++s)
+        for (int color = 0; color < 2; ++color)
+            parallelFor(g.h, [&](int y0, int y1) {
+                for (int y = y0; y < y1; ++y) {
+                    const std::uint8_t* fr = g.fixed + std::size_t(y) * g.w;
+                    const float* rr = g.rhs ? g.rhs + y * g.rs : nullptr;
+                    float* row = g.v + y * g.vs;
+                    for (int x = (y + color) & 1; x < g.w; x += 2) {
+                        if (fr[x]) continue;
+                        float acc[C];
+                        for (int c = 0; c < C; ++c) acc[c] = rr ? rr[x * C + c] : 0.0f;
+                        int n = 0;
+                        neighbourSum<C>(g, x, y, acc, n);
+                        const float den = float(n) + g.eps;
+                        if (den <= 0.0f) continue;
+                        const float inv = 1.0f / den;
+                        for (int c = 0; c < C; ++c) row[x * C + c] = acc[c] * inv;
+                    }
+                }
+            });
+}
+
+/// r = rhs − A v on free cells, summed over 2 × 2 children into the coarse right-hand side
+/// (coarse fixed cells get 0); when norms is given, Σ r² per channel and per coarse row goes
+/// into norms[row * C + c].
+template <int C>
+void residualRestrict(const Grid& g, float* rc, std::ptrdiff_t rcs, const std::uint8_t* fixedC, int wc, int hc,
+                      double* norms) {
+    parallelFor(hc, [&](int j0, int j1) {
+        for (int j = j0; j < j1; ++j) {
+            float* out = rc + j * rcs;
+            std::fill_n(out, std::size_t(wc) * C, 0.0f);
+            double sq[C] = {};
+            for (int y = 2 * j; y < std::min(2 * j + 2, g.h); ++y) {
+                const std::uint8_t* fr = g.fixed + std::size_t(y) * g.w;
+                const float* row = g.v + y * g.vs;
+                const float* rr = g.rhs ? g.rhs + y * g.rs : nullptr;
+                for (int x = 0; x < g.w; ++x) {
+                    if (fr[x]) continue;
+                    float acc[C];
+                    for (int c = 0; c < C; ++c) acc[c] = rr ? rr[x * C + c] : 0.0f;
+                    int n = 0;
+                    neighbourSum<C>(g, x, y, acc, n);
+                    const float diag = float(n) + g.eps;
+                    for (int c = 0; c < C; ++c) {
+                        const float r = acc[c] - diag * row[x * C + c];
+                        out[(x / 2) * C + c] += r;
+                        sq[c] += double(r) * r;
+                    }
+                }
+            }
+            const std::uint8_t* fc = fixedC + std::size_t(j) * wc;
+            for (int i = 0; i < wc; ++i)
+                if (fc[i])
+                    for (int c = 0; c < C; ++c) out[i * C + c] = 0.0f;
+            if (norms)
+                for (int c = 0; c < C; ++c) norms[j * C + c] = sq[c];
+        }
+    });
+}
+
+/// v += bilinear (cell-centred) interpolation of the coarse correction, on free cells.
+template <int C>
+void prolongAdd(const float* ec, std::ptrdiff_t ecs, int wc, int hc, const Grid& g) {
+    parallelFor(g.h, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const int cy0 = y / 2;
+            const int cy1 = (y & 1) ? std::min(cy0 + 1, hc - 1) : std::max(cy0 - 1, 0);
+            const float* r0 = ec + cy0 * ecs;
+            const float* r1 = ec + cy1 * ecs;
+            const std::uint8_t* fr = g.fixed + std::size_t(y) * g.w;
+            float* row = g.v + y * g.vs;
+            for (int x = 0; x < g.w; ++x) {
+                if (fr[x]) continue;
+                const int cx0 = x / 2;
+                const int cx1 = (x & 1) ? std::min(cx0 + 1, wc - 1) : std::max(cx0 - 1, 0);
+                for (int c = 0; c < C; ++c)
+                    row[x * C + c] += 0.5625f * r0[cx0 * C + c] + 0.1875f * (r0[cx1 * C + c] + r1[cx0 * C + c]) +
+                                      0.0625f * r1[cx1 * C + c];
+            }
+        }
+    });
+}
+
+struct CoarseGrid {
+    int w = 0, h = 0;
+    std::vector<std::uint8_t> fixed;
+    std::vector<float> e, rhs;
+};
+
+template <int C>
+class VCycle {
+public:
+    VCycle(const Field& f, float eps) : m_f(f), m_eps(eps) {
+        int w = f.width, h = f.height;
+        const std::uint8_t* fine = f.fixed;
+        int fw = w;
+        while (w > 2 || h > 2) {
+            const int cw = (w + 1) / 2, ch = (h + 1) / 2;
+            CoarseGrid g;
+            g.w = cw;
+            g.h = ch;
+            g.fixed.assign(std::size_t(cw) * ch, 0);
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x)
+                    if (fine[std::size_t(y) * fw + x]) g.fixed[std::size_t(y / 2) * cw + x / 2] = 1;
+            g.e.assign(std::size_t(cw) * ch * C, 0.0f);
+            g.rhs.assign(std::size_t(cw) * ch * C, 0.0f);
+            m_levels.push_back(std::move(g));
+            fine = m_levels.back().fixed.data();
+            fw = cw;
+            w = cw;
+            h = ch;
+        }
+        if (!m_levels.empty()) m_norms.assign(std::size_t(m_levels[0].h) * C, 0.0);
+    }
+
+    Grid finest() const {
+        Grid g;
+        g.v = m_f.data;
+        g.vs = m_f.stride;
+        g.fixed = m_f.fixed;
+        g.w = m_f.width;
+        g.h = m_f.height;
+        g.eps = m_eps;
+        return g;
+    }
+    Grid coarse(std::size_t l) {
+        CoarseGrid& c = m_levels[l];
+        Grid g;
+        g.v = c.e.data();
+        g.vs = std::ptrdiff_t(c.w) * C;
+        g.rhs = c.rhs.data();
+        g.rs = g.vs;
+        g.fixed = c.fixed.data();
+        g.w = c.w;
+        g.h = c.h;
+        g.eps = m_eps * float(std::pow(4.0, double(l + 1)));
+        return g;
+    }
+
+    /// The worst channel's ‖r‖² ratio numerator, per channel, from the last restriction.
+    void channelNorms(double* out) const {
+        for (int c = 0; c < C; ++c) out[c] = 0.0;
+        for (std::size_t j = 0; j < m_norms.size() / C; ++j)
+            for (int c = 0; c < C; ++c) out[c] += m_norms[j * C + c];
+    }
+
+    /// Pre-smooth the finest grid and restrict its residual (whose norms are then available).
+    void down(const CycleSettings& s) {
+        const Grid g = finest();
+        smooth<C>(g, s.preSmooth);
+        if (m_levels.empty()) return;
+        CoarseGrid& c = m_levels[0];
+        residualRestrict<C>(g, c.rhs.data(), std::ptrdiff_t(c.w) * C, c.fixed.data(), c.w, c.h, m_norms.data());
+    }
+    /// Solve the coarse problems and correct and post-smooth the finest grid.
+    void up(const CycleSettings& s) {
+        const Grid g = finest();
+        if (!m_levels.empty()) {
+            solveCoarse(0, s);
+            CoarseGrid& c = m_levels[0];
+            prolongAdd<C>(c.e.data(), std::ptrdiff_t(c.w) * C, c.w, c.h, g);
+        }
+        smooth<C>(g, s.postSmooth);
+    }
+    bool hasCoarse() const { return !m_levels.empty(); }
+
+private:
+    void solveCoarse(std::size_t l, const CycleSettings& s) {
+        CoarseGrid& c = m_levels[l];
+        std::fill(c.e.begin(), c.e.end(), 0.0f);
+        const Grid g = coarse(l);
+        if (l + 1 == m_levels.size()) {
+            smooth<C>(g, 32);
+            return;
+        }
+        smooth<C>(g, s.preSmooth);
+        CoarseGrid& n = m_levels[l + 1];
+        residualRestrict<C>(g, n.rhs.data(), std::ptrdiff_t(n.w) * C, n.fixed.data(), n.w, n.h, nullptr);
+        solveCoarse(l + 1, s);
+        prolongAdd<C>(n.e.data(), std::ptrdiff_t(n.w) * C, n.w, n.h, g);
+        smooth<C>(g, s.postSmooth);
+    }
+
+    Field m_f;
+    float m_eps;
+    std::vector<CoarseGrid> m_levels;
+    std::vector<double> m_norms;
+};
+
+/// Σ r² per channel of rhs − A u over free cells; with zeroFree, free cells read as 0.
+template <int C>
+void residualNorms(const Field& f, float eps, bool zeroFree, double* out) {
+    std::vector<double> rows(std::size_t(f.height) * C, 0.0);
+    parallelFor(f.height, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            double sq[C] = {};
+            const std::uint8_t* fr = f.fixed + std::size_t(y) * f.width;
+            for (int x = 0; x < f.width; ++x) {
+                if (fr[x]) continue;
+                float acc[C] = {};
+                int n = 0;
+                auto add = [&](int qx, int qy) {
+                    ++n;
+                    const bool qFixed = f.fixed[std::size_t(qy) * f.width + qx] != 0;
+                    if (zeroFree && !qFixed) return;
+                    for (int c = 0; c < C; ++c) acc[c] += f.data[qy * f.stride + qx * C + c];
+                };
+                if (x > 0) add(x - 1, y);
+                if (x < f.width - 1) add(x + 1, y);
+                if (y > 0) add(x, y - 1);
+                if (y < f.height - 1) add(x, y + 1);
+                const float diag = float(n) + eps;
+                for (int c = 0; c < C; ++c) {
+                    const float self = zeroFree ? 0.0f : f.data[y * f.stride + x * C + c];
+                    const float r = acc[c] - diag * self;
+                    sq[c] += double(r) * r;
+                }
+            }
+            for (int c = 0; c < C; ++c) rows[std::size_t(y) * C + c] = sq[c];
+        }
+    });
+    for (int c = 0; c < C; ++c) out[c] = 0.0;
+    for (int y = 0; y < f.height; ++y)
+        for (int c = 0; c < C; ++c) out[c] += rows[std::size_t(y) * C + c];
+}
+
+template <int C>
+double relative(const double* num, const double* den) {
+    double worst = 0.0;
+    for (int c = 0; c < C; ++c)
+        if (den[c] > 0.0) worst = std::max(worst, std::sqrt(num[c] / den[c]));
+    return worst;
+}
+
+template <int C>
+CycleResult cycles(const Field& f, const CycleSettings& s, Progress& progress) {
+    CycleResult result;
+    double den[C], num[C];
+    residualNorms<C>(f, s.epsilon, true, den);
+    bool anything = false;
+    for (int c = 0; c < C; ++c) anything = anything || den[c] > 0.0;
+    if (!anything) {
+        // Every constraint is 0 (or there is none): the solution is 0 on the free cells.
+        for (int y = 0; y < f.height; ++y)
+            for (int x = 0; x < f.width; ++x)
+                if (!f.fixed[std::size_t(y) * f.width + x])
+                    for (int c = 0; c < C; ++c) f.data[y * f.stride + x * C + c] = 0.0f;
+        return result;
+    }
+    VCycle<C> vc(f, s.epsilon);
+    while (result.cycles < s.maxCycles) {
+        vc.down(s);
+        if (vc.hasCoarse()) {
+            vc.channelNorms(num);
+            result.relativeResidual = relative<C>(num, den);
+            // The residual is measured after the pre-smoothing: stop before correcting once it is small.
+            if (result.relativeResidual < s.tolerance) break;
+        }
+        vc.up(s);
+        ++result.cycles;
+        if (!progress.step("multigrid", result.cycles, s.maxCycles)) {
+            result.cancelled = true;
+            return result;
+        }
+    }
+    residualNorms<C>(f, s.epsilon, false, num);
+    result.relativeResidual = relative<C>(num, den);
+    return result;
+}
+
+template <class Fn>
+decltype(auto) byChannels(int channels, Fn&& fn) {
+    switch (channels) {
+        case 1: return fn(std::integral_constant<int, 1>{});
+        case 2: return fn(std::integral_constant<int, 2>{});
+        case 3: return fn(std::integral_constant<int, 3>{});
+        default: return fn(std::integral_constant<int, 4>{});
+    }
+}
+
+}  // namespace
+
+bool shutterDiffusionPass(const Field& f, const PassSettings& s, Progress& progress) {
+    if (f.width <= 0 || f.height <= 0) return true;
+    return byChannels(f.channels, [&](auto c) { return pass<decltype(c)::value>(f, s, progress); });
+}
+
+CycleResult vcycles(const Field& f, const CycleSettings& s, Progress& progress) {
+    if (f.width <= 0 || f.height <= 0) return {};
+    return byChannels(f.channels, [&](auto c) { return cycles<decltype(c)::value>(f, s, progress); });
+}
+
+double relativeResidual(const Field& f, float epsilon) {
+    if (f.width <= 0 || f.height <= 0) return 0.0;
+    return byChannels(f.channels, [&](auto c) {
+        constexpr int C = decltype(c)::value;
+        double num[C], den[C];
+        residualNorms<C>(f, epsilon, true, den);
+        residualNorms<C>(f, epsilon, false, num);
+        return relative<C>(num, den);
+    });
+}
+
+}  // namespace tl::solvers::mg
