@@ -59,26 +59,45 @@ std::vector<std::uint8_t> constraintMap(ConstImageView mask) {
     return fixed;
 }
 
-Expected<Image> diffuse(ConstImageView mask, ConstImageView constraints, const DiffusionParams& params,
-                        Progress& progress, DiffusionStats* stats) {
+Expected<DiffusionInput> prepareDiffusion(ConstImageView mask, ConstImageView constraints) {
     if (mask.channels() != 1 || mask.width() != constraints.width() || mask.height() != constraints.height() ||
         constraints.channels() < 1 || constraints.channels() > 4)
         return Error::internal("solvers::diffuse needs a 1-channel mask and 1–4 constraint channels of one size; got " +
                                shape(mask) + " and " + shape(constraints));
     const int w = constraints.width(), h = constraints.height(), ch = constraints.channels();
-    Image out(w, h, ch, PixelType::Float);
+    DiffusionInput in;
+    in.values = Image(w, h, ch, PixelType::Float);
+    if (in.values.empty()) return in;
+    toFloat(constraints, in.values.view());
+    in.fixed = constraintMap(mask);
+    std::vector<int> badColumn(h, -1);  // per row, the first non-finite constraint
+    parallelFor(h, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* r = in.values.row<float>(y);
+            const std::uint8_t* fr = in.fixed.data() + std::size_t(y) * w;
+            for (int x = 0; x < w && badColumn[y] < 0; ++x) {
+                if (!fr[x]) continue;
+                float sum = 0.0f;  // NaN or ±Inf in any channel makes the product non-finite
+                for (int c = 0; c < ch; ++c) sum += r[x * ch + c] * 0.0f;
+                if (sum != 0.0f) badColumn[y] = x;
+            }
+        }
+    });
+    for (int y = 0; y < h; ++y)
+        if (badColumn[y] >= 0)
+            return Error::badInput("the diffusion constraint at pixel (" + std::to_string(badColumn[y]) + ", " +
+                                   std::to_string(y) + ") is not a finite number");
+    return in;
+}
+
+Expected<Image> diffuse(ConstImageView mask, ConstImageView constraints, const DiffusionParams& params,
+                        Progress& progress, DiffusionStats* stats) {
+    auto prepared = prepareDiffusion(mask, constraints);
+    if (!prepared) return prepared.error();
+    Image out = std::move(prepared->values);
+    const std::vector<std::uint8_t> fixed = std::move(prepared->fixed);
     if (out.empty()) return out;
-    toFloat(constraints, out.view());
-    const std::vector<std::uint8_t> fixed = constraintMap(mask);
-    for (int y = 0; y < h; ++y) {
-        const float* r = out.row<float>(y);
-        for (int x = 0; x < w; ++x)
-            if (fixed[std::size_t(y) * w + x])
-                for (int c = 0; c < ch; ++c)
-                    if (!std::isfinite(r[x * ch + c]))
-                        return Error::badInput("the diffusion constraint at pixel (" + std::to_string(x) + ", " +
-                                               std::to_string(y) + ") is not a finite number");
-    }
+    const int w = out.width(), h = out.height(), ch = out.channels();
 
     mg::Field f;
     f.data = out.row<float>(0);

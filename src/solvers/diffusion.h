@@ -30,6 +30,9 @@
 #include "core/image/image.h"
 #include "core/progress.h"
 
+#include <cstdint>
+#include <vector>
+
 namespace tl::solvers {
 
 struct DiffusionParams {
@@ -67,5 +70,13 @@ Expected<Image> diffuse(ConstImageView mask, ConstImageView constraints, const D
 
 /// The mask as the solvers use it: w × h bytes, 1 where mask > 0.5.
 std::vector<std::uint8_t> constraintMap(ConstImageView mask);
+
+/// The validated start of a solve, shared by the CPU and GPU paths: the constraints as Float
+/// (the output's storage) and the constraint map. The errors are diffuse()'s.
+struct DiffusionInput {
+    Image values;
+    std::vector<std::uint8_t> fixed;
+};
+Expected<DiffusionInput> prepareDiffusion(ConstImageView mask, ConstImageView constraints);
 
 }  // namespace tl::solvers

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -21,16 +22,18 @@ enum Dir { kLeft = 0, kRight = 1, kTop = 2, kBottom = 3 };
 template <int C>
 struct InfluenceLevel {
     int w = 0, h = 0;
-    std::vector<std::uint8_t> fixed;
-    std::vector<float> infl, a, b;
+    // Not zero-filled: every cell is written before it is read (downsample writes fixed and the
+    // constraint cells' values, upsample or the smallest level's start the free ones).
+    std::unique_ptr<std::uint8_t[]> fixed;
+    std::unique_ptr<float[]> infl, a, b;
     void resize(int width, int height) {
         w = width;
         h = height;
         const std::size_t n = std::size_t(w) * h;
-        fixed.assign(n, 0);
-        infl.assign(n * 4 * C, 0.0f);
-        a.assign(n * C, 0.0f);
-        b.assign(n * C, 0.0f);
+        fixed.reset(new std::uint8_t[n]);
+        infl.reset(new float[n * 4 * C]);
+        a.reset(new float[n * C]);
+        b.reset(new float[n * C]);
     }
 };
 
@@ -90,10 +93,10 @@ template <int C>
 void jacobiCoarse(InfluenceLevel<C>& lvl, int iterations) {
     const int w = lvl.w, h = lvl.h;
     for (int it = 0; it < iterations; ++it) {
-        const float* src = lvl.a.data();
-        float* dst = lvl.b.data();
-        const std::uint8_t* fx = lvl.fixed.data();
-        const float* infl = lvl.infl.data();
+        const float* src = lvl.a.get();
+        float* dst = lvl.b.get();
+        const std::uint8_t* fx = lvl.fixed.get();
+        const float* infl = lvl.infl.get();
         parallelFor(h, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) {
                 for (int x = 0; x < w; ++x) {
@@ -127,8 +130,8 @@ inline void parentValue(const InfluenceLevel<C>& parent, int x, int y, float* ou
         for (int c = 0; c < C; ++c) out[c] = parent.a[pc * C + c];
         return;
     }
-    const float* h = parent.infl.data() + (pc * 4 + ((x & 1) ? kRight : kLeft)) * C;
-    const float* v = parent.infl.data() + (pc * 4 + ((y & 1) ? kBottom : kTop)) * C;
+    const float* h = parent.infl.get() + (pc * 4 + ((x & 1) ? kRight : kLeft)) * C;
+    const float* v = parent.infl.get() + (pc * 4 + ((y & 1) ? kBottom : kTop)) * C;
     for (int c = 0; c < C; ++c) out[c] = 0.5f * (h[c] + v[c]);
 }
 
@@ -144,34 +147,69 @@ void upsampleCoarse(const InfluenceLevel<C>& parent, InfluenceLevel<C>& lvl) {
     });
 }
 
-/// Jacobi on the finest level: free pixels become the mean of their four neighbours (a pixel
-/// outside the image reads as the pixel itself), constraints are copied.
+/// One row of Jacobi on the finest level: free pixels become the mean of their four neighbours
+/// (a pixel outside the image reads as the pixel itself: s for the row, up/dn may alias s),
+/// constraints are copied.
+template <int C>
+inline void jacobiRow(const float* s, const float* up, const float* dn, float* d, const std::uint8_t* f, int w) {
+    auto edge = [&](int x) {
+        const float* l = s + std::max(x - 1, 0) * C;
+        const float* r = s + std::min(x + 1, w - 1) * C;
+        for (int c = 0; c < C; ++c)
+            d[x * C + c] = f[x] ? s[x * C + c] : 0.25f * ((l[c] + r[c]) + (up[x * C + c] + dn[x * C + c]));
+    };
+    edge(0);
+    for (int x = 1; x < w - 1; ++x) {
+        const bool keep = f[x] != 0;
+        for (int c = 0; c < C; ++c) {
+            const int k = x * C + c;
+            const float avg = 0.25f * ((s[k - C] + s[k + C]) + (up[k] + dn[k]));
+            d[k] = keep ? s[k] : avg;
+        }
+    }
+    if (w > 1) edge(w - 1);
+}
+
 template <int C>
 void jacobiFine(const float* src, std::ptrdiff_t ss, float* dst, std::ptrdiff_t ds, const std::uint8_t* fixed, int w,
                 int h) {
     parallelFor(h, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             const float* s = src + y * ss;
-            const float* up = y > 0 ? s - ss : s;
-            const float* dn = y < h - 1 ? s + ss : s;
-            float* d = dst + y * ds;
-            const std::uint8_t* f = fixed + std::size_t(y) * w;
-            auto edge = [&](int x) {
-                const float* l = s + std::max(x - 1, 0) * C;
-                const float* r = s + std::min(x + 1, w - 1) * C;
-                for (int c = 0; c < C; ++c)
-                    d[x * C + c] = f[x] ? s[x * C + c] : 0.25f * ((l[c] + r[c]) + (up[x * C + c] + dn[x * C + c]));
-            };
-            edge(0);
-            for (int x = 1; x < w - 1; ++x) {
-                const bool keep = f[x] != 0;
-                for (int c = 0; c < C; ++c) {
-                    const int k = x * C + c;
-                    const float avg = 0.25f * ((s[k - C] + s[k + C]) + (up[k] + dn[k]));
-                    d[k] = keep ? s[k] : avg;
-                }
+            jacobiRow<C>(s, y > 0 ? s - ss : s, y < h - 1 ? s + ss : s, dst + y * ds, fixed + std::size_t(y) * w, w);
+        }
+    });
+}
+
+/// The first Jacobi iteration of the finest level on the field upsampled from level 1, without
+/// writing the upsampled field: each chunk of rows builds the upsampled rows it reads (the
+/// constraint where there is one, else parentValue) in a three-row window.
+template <int C>
+void jacobiFineFromParent(const Field& f, const InfluenceLevel<C>& parent, float* dst, std::ptrdiff_t ds) {
+    const int w = f.width, h = f.height;
+    const std::size_t rowFloats = std::size_t(w) * C;
+    parallelFor(h, [&](int y0, int y1) {
+        std::unique_ptr<float[]> window(new float[3 * rowFloats]);  // once per chunk, not per pixel
+        auto fill = [&](int yy, float* out) {
+            const std::uint8_t* fr = f.fixed + std::size_t(yy) * w;
+            const float* row = f.data + yy * f.stride;
+            for (int x = 0; x < w; ++x) {
+                if (fr[x])
+                    for (int c = 0; c < C; ++c) out[x * C + c] = row[x * C + c];
+                else
+                    parentValue<C>(parent, x, yy, out + x * C);
             }
-            if (w > 1) edge(w - 1);
+        };
+        float* rows[3] = {window.get(), window.get() + rowFloats, window.get() + 2 * rowFloats};  // y-1, y, y+1
+        fill(y0, rows[1]);
+        if (y0 > 0) fill(y0 - 1, rows[0]);
+        for (int y = y0; y < y1; ++y) {
+            if (y + 1 < h) fill(y + 1, rows[2]);
+            const float* up = y > 0 ? rows[0] : rows[1];
+            const float* dn = y + 1 < h ? rows[2] : rows[1];
+            jacobiRow<C>(rows[1], up, dn, dst + y * ds, f.fixed + std::size_t(y) * w, w);
+            std::swap(rows[0], rows[1]);
+            std::swap(rows[1], rows[2]);
         }
     });
 }
@@ -207,7 +245,7 @@ bool pass(const Field& f, const PassSettings& s, Progress& progress) {
             auto get = [&](int x, int y, int dir) -> const float* {
                 if (x >= fine.w || y >= fine.h) return nullptr;
                 const std::size_t cell = std::size_t(y) * fine.w + x;
-                return fine.fixed[cell] ? fine.infl.data() + (cell * 4 + dir) * C : nullptr;
+                return fine.fixed[cell] ? fine.infl.get() + (cell * 4 + dir) * C : nullptr;
             };
             downsample<C>(get, levels[l]);
         }
@@ -217,6 +255,9 @@ bool pass(const Field& f, const PassSettings& s, Progress& progress) {
     // The smallest level (at most 2 × 2): relax to convergence from zero.
     if (!levels.empty()) {
         InfluenceLevel<C>& top = levels.back();
+        for (std::size_t cell = 0; cell < std::size_t(top.w) * top.h; ++cell)
+            if (!top.fixed[cell])
+                for (int c = 0; c < C; ++c) top.a[cell * C + c] = 0.0f;
         jacobiCoarse<C>(top, 64);
         for (std::size_t l = levels.size() - 1; l-- > 0;) {
             upsampleCoarse<C>(levels[l + 1], levels[l]);
@@ -225,9 +266,16 @@ bool pass(const Field& f, const PassSettings& s, Progress& progress) {
         }
     }
 
-    // The finest level: replicate level 1 into the free pixels, then Jacobi.
+    // The finest level: replicate level 1 into the free pixels, then Jacobi. The replication is
+    // folded into the first iteration, which reads the upsampled values where it needs them, so
+    // the full-resolution field is written once per iteration and not once more for upsampling.
     int iterations = iterationsFor(w, h);
-    if (!levels.empty()) {
+    const std::ptrdiff_t ss = std::ptrdiff_t(w) * C;
+    std::unique_ptr<float[]> scratch;
+    if (iterations > 0 || levels.empty()) scratch.reset(new float[std::size_t(w) * h * C]);
+    if (!levels.empty() && iterations > 0) {
+        jacobiFineFromParent<C>(f, levels[0], scratch.get(), ss);
+    } else if (!levels.empty()) {
         const InfluenceLevel<C>& parent = levels[0];
         parallelFor(h, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) {
@@ -238,26 +286,25 @@ bool pass(const Field& f, const PassSettings& s, Progress& progress) {
             }
         });
     } else {
-        // A field of at most 2 × 2 is its own smallest level.
+        // A field of at most 2 × 2 is its own smallest level: relax from zero.
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
                 if (!f.fixed[std::size_t(y) * w + x])
                     for (int c = 0; c < C; ++c) f.data[y * f.stride + x * C + c] = 0.0f;
         iterations = 64;
+        jacobiFine<C>(f.data, f.stride, scratch.get(), ss, f.fixed, w, h);
     }
-    if (iterations > 0) {
-        std::vector<float> scratch(std::size_t(w) * h * C);
-        const std::ptrdiff_t ss = std::ptrdiff_t(w) * C;
-        for (int it = 0; it < iterations; ++it) {
-            if (it % 2 == 0)
-                jacobiFine<C>(f.data, f.stride, scratch.data(), ss, f.fixed, w, h);
-            else
-                jacobiFine<C>(scratch.data(), ss, f.data, f.stride, f.fixed, w, h);
-        }
-        if (iterations % 2 == 1)
-            for (int y = 0; y < h; ++y)
-                std::copy_n(scratch.data() + y * ss, std::size_t(w) * C, f.data + y * f.stride);
+    // Iteration 0 is in scratch; the others alternate.
+    for (int it = 1; it < iterations; ++it) {
+        if (it % 2 == 1)
+            jacobiFine<C>(scratch.get(), ss, f.data, f.stride, f.fixed, w, h);
+        else
+            jacobiFine<C>(f.data, f.stride, scratch.get(), ss, f.fixed, w, h);
     }
+    if (iterations % 2 == 1)
+        parallelFor(h, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) std::copy_n(scratch.get() + y * ss, std::size_t(w) * C, f.data + y * f.stride);
+        });
     return progress.step("diffusion", ++done, total);
 }
 
