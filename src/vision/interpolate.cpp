@@ -1,6 +1,8 @@
 #include "vision/interpolate.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cstring>
 #include <cmath>
 #include <limits>
 
@@ -12,8 +14,8 @@ namespace tl::vision {
 
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
 
+// Frames of up to 2^31 pixels: the splat keys hold a 32-bit source id for each of the two frames.
 // The inputs as float, converted once when they are half, and each direction's splat score.
 struct Prepared {
     Image aOwned, bOwned;
@@ -61,36 +63,44 @@ Image splatScore(ConstImageView self, ConstImageView other, ConstImageView flow,
     return score;
 }
 
-// Splat every pixel's motion sign · flow(p) to the cell around p + s · flow(p); lower score wins.
-// Sequential and in a fixed order, so the result never depends on the thread count.
-void splat(ConstImageView flow, ConstImageView score, float s, float sign, Image& ut, Image& best) {
+// Splat every pixel's motion to the cell around p + s · flow(p); the lowest score wins, ties to
+// the lowest source id. A candidate is the 64-bit key (score bits << 32 | source id): positive
+// floats order like their bit patterns, so an atomic minimum over keys gives the same winner
+// whatever the thread count and order. Ids: A's pixels 0…n−1, B's n…2n−1 (the order of the
+// sequential definition: A first, rows top to bottom).
+void splat(ConstImageView flow, ConstImageView score, float s, std::uint32_t idBase, std::uint64_t* best) {
     const int w = flow.width(), h = flow.height();
-    for (int y = 0; y < h; ++y) {
-        const float* f = flow.row<float>(y);
-        const float* sc = score.row<float>(y);
-        for (int x = 0; x < w; ++x) {
-            const float fx = f[2 * x], fy = f[2 * x + 1];
-            const float tx = float(x) + s * fx, ty = float(y) + s * fy;
-            if (!std::isfinite(tx) || !std::isfinite(ty) || tx <= -1.0f || ty <= -1.0f || tx >= float(w) ||
-                ty >= float(h))
-                continue;
-            const int x0 = int(std::floor(tx)), y0 = int(std::floor(ty));
-            const bool fracX = tx > float(x0), fracY = ty > float(y0);
-            for (int dy = 0; dy <= (fracY ? 1 : 0); ++dy) {
-                const int yy = y0 + dy;
-                if (yy < 0 || yy >= h) continue;
-                float* b = best.row<float>(yy);
-                float* u = ut.row<float>(yy);
-                for (int dx = 0; dx <= (fracX ? 1 : 0); ++dx) {
-                    const int xx = x0 + dx;
-                    if (xx < 0 || xx >= w || !(sc[x] < b[xx])) continue;
-                    b[xx] = sc[x];
-                    u[2 * xx] = sign * fx;
-                    u[2 * xx + 1] = sign * fy;
+    parallelFor(h, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* f = flow.row<float>(y);
+            const float* sc = score.row<float>(y);
+            for (int x = 0; x < w; ++x) {
+                const float fx = f[2 * x], fy = f[2 * x + 1];
+                const float tx = float(x) + s * fx, ty = float(y) + s * fy;
+                if (!std::isfinite(tx) || !std::isfinite(ty) || tx <= -1.0f || ty <= -1.0f || tx >= float(w) ||
+                    ty >= float(h))
+                    continue;
+                const float clamped = std::min(std::max(sc[x], 0.0f), 3.0e38f);
+                std::uint32_t bits;
+                std::memcpy(&bits, &clamped, sizeof bits);
+                const std::uint64_t key = (std::uint64_t(bits) << 32) | (idBase + std::uint32_t(y) * std::uint32_t(w) + std::uint32_t(x));
+                const int x0 = int(std::floor(tx)), yb = int(std::floor(ty));
+                const bool fracX = tx > float(x0), fracY = ty > float(yb);
+                for (int dy = 0; dy <= (fracY ? 1 : 0); ++dy) {
+                    const int yy = yb + dy;
+                    if (yy < 0 || yy >= h) continue;
+                    for (int dx = 0; dx <= (fracX ? 1 : 0); ++dx) {
+                        const int xx = x0 + dx;
+                        if (xx < 0 || xx >= w) continue;
+                        std::atomic_ref<std::uint64_t> slot(best[std::size_t(yy) * w + xx]);
+                        std::uint64_t cur = slot.load(std::memory_order_relaxed);
+                        while (key < cur && !slot.compare_exchange_weak(cur, key, std::memory_order_relaxed)) {
+                        }
+                    }
                 }
             }
         }
-    }
+    });
 }
 
 // Pull–push: fill the pixels whose weight is 0 with the weighted mean of the valid motions,
@@ -106,21 +116,28 @@ void pullPushFill(Image& ut, const Image& valid) {
         const Level& f = levels.back();
         const int w = (f.value.cols + 1) / 2, h = (f.value.rows + 1) / 2;
         Level c{cv::Mat(h, w, CV_32FC2, cv::Scalar(0, 0)), cv::Mat(h, w, CV_32F, cv::Scalar(0))};
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                float sw = 0, su = 0, sv = 0;
-                for (int dy = 0; dy < 2; ++dy)
-                    for (int dx = 0; dx < 2; ++dx) {
-                        const int fy = std::min(2 * y + dy, f.value.rows - 1), fx = std::min(2 * x + dx, f.value.cols - 1);
-                        const float wt = f.weight.at<float>(fy, fx);
-                        const cv::Vec2f v = f.value.at<cv::Vec2f>(fy, fx);
-                        sw += wt;
-                        su += wt * v[0];
-                        sv += wt * v[1];
+        parallelFor(h, [&](int ya, int yb) {
+            for (int y = ya; y < yb; ++y) {
+                cv::Vec2f* cvRow = c.value.ptr<cv::Vec2f>(y);
+                float* cwRow = c.weight.ptr<float>(y);
+                for (int x = 0; x < w; ++x) {
+                    float sw = 0, su = 0, sv = 0;
+                    for (int dy = 0; dy < 2; ++dy) {
+                        const int fy = std::min(2 * y + dy, f.value.rows - 1);
+                        const cv::Vec2f* fv = f.value.ptr<cv::Vec2f>(fy);
+                        const float* fw = f.weight.ptr<float>(fy);
+                        for (int dx = 0; dx < 2; ++dx) {
+                            const int fx = std::min(2 * x + dx, f.value.cols - 1);
+                            sw += fw[fx];
+                            su += fw[fx] * fv[fx][0];
+                            sv += fw[fx] * fv[fx][1];
+                        }
                     }
-                if (sw > 0) c.value.at<cv::Vec2f>(y, x) = cv::Vec2f(su / sw, sv / sw);
-                c.weight.at<float>(y, x) = std::min(sw, 1.0f);
+                    if (sw > 0) cvRow[x] = cv::Vec2f(su / sw, sv / sw);
+                    cwRow[x] = std::min(sw, 1.0f);
+                }
             }
+        });
         levels.push_back(std::move(c));
     }
     for (int l = int(levels.size()) - 2; l >= 0; --l) {
@@ -180,21 +197,38 @@ Prepared prepare(ConstImageView a, ConstImageView b, const FlowPair& flow, const
 
 Image flowAt(const Prepared& pr, const FlowPair& flow, float t) {
     const int w = pr.a.width(), h = pr.a.height();
+    const std::size_t n = std::size_t(w) * h;
+    std::vector<std::uint64_t> best(n, ~std::uint64_t(0));
+    splat(flow.forward, pr.scoreA, t, 0, best.data());
+    splat(flow.backward, pr.scoreB, 1.0f - t, std::uint32_t(n), best.data());
     Image ut(w, h, 2, PixelType::Float);
-    Image best(w, h, 1, PixelType::Float);
-    toMat(best.view()).setTo(cv::Scalar(kInf));
-    splat(flow.forward, pr.scoreA, t, 1.0f, ut, best);
-    splat(flow.backward, pr.scoreB, 1.0f - t, -1.0f, ut, best);
     Image valid(w, h, 1, PixelType::Float);
-    bool holes = false;
-    for (int y = 0; y < h; ++y) {
-        const float* b = best.row<float>(y);
-        float* v = valid.row<float>(y);
-        for (int x = 0; x < w; ++x) {
-            v[x] = b[x] < kInf ? 1.0f : 0.0f;
-            holes |= !(b[x] < kInf);
+    std::atomic<bool> anyHole{false};
+    parallelFor(h, [&](int y0, int y1) {
+        bool hole = false;
+        for (int y = y0; y < y1; ++y) {
+            float* u = ut.row<float>(y);
+            float* v = valid.row<float>(y);
+            for (int x = 0; x < w; ++x) {
+                const std::uint64_t key = best[std::size_t(y) * w + x];
+                if (key == ~std::uint64_t(0)) {
+                    hole = true;
+                    continue;
+                }
+                // The winner's motion: +F(p) for A's pixels, −G(q) for B's.
+                std::uint32_t id = std::uint32_t(key & 0xffffffffu);
+                const bool fromB = id >= n;
+                if (fromB) id -= std::uint32_t(n);
+                const int sx = int(id % std::uint32_t(w)), sy = int(id / std::uint32_t(w));
+                const float* m = (fromB ? flow.backward : flow.forward).row<float>(sy) + 2 * sx;
+                u[2 * x] = fromB ? -m[0] : m[0];
+                u[2 * x + 1] = fromB ? -m[1] : m[1];
+                v[x] = 1.0f;
+            }
         }
-    }
+        if (hole) anyHole = true;
+    });
+    const bool holes = anyHole.load();
     if (holes) pullPushFill(ut, valid);
     return ut;
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/parallel.h"
 #include "support/test_support.h"
 #include "vision/flow.h"
 #include "vision/interpolate.h"
@@ -160,6 +161,19 @@ TEST(FrameInterpolation, OcclusionAwareBlendingKeepsTheSquareWholeWhereACrossFad
     EXPECT_GT(bandAware, bandFade + 1.0);
     EXPECT_GT(aroundAware, aroundFade + 0.5);
     EXPECT_GE(aroundAware, 30.0);
+}
+
+TEST(FrameInterpolation, TheResultDoesNotDependOnTheThreadCount) {
+    Image a = squareOver(0), b = squareOver(9);
+    FlowPair flow = flowOf(a, b);
+    const int before = threadCount();
+    setThreadCount(1);
+    auto one = interpolateFrame(a, b, flow, 0.4f);
+    setThreadCount(2);
+    auto two = interpolateFrame(a, b, flow, 0.4f);
+    setThreadCount(before);
+    ASSERT_TRUE(one.ok() && two.ok());
+    EXPECT_TRUE(identical(*one, *two));
 }
 
 TEST(FrameInterpolation, IntermediateFlowOfATranslationIsTheTranslation) {
