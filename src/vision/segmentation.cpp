@@ -46,13 +46,14 @@ public:
         for (int k = 0; k < m_count; ++k) p += componentDensity(k, c);
         return p;
     }
-    /// argmax_k π_k N(c; μ_k, Σ_k).
+    /// argmax_k π_k N(c; μ_k, Σ_k), compared as log-densities (no exp).
     int component(const float* c) const {
         int best = 0;
-        double bestP = -1;
+        double bestL = -std::numeric_limits<double>::infinity();
         for (int k = 0; k < m_count; ++k) {
-            double p = componentDensity(k, c);
-            if (p > bestP) { bestP = p; best = k; }
+            if (m_coef[k] <= 0) continue;
+            const double l = m_logCoef[k] - 0.5 * mahalanobis2(k, c);
+            if (l > bestL) { bestL = l; best = k; }
         }
         return best;
     }
@@ -111,21 +112,26 @@ public:
             inv[8] = (cov[0] * cov[4] - cov[1] * cov[3]) / det;
             for (int i = 0; i < 3; ++i) m_mean[k][i] = mean[i];
             m_coef[k] = w / std::sqrt(det) * 0.063493635934240969;  // (2π)^−3/2
+            m_logCoef[k] = std::log(m_coef[k]);
         }
     }
 
 private:
-    double componentDensity(int k, const float* c) const {
-        if (m_coef[k] <= 0) return 0;
+    /// (c − μ_k)ᵀ Σ_k⁻¹ (c − μ_k).
+    double mahalanobis2(int k, const float* c) const {
         const double d0 = c[0] - m_mean[k][0], d1 = c[1] - m_mean[k][1], d2 = c[2] - m_mean[k][2];
         const double* i = m_inv[k].data();
-        const double q = d0 * (d0 * i[0] + d1 * i[3] + d2 * i[6]) + d1 * (d0 * i[1] + d1 * i[4] + d2 * i[7]) +
-                         d2 * (d0 * i[2] + d1 * i[5] + d2 * i[8]);
-        return m_coef[k] * std::exp(-0.5 * q);
+        return d0 * (d0 * i[0] + d1 * i[3] + d2 * i[6]) + d1 * (d0 * i[1] + d1 * i[4] + d2 * i[7]) +
+               d2 * (d0 * i[2] + d1 * i[5] + d2 * i[8]);
+    }
+    double componentDensity(int k, const float* c) const {
+        if (m_coef[k] <= 0) return 0;
+        return m_coef[k] * std::exp(-0.5 * mahalanobis2(k, c));
     }
 
     int m_count = 0;
     std::array<double, kMax> m_coef{};
+    std::array<double, kMax> m_logCoef{};
     std::array<std::array<double, 3>, kMax> m_mean{};
     std::array<std::array<double, 9>, kMax> m_inv{};
 };
@@ -220,7 +226,7 @@ double smoothnessBeta(const cv::Mat& img) {
     return 1.0 / (2.0 * sum / pairs);
 }
 
-/// Bounding box of the free pixels, grown by one pixel (the fixed ring around them), clipped.
+/// Bounding box of the free pixels (empty when there are none).
 cv::Rect freeBounds(const cv::Mat1b& labels) {
     int x0 = labels.cols, y0 = labels.rows, x1 = -1, y1 = -1;
     for (int y = 0; y < labels.rows; ++y) {

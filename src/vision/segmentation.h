@@ -126,7 +126,9 @@ struct SegmentationResult {
 class InteractiveSegmentation {
 public:
     /// Validates the input (an Error names the problem: empty rectangle, rectangle outside the
-    /// image, channel count) and runs the full segmentation. Progress stage "segmentation".
+    /// image, channel count, a degenerate scribble, nothing left for one of the labels) and runs
+    /// the full segmentation. A rectangle partly outside the image is clipped to it. Progress
+    /// stage "segmentation"; Error::cancelled() when it asks to stop.
     static Expected<InteractiveSegmentation> start(const SegmentationInput& input, const SegmentationParams& params,
                                                    Progress& progress);
 
