@@ -29,6 +29,8 @@
 #include "solvers/diffusion.cpp"
 #include "solvers/multigrid.cpp"
 #include "solvers/reference.cpp"
+#include "gpu/select.h"
+#include "solvers/gpu/diffusion.cpp"
 
 namespace {
 
@@ -185,6 +187,32 @@ BENCHMARK(BM_DiffusionConvergedCpu)
     ->UseRealTime()
     ->Iterations(2);
 
+// The GLSL twin on OSMesa (llvmpipe on these machines: a software rasterizer), textures made on
+// the first call and kept; the time includes the upload and the read-back.
+void BM_DiffusionMultigridOSMesa(benchmark::State& state) {
+    int w, h;
+    sizeOf(state, w, h);
+    Case& c = problem(w, h);
+    auto ctx = tl::gpu::acquire(tl::gpu::GpuChoice::OSMesa, false);
+    if (!ctx) {
+        state.SkipWithError(("no OSMesa context: " + ctx.error().message).c_str());
+        return;
+    }
+    SilentProgress progress;
+    Image out;
+    for (auto _ : state) {
+        auto r = tl::solvers::gpu::diffuse(**ctx, c.problem.mask, c.problem.constraints, {}, progress);
+        if (!r) {
+            state.SkipWithError(r.error().message.c_str());
+            return;
+        }
+        out = std::move(r).value();
+    }
+    state.SetLabel(std::to_string(w) + "x" + std::to_string(h) + "x4, " + errorLabel(out, c.reference) + ", " +
+                   (*ctx)->renderer());
+}
+BENCHMARK(BM_DiffusionMultigridOSMesa)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // Plain Jacobi from zero on the free pixels, the same kernel as the pass's finest level.
 void BM_DiffusionPlainJacobi(benchmark::State& state) {
     int w, h;
@@ -222,5 +250,6 @@ int main(int argc, char** argv) {
     printLoad("before");
     benchmark::RunSpecifiedBenchmarks();
     printLoad("after");
+    tl::gpu::releaseAcquired();
     return 0;
 }

@@ -12,6 +12,18 @@ namespace tl::solvers::mg {
 
 namespace {
 
+/// parallelFor over rows, or a plain loop for a grid too small to be worth waking the pool for
+/// (the coarse levels: on a busy machine a wake-up costs more than their work). Rows are
+/// independent in every caller, so the result does not depend on the split.
+template <class Body>
+void forRows(int rows, std::size_t cellsPerRow, Body&& body) {
+    if (std::size_t(rows) * cellsPerRow < 16384) {
+        body(0, rows);
+        return;
+    }
+    parallelFor(rows, body);
+}
+
 // ---- the coarse-to-fine pass (dissertation 4.3.4) -------------------------------------------
 
 enum Dir { kLeft = 0, kRight = 1, kTop = 2, kBottom = 3 };
@@ -59,7 +71,7 @@ inline void combine(const float* nearA, const float* farA, const float* nearB, c
 /// cell emits in a direction, or null when the cell is outside or holds no constraint.
 template <int C, class Get>
 void downsample(Get get, InfluenceLevel<C>& out) {
-    parallelFor(out.h, [&](int j0, int j1) {
+    forRows(out.h, out.w, [&](int j0, int j1) {
         for (int j = j0; j < j1; ++j) {
             for (int i = 0; i < out.w; ++i) {
                 const int x0 = 2 * i, x1 = 2 * i + 1, y0 = 2 * j, y1 = 2 * j + 1;
@@ -97,7 +109,7 @@ void jacobiCoarse(InfluenceLevel<C>& lvl, int iterations) {
         float* dst = lvl.b.get();
         const std::uint8_t* fx = lvl.fixed.get();
         const float* infl = lvl.infl.get();
-        parallelFor(h, [&](int y0, int y1) {
+        forRows(h, w, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) {
                 for (int x = 0; x < w; ++x) {
                     const std::size_t cell = std::size_t(y) * w + x;
@@ -138,7 +150,7 @@ inline void parentValue(const InfluenceLevel<C>& parent, int x, int y, float* ou
 /// Free cells of a coarse level take their parent's value.
 template <int C>
 void upsampleCoarse(const InfluenceLevel<C>& parent, InfluenceLevel<C>& lvl) {
-    parallelFor(lvl.h, [&](int y0, int y1) {
+    forRows(lvl.h, lvl.w, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < lvl.w; ++x) {
                 const std::size_t cell = std::size_t(y) * lvl.w + x;
@@ -173,7 +185,7 @@ inline void jacobiRow(const float* s, const float* up, const float* dn, float* d
 template <int C>
 void jacobiFine(const float* src, std::ptrdiff_t ss, float* dst, std::ptrdiff_t ds, const std::uint8_t* fixed, int w,
                 int h) {
-    parallelFor(h, [&](int y0, int y1) {
+    forRows(h, w, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             const float* s = src + y * ss;
             jacobiRow<C>(s, y > 0 ? s - ss : s, y < h - 1 ? s + ss : s, dst + y * ds, fixed + std::size_t(y) * w, w);
@@ -188,7 +200,7 @@ template <int C>
 void jacobiFineFromParent(const Field& f, const InfluenceLevel<C>& parent, float* dst, std::ptrdiff_t ds) {
     const int w = f.width, h = f.height;
     const std::size_t rowFloats = std::size_t(w) * C;
-    parallelFor(h, [&](int y0, int y1) {
+    forRows(h, w, [&](int y0, int y1) {
         std::unique_ptr<float[]> window(new float[3 * rowFloats]);  // once per chunk, not per pixel
         auto fill = [&](int yy, float* out) {
             const std::uint8_t* fr = f.fixed + std::size_t(yy) * w;
@@ -277,7 +289,7 @@ bool pass(const Field& f, const PassSettings& s, Progress& progress) {
         jacobiFineFromParent<C>(f, levels[0], scratch.get(), ss);
     } else if (!levels.empty()) {
         const InfluenceLevel<C>& parent = levels[0];
-        parallelFor(h, [&](int y0, int y1) {
+        forRows(h, w, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) {
                 float* row = f.data + y * f.stride;
                 const std::uint8_t* fr = f.fixed + std::size_t(y) * w;
@@ -302,7 +314,7 @@ bool pass(const Field& f, const PassSettings& s, Progress& progress) {
             jacobiFine<C>(f.data, f.stride, scratch.get(), ss, f.fixed, w, h);
     }
     if (iterations % 2 == 1)
-        parallelFor(h, [&](int y0, int y1) {
+        forRows(h, w, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) std::copy_n(scratch.get() + y * ss, std::size_t(w) * C, f.data + y * f.stride);
         });
     return progress.step("diffusion", ++done, total);
@@ -350,7 +362,7 @@ template <int C>
 void smooth(const Grid& g, int sweeps) {
     for (int s = 0; s < sweeps; ++s)
         for (int color = 0; color < 2; ++color)
-            parallelFor(g.h, [&](int y0, int y1) {
+            forRows(g.h, g.w, [&](int y0, int y1) {
                 for (int y = y0; y < y1; ++y) {
                     const std::uint8_t* fr = g.fixed + std::size_t(y) * g.w;
                     const float* rr = g.rhs ? g.rhs + y * g.rs : nullptr;
@@ -376,7 +388,7 @@ void smooth(const Grid& g, int sweeps) {
 template <int C>
 void residualRestrict(const Grid& g, float* rc, std::ptrdiff_t rcs, const std::uint8_t* fixedC, int wc, int hc,
                       double* norms) {
-    parallelFor(hc, [&](int j0, int j1) {
+    forRows(hc, std::size_t(4) * wc, [&](int j0, int j1) {
         for (int j = j0; j < j1; ++j) {
             float* out = rc + j * rcs;
             std::fill_n(out, std::size_t(wc) * C, 0.0f);
@@ -412,7 +424,7 @@ void residualRestrict(const Grid& g, float* rc, std::ptrdiff_t rcs, const std::u
 /// v += bilinear (cell-centred) interpolation of the coarse correction, on free cells.
 template <int C>
 void prolongAdd(const float* ec, std::ptrdiff_t ecs, int wc, int hc, const Grid& g) {
-    parallelFor(g.h, [&](int y0, int y1) {
+    forRows(g.h, g.w, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             const int cy0 = y / 2;
             const int cy1 = (y & 1) ? std::min(cy0 + 1, hc - 1) : std::max(cy0 - 1, 0);
@@ -543,7 +555,7 @@ private:
 template <int C>
 void residualNorms(const Field& f, float eps, bool zeroFree, double* out) {
     std::vector<double> rows(std::size_t(f.height) * C, 0.0);
-    parallelFor(f.height, [&](int y0, int y1) {
+    forRows(f.height, f.width, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             double sq[C] = {};
             const std::uint8_t* fr = f.fixed + std::size_t(y) * f.width;

@@ -12,7 +12,7 @@ namespace tl::solvers {
 
 namespace {
 
-std::string shape(ConstImageView v) {
+std::string shapeText(ConstImageView v) {
     return std::to_string(v.width()) + "x" + std::to_string(v.height()) + "x" + std::to_string(v.channels());
 }
 
@@ -26,7 +26,7 @@ Expected<Image> poissonFill(ConstImageView image, ConstImageView mask, ConstImag
         image.channels() > 4)
         return Error::internal("solvers::poissonFill needs an image and a guide of one shape (1-4 channels) and a "
                                "1-channel mask of their size; got " +
-                               shape(image) + ", " + shape(guide) + " and " + shape(mask));
+                               shapeText(image) + ", " + shapeText(guide) + " and " + shapeText(mask));
     const int w = image.width(), h = image.height(), ch = image.channels();
     Image out = convert(image, PixelType::Float);
     PoissonStats st;
