@@ -94,7 +94,9 @@ std::string flowParamsKey(const DisFlowParams& p);
 Expected<Image> flowGrey(ConstImageView linear);
 
 /// Forward flow from `from` to `to` (both linear float/half of one size, or both 8-bit grey as
-/// flowGrey makes them): from(p) ≈ to(p + F(p)). A 2-channel float Image.
+/// flowGrey makes them): from(p) ≈ to(p + F(p)). A 2-channel float Image: DIS, then
+/// refineMotionBoundaries when boundaryRadiusPx > 0 (the occlusion fill needs both directions:
+/// computeFlowPair).
 Expected<Image> computeFlow(ConstImageView from, ConstImageView to, const DisFlowParams& p = {});
 
 /// DIS smooths the flow across motion boundaries (its patches are 8 px at finest scale 1, i.e.
@@ -128,7 +130,9 @@ Image consistencyError(ConstImageView forward, ConstImageView backward);
 /// A 1-channel U8 Image.
 Image occlusionMask(ConstImageView forward, ConstImageView backward, const DisFlowParams& p = {});
 
-/// Both flows of a pair and what each direction's check says.
+/// Both flows of a pair and what each direction's check says. The checks are of the flows
+/// before the occlusion fill (a filled flow is a guess the check cannot verify): a pixel the
+/// mask marks keeps its mark, with the motion of the surface it belongs to.
 struct FlowPair {
     Image forward;            // A → B, 2-channel float
     Image backward;           // B → A, 2-channel float
@@ -139,7 +143,9 @@ struct FlowPair {
     std::size_t byteSize() const;
 };
 
-/// Forward and backward flow of (a, b) and their checks. Steps progress through "optical flow"
+/// Forward and backward flow of (a, b) and their checks: DIS both ways, refineMotionBoundaries
+/// on each, the forward–backward checks, then fillOccludedFlow on each (the last two steps
+/// only when boundaryRadiusPx > 0, the fill looking up to 4 × boundaryRadiusPx away). Steps progress through "optical flow"
 /// (0…2); returns Error::cancelled() when it asks to stop.
 Expected<FlowPair> computeFlowPair(ConstImageView a, ConstImageView b, const DisFlowParams& p, Progress& progress);
 
