@@ -178,6 +178,7 @@ TEST(Segmentation, EveryRefinementFindsThePlayerInFrame30) {
         auto r = segment({t.frame.view(), kFrame30Rect, {}}, p, progress);
         ASSERT_TRUE(r.ok()) << r.error().message;
         const Scores s = score(r->mask, t.mask, t.core);
+        std::printf("frame 00030, refinement %d: precision %.4f recall %.4f\n", int(ref), s.precision, s.recall);
         EXPECT_GE(s.precision, 0.9) << "refinement " << int(ref);
         EXPECT_GE(s.recall, 0.85) << "refinement " << int(ref);
     }
