@@ -22,10 +22,6 @@
 #include "core/io/image_io.h"
 #include "core/progress.h"
 #include "vision/segmentation.h"
-// bench/CMakeLists.txt links the programs with tl_core and tl_gpu only; segmentation needs
-// nothing else, so its source is compiled into this program.
-// TODO(bench link): link tl_vision in bench/CMakeLists.txt and drop this include.
-#include "../src/vision/segmentation.cpp"
 
 namespace {
 
