@@ -633,16 +633,28 @@ Expected<InteractiveSegmentation> InteractiveSegmentation::start(const Segmentat
 Expected<SegmentationResult> InteractiveSegmentation::addScribble(const Scribble& scribble, Progress& progress) {
     State& st = *m_state;
     if (Status s = validateScribble(scribble, std::size_t(st.scribbleCount)); !s) return s.error();
+    // What a refused or cancelled scribble must leave as it was.
     const cv::Mat1b coarseBefore = st.coarseLabels.clone();
     const cv::Mat1b fullBefore = st.fullFixed.empty() ? cv::Mat1b() : st.fullFixed.clone();
-    st.applyScribble(scribble);
-    if (Status s = st.checkLabels(); !s) {
+    const detail::Gmm fgBefore = st.fg, bgBefore = st.bg;
+    const SegmentationStats statsBefore = st.result.stats;
+    auto restore = [&] {
         st.coarseLabels = coarseBefore;
         st.fullFixed = fullBefore;
+        st.fg = fgBefore;
+        st.bg = bgBefore;
+        st.result.stats = statsBefore;
         --st.scribbleCount;
+    };
+    st.applyScribble(scribble);
+    if (Status s = st.checkLabels(); !s) {
+        restore();
         return s.error();
     }
-    if (Status s = st.run(st.params.incrementalIterations, progress); !s) return s.error();
+    if (Status s = st.run(st.params.incrementalIterations, progress); !s) {
+        restore();
+        return s.error();
+    }
     SegmentationResult out;
     out.mask = st.result.mask.clone();
     if (!st.result.alpha.empty()) out.alpha = st.result.alpha.clone();

@@ -133,7 +133,8 @@ public:
                                                    Progress& progress);
 
     /// Adds a scribble and re-runs incrementally. A scribble with fewer than two points or
-    /// a non-positive width is an error.
+    /// a non-positive width is an error; a refused or cancelled scribble leaves the session as
+    /// it was.
     Expected<SegmentationResult> addScribble(const Scribble& scribble, Progress& progress);
 
     /// The latest result.

@@ -374,6 +374,44 @@ TEST(Segmentation, CancelledProgressStops) {
     EXPECT_EQ(r.error().kind, ErrorKind::Cancelled);
 }
 
+TEST(Segmentation, ACancelledScribbleLeavesTheSessionAsItWas) {
+    const Image img = discImage();
+    SegmentationParams p;
+    p.workingSidePx = 240;
+    SilentProgress progress;
+    auto session = InteractiveSegmentation::start({img.view(), kDiscRect, {}}, p, progress);
+    ASSERT_TRUE(session.ok());
+    const Image before = session->result().mask.clone();
+    const SegmentationStats statsBefore = session->result().stats;
+    const Scribble bg{{{230, 131}, {270, 131}}, 6.0f, ScribbleLabel::Background};
+    // Cancelled after the first incremental iteration has changed the models and the labels.
+    struct CancelAfter : Progress {
+        int left;
+        explicit CancelAfter(int n) : left(n) {}
+        void show(const std::string&, double) override {
+            if (--left <= 0) cancel();
+        }
+    } stop(2);
+    auto cancelled = session->addScribble(bg, stop);
+    ASSERT_FALSE(cancelled.ok());
+    EXPECT_EQ(cancelled.error().kind, ErrorKind::Cancelled);
+    EXPECT_TRUE(identical(before.view(), session->result().mask.view()));
+
+    EXPECT_EQ(session->result().stats.coarseIterations, statsBefore.coarseIterations);
+
+    // Another scribble added afterwards gives what it gives in a fresh session: the cancelled
+    // one left no hard label behind (it would cut the disc at its centre).
+    const Scribble fg{{{170, 60}, {180, 70}}, 6.0f, ScribbleLabel::Foreground};
+    auto added = session->addScribble(fg, progress);
+    ASSERT_TRUE(added.ok());
+    auto fresh = InteractiveSegmentation::start({img.view(), kDiscRect, {}}, p, progress);
+    ASSERT_TRUE(fresh.ok());
+    auto freshAdded = fresh->addScribble(fg, progress);
+    ASSERT_TRUE(freshAdded.ok());
+    EXPECT_TRUE(identical(added->mask.view(), freshAdded->mask.view()));
+    EXPECT_EQ(added->mask.at<std::uint8_t>(250, 131), 255);
+}
+
 TEST(Segmentation, ParamsRoundTripThroughJsonAndRangesAreChecked) {
     SegmentationParams p;
     p.workingSidePx = 320;
