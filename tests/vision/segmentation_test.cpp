@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "core/color/transfer.h"
@@ -118,11 +117,11 @@ TEST(Segmentation, TennisFrame0RectangleAndThreeScribblesFindsThePlayer) {
     EXPECT_GE(s.recall, 0.85);
 }
 
-double seconds(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-TEST(Segmentation, AScribbleAddedToASessionIsFasterThanStartingOverAndAsGood) {
+TEST(Segmentation, AScribbleAddedToASessionRefinesFromItsModelsAndIsAsGood) {
+    // Work, not wall-clock time, is what the test can pin: the session's re-run is capped at
+    // params.incrementalIterations coarse iterations from the kept models, where a run from
+    // scratch starts with k-means and runs up to params.iterations (bench/segmentation_bench
+    // measures the times).
     SKIP_WITHOUT_TENNIS();
     TennisFrame t = loadTennis("00000");
     SilentProgress progress;
@@ -131,31 +130,18 @@ TEST(Segmentation, AScribbleAddedToASessionIsFasterThanStartingOverAndAsGood) {
     std::vector<Scribble> first(all.begin(), all.end() - 1);
     const SegmentationParams params;
 
-    // The best of three runs of each, so that another process on the machine does not decide.
-    double scratchTime = 1e9, incrementalTime = 1e9;
-    Image scratchMask, incrementalMask;
-    SegmentationStats incrementalStats;
-    for (int rep = 0; rep < 3; ++rep) {
-        auto t0 = std::chrono::steady_clock::now();
-        auto scratch = segment({t.frame.view(), kFrame0Rect, all}, params, progress);
-        scratchTime = std::min(scratchTime, seconds(t0));
-        ASSERT_TRUE(scratch.ok()) << scratch.error().message;
-        scratchMask = std::move(scratch->mask);
+    auto scratch = segment({t.frame.view(), kFrame0Rect, all}, params, progress);
+    ASSERT_TRUE(scratch.ok()) << scratch.error().message;
+    Image scratchMask = std::move(scratch->mask);
 
-        auto session = InteractiveSegmentation::start({t.frame.view(), kFrame0Rect, first}, params, progress);
-        ASSERT_TRUE(session.ok()) << session.error().message;
-        t0 = std::chrono::steady_clock::now();
-        auto added = session->addScribble(last, progress);
-        incrementalTime = std::min(incrementalTime, seconds(t0));
-        ASSERT_TRUE(added.ok()) << added.error().message;
-        EXPECT_TRUE(identical(added->mask.view(), session->result().mask.view()));
-        incrementalMask = std::move(added->mask);
-        incrementalStats = added->stats;
-    }
-    std::printf("from scratch %.3f s, incremental %.3f s (%d coarse iterations)\n", scratchTime, incrementalTime,
-                incrementalStats.coarseIterations);
-    EXPECT_LT(incrementalTime, scratchTime);
-    EXPECT_LE(incrementalStats.coarseIterations, params.incrementalIterations);
+    auto session = InteractiveSegmentation::start({t.frame.view(), kFrame0Rect, first}, params, progress);
+    ASSERT_TRUE(session.ok()) << session.error().message;
+    auto added = session->addScribble(last, progress);
+    ASSERT_TRUE(added.ok()) << added.error().message;
+    EXPECT_TRUE(identical(added->mask.view(), session->result().mask.view()));
+    Image incrementalMask = std::move(added->mask);
+    EXPECT_LE(added->stats.coarseIterations, params.incrementalIterations);
+    EXPECT_LT(params.incrementalIterations, params.iterations);
 
     const Scores s = score(scratchMask, t.mask, t.core);
     const Scores i = score(incrementalMask, t.mask, t.core);
