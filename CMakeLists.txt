@@ -59,6 +59,8 @@ add_subdirectory(src/solvers)
 if(NOT TL_CORE_ONLY)
   add_subdirectory(src/vision)
   add_subdirectory(src/mix)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Svg Test)
+  add_subdirectory(src/app)
   add_subdirectory(src/cli)
 endif()
 

@@ -12,7 +12,8 @@ packages=(
   libosmesa6-dev libglfw3-dev python3-glad                        # GPU: headless, desktop, loader
   libglm-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth
+  xvfb xauth                                                      # the studio's tests (a virtual display)
+  libgl1-mesa-dri qt6-qpa-plugins                                 # Qt's X11 platform, Mesa's GLX under Xvfb
 )
 
 missing=()

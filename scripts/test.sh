@@ -10,7 +10,12 @@ export CCACHE_BASEDIR="$PWD"
 export CCACHE_SLOPPINESS="pch_defines,time_macros,include_file_mtime,include_file_ctime"
 
 echo "== tests (Release) =="
-(cd build && ctest -j "$jobs" --output-on-failure --timeout 600)
+(cd build && ctest -j "$jobs" --output-on-failure --timeout 600 -LE app)
+
+# The studio's tests need a display: a virtual one (Xvfb) started for them alone. Their
+# screenshots land in build/test-artifacts/.
+echo "== tests (studio, under Xvfb) =="
+(cd build && xvfb-run -a -s "-screen 0 1920x1080x24" ctest --output-on-failure --timeout 600 -L app)
 
 echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer: core) =="
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTL_SANITIZE=ON -DTL_CORE_ONLY=ON > build-asan.log 2>&1 \

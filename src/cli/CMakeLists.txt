@@ -6,5 +6,7 @@ target_include_directories(tl_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # Modes register themselves through static objects: link their libraries whole.
 target_link_libraries(tl_cli_lib PUBLIC tl_core tl_gpu "$<LINK_LIBRARY:WHOLE_ARCHIVE,tl_mix>")
 add_executable(timelight main.cpp)
-target_link_libraries(timelight PRIVATE tl_cli_lib)
+# The executable is both the batch command line and the studio (app/), which it opens when
+# given no command or a file.
+target_link_libraries(timelight PRIVATE tl_cli_lib tl_app)
 set_target_properties(timelight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

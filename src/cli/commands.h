@@ -1,6 +1,7 @@
 #pragma once
 // The command-line contract of DESIGN.md, one file per command. Each command returns the
 // process exit status: 0 success, 1 bad input, 2 bad usage, 3 internal failure, 130 interrupted.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -8,11 +9,22 @@
 
 namespace tl::cli {
 
-int run(int argc, char** argv);
-
 using Args = std::vector<std::string>;
+
+/// The studio as the command line sees it (app/ provides it; the command line never includes Qt):
+/// whether a display exists to open it on, why not, and opening it on some files (projects,
+/// photos, clips), returning the exit status when its window closes.
+struct StudioEntry {
+    std::function<bool()> hasDisplay;
+    std::function<std::string()> noDisplayReason;
+    std::function<int(const Args& files)> open;
+};
+
+/// `studio` may be null (a build without the studio): the bare command then prints the usage.
+int run(int argc, char** argv, const StudioEntry* studio = nullptr);
+
 int renderCommand(const Args& args);
-int demoCommand(const Args& args);
+int demoCommand(const Args& args, const StudioEntry* studio);
 
 /// Print "timelight: <message>" on stderr and return the exit status of its kind.
 int fail(const Error& e);

@@ -1,6 +1,6 @@
-// timelight demo [--batch] [-o DIR]: make the bundled sample inputs and render every demo
-// project of every mode to DIR (default ./demo-out). The studio, once built, opens on them when a
-// display exists; until then the demo always renders.
+// timelight demo [--batch] [-o DIR]: make the bundled sample inputs and the demo projects of
+// every mode in DIR/projects, then open the studio on them when a display exists; with --batch,
+// or without a display, render every demo project into DIR (default ./demo-out).
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,13 +13,15 @@ namespace tl::cli {
 
 namespace fs = std::filesystem;
 
-int demoCommand(const Args& args) {
+int demoCommand(const Args& args, const StudioEntry* studio) {
     fs::path outDir = "demo-out";
     bool batch = false;
     for (std::size_t i = 0; i < args.size(); ++i) {
         if (args[i] == "--help" || args[i] == "-h") {
             std::puts("usage: timelight demo [--batch] [-o DIR]\n\n"
-                      "Makes the sample inputs and renders every demo project to DIR (default ./demo-out).");
+                      "Makes the sample inputs and the demo projects in DIR/projects (DIR: ./demo-out by default)\n"
+                      "and opens the studio on them; with --batch, or when no display is available,\n"
+                      "renders every demo project into DIR instead.");
             return 0;
         } else if (args[i] == "--batch") {
             batch = true;
@@ -30,8 +32,9 @@ int demoCommand(const Args& args) {
             return usage("demo", "unknown argument '" + args[i] + "'");
         }
     }
-    if (!batch && std::getenv("DISPLAY"))
-        std::fputs("timelight: the studio is not part of this build yet; rendering the demo projects instead.\n", stderr);
+    const bool openStudio = !batch && studio && studio->hasDisplay();
+    if (!batch && studio && !openStudio)
+        std::fprintf(stderr, "timelight: %s; rendering the demo projects instead.\n", studio->noDisplayReason().c_str());
     std::error_code ec;
     fs::create_directories(outDir, ec);
     if (ec) return fail(Error::badInput(quoted(outDir.string()) + ": could not create the folder (" + ec.message() + ")."));
@@ -39,10 +42,15 @@ int demoCommand(const Args& args) {
     TerminalProgress progress(true);
     InterruptGuard guard(progress);
     int rendered = 0;
+    Args studioFiles;
     for (const ModeInfo* mode : registeredModes()) {
         if (!mode->makeDemo) continue;
         auto projects = mode->makeDemo(outDir / "projects", progress);
         if (!projects) return fail(projects.error());
+        if (openStudio) {
+            for (const DemoProject& p : *projects) studioFiles.push_back(p.project);
+            continue;
+        }
         for (const DemoProject& p : *projects) {
             auto doc = loadDocument(p.project);
             if (!doc) return fail(doc.error());
@@ -53,6 +61,7 @@ int demoCommand(const Args& args) {
             ++rendered;
         }
     }
+    if (openStudio) return studio->open(studioFiles);
     std::fprintf(stderr, "timelight demo: rendered %d project%s into %s\n", rendered, rendered == 1 ? "" : "s",
                  fs::absolute(outDir).string().c_str());
     return 0;

@@ -13,10 +13,12 @@ std::string help() {
     return "usage: timelight COMMAND [ARGS]\n"
            "\n"
            "commands:\n"
+           "  (none), FILE...              open the studio (on projects, photos or clips)\n"
            "  render PROJECT.json -o OUT   render a project: OUT is an image (.png .tif .exr .jpg),\n"
            "                               a movie (.mp4 .mov .mkv) or a sequence (out_%05d.exr)\n"
            "      [--frames A-B] [--gpu auto|osmesa|none] [--threads N] [--quiet] [--no-prepare]\n"
-           "  demo [--batch] [-o DIR]      make the sample inputs and render every demo project\n"
+           "  demo [--batch] [-o DIR]      make the sample inputs and open the studio on the demo\n"
+           "                               projects; with --batch (or no display) render them\n"
            "                               to DIR (default ./demo-out)\n"
            "  --version                    print the version\n"
            "  --help, COMMAND --help       print help\n"
@@ -37,12 +39,28 @@ int usage(const std::string& command, const std::string& message) {
     return 2;
 }
 
-int run(int argc, char** argv) {
-    if (argc < 2) {
-        // The studio arrives with its own issue; until then the bare command explains itself.
+namespace {
+/// `timelight` and `timelight FILE`: the studio, or one line saying why it cannot open.
+int openStudio(const StudioEntry* studio, const Args& files) {
+    if (!studio) {
         std::fputs(help().c_str(), stderr);
         return 2;
     }
+    if (!studio->hasDisplay()) {
+        std::fprintf(stderr, "timelight: %s; use `timelight render` or `timelight demo --batch`.\n",
+                     studio->noDisplayReason().c_str());
+        return 2;
+    }
+    return studio->open(files);
+}
+
+bool looksLikeFile(const std::string& arg) {
+    return arg.find('.') != std::string::npos || arg.find('/') != std::string::npos;
+}
+}  // namespace
+
+int run(int argc, char** argv, const StudioEntry* studio) {
+    if (argc < 2) return openStudio(studio, {});
     std::string cmd = argv[1];
     Args rest(argv + 2, argv + argc);
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
@@ -54,7 +72,8 @@ int run(int argc, char** argv) {
         return 0;
     }
     if (cmd == "render") return renderCommand(rest);
-    if (cmd == "demo") return demoCommand(rest);
+    if (cmd == "demo") return demoCommand(rest, studio);
+    if (cmd[0] != '-' && looksLikeFile(cmd)) return openStudio(studio, Args(argv + 1, argv + argc));
     std::fprintf(stderr, "timelight: unknown command '%s' (see timelight --help)\n", cmd.c_str());
     return 2;
 }

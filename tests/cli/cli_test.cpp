@@ -20,9 +20,13 @@ struct CliRun {
     std::string err;
 };
 
-/// CliRun timelight with arguments (shell-quoted by the caller), capturing stderr.
-CliRun timelight(const std::string& args) {
-    std::string cmd = std::string(TL_EXE) + " " + args + " 2>&1 >/dev/null";
+/// CliRun timelight with arguments (shell-quoted by the caller), capturing stderr; headless: as
+/// if no display existed (the suite may run under Xvfb).
+CliRun timelight(const std::string& args, bool headless = false) {
+    std::string cmd;
+    if (headless) cmd = "env -u DISPLAY -u WAYLAND_DISPLAY QT_QPA_PLATFORM= ";
+    cmd += TL_EXE;
+    cmd += " " + args + " 2>&1 >/dev/null";
     CliRun r;
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) return r;
@@ -55,9 +59,14 @@ TEST(Cli, VersionAndHelp) {
     EXPECT_EQ(timelight("--version").status, 0);
     EXPECT_EQ(timelight("--help").status, 0);
     EXPECT_EQ(timelight("render --help").status, 0);
-    CliRun bare = timelight("");
+    // Without a display the bare command (the studio) says so in one line and exits 2.
+    CliRun bare = timelight("", true);
     EXPECT_EQ(bare.status, 2);
-    EXPECT_NE(bare.err.find("usage"), std::string::npos);
+    EXPECT_NE(bare.err.find("no display to open the studio on"), std::string::npos) << bare.err;
+    EXPECT_EQ(std::count(bare.err.begin(), bare.err.end(), '\n'), 1) << bare.err;
+    CliRun file = timelight("shot.json", true);
+    EXPECT_EQ(file.status, 2);
+    EXPECT_NE(file.err.find("timelight render"), std::string::npos) << file.err;
     EXPECT_EQ(timelight("frobnicate").status, 2);
 }
 

@@ -1,0 +1,154 @@
+#include "app/project.h"
+
+#include <QDir>
+#include <QFileInfo>
+#include <QStandardPaths>
+#include <QUuid>
+
+#include <filesystem>
+
+namespace tl::app {
+
+namespace fs = std::filesystem;
+
+Expected<std::unique_ptr<Project>> Project::open(const QString& path) {
+    auto doc = loadDocument(path.toStdString());
+    if (!doc) return doc.error();
+    std::unique_ptr<Project> p(new Project());
+    p->m_path = QFileInfo(path).absoluteFilePath();
+    p->m_mode = QString::fromStdString(doc->mode);
+    p->m_root = doc->root;
+    connect(&p->m_undo, &QUndoStack::cleanChanged, p.get(), [raw = p.get()] { emit raw->modifiedChanged(raw->isModified()); });
+    return p;
+}
+
+std::unique_ptr<Project> Project::create(const QString& mode, const QString& inputPath) {
+    std::unique_ptr<Project> p(new Project());
+    p->m_mode = mode;
+    p->m_untitledId = QUuid::createUuid().toString(QUuid::WithoutBraces).left(8);
+    p->m_root = {{"timelight", kFormatVersion}, {"mode", mode.toStdString()},
+                 {"input", {{"path", QFileInfo(inputPath).absoluteFilePath().toStdString()}}}};
+    connect(&p->m_undo, &QUndoStack::cleanChanged, p.get(), [raw = p.get()] { emit raw->modifiedChanged(raw->isModified()); });
+    return p;
+}
+
+Project::~Project() {
+    // The undo stack's destructor reports a clean change; nobody is listening any more.
+    disconnect(&m_undo, nullptr, this, nullptr);
+}
+
+QString Project::displayName() const { return m_path.isEmpty() ? "Untitled " + m_untitledId : QFileInfo(m_path).fileName(); }
+
+LoadedDocument Project::loaded() const {
+    LoadedDocument d;
+    d.path = m_path.isEmpty() ? displayName().toStdString() : m_path.toStdString();
+    d.folder = m_path.isEmpty() ? fs::current_path() : fs::path(QFileInfo(m_path).absolutePath().toStdString());
+    d.mode = m_mode.toStdString();
+    d.root = m_root;
+    return d;
+}
+
+QString Project::resolve(const QString& mediaPath) const {
+    if (mediaPath.isEmpty()) return {};
+    return QString::fromStdString(loaded().resolve(mediaPath.toStdString()));
+}
+
+QString Project::inputPath() const {
+    auto p = value("/input/path");
+    return p.is_string() ? resolve(QString::fromStdString(p.get<std::string>())) : QString();
+}
+
+ColorSpace Project::inputColorSpace() const {
+    MediaRef ref;
+    auto in = value("/input");
+    if (in.is_object() && readFields(in, ref, loaded().at("/input")).ok()) return ref.effectiveColorSpace();
+    return defaultColorSpaceForPath(inputPath().toStdString());
+}
+
+nlohmann::json Project::value(const std::string& pointer) const {
+    nlohmann::json::json_pointer ptr(pointer);
+    return m_root.contains(ptr) ? m_root.at(ptr) : nlohmann::json();
+}
+
+void Project::setValue(const std::string& pointer, const nlohmann::json& v) {
+    nlohmann::json::json_pointer ptr(pointer);
+    if (v.is_null()) {
+        if (m_root.contains(ptr)) {
+            auto parent = ptr.parent_pointer();
+            m_root.at(parent).erase(ptr.back());
+        }
+    } else {
+        m_root[ptr] = v;
+    }
+    ++m_changesSinceAutosave;
+    emit changed(QString::fromStdString(pointer));
+}
+
+namespace {
+nlohmann::json fieldsOf(const nlohmann::json& root) {
+    nlohmann::json f = root;
+    f.erase("timelight");
+    f.erase("mode");
+    return f;
+}
+}  // namespace
+
+Status Project::save(const QString& path) {
+    const QString target = QFileInfo(path).absoluteFilePath();
+    nlohmann::json root = m_root;
+    if (target != m_path) {
+        // Save As: keep the input pointing at the same media from the new folder.
+        auto in = value("/input/path");
+        if (in.is_string() && !in.get<std::string>().empty())
+            root["input"]["path"] = relativeToProject(inputPath().toStdString(), target.toStdString());
+    }
+    if (Status s = saveDocument(target.toStdString(), m_mode.toStdString(), fieldsOf(root)); !s) return s;
+    removeAutosave();
+    const bool renamed = target != m_path;
+    m_root = root;
+    m_path = target;
+    m_recovered = false;
+    m_changesSinceAutosave = 0;
+    m_undo.setClean();
+    emit modifiedChanged(false);
+    if (renamed) emit pathChanged(m_path);
+    return {};
+}
+
+QString untitledAutosaveFolder() {
+    return QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/autosave";
+}
+
+QString Project::autosavePath() const {
+    if (m_path.isEmpty()) return untitledAutosaveFolder() + "/untitled-" + m_untitledId + ".json";
+    return m_path + ".autosave";
+}
+
+Status Project::autosave() {
+    if (!isModified()) {  // undone back to the saved state: nothing to recover
+        removeAutosave();
+        return {};
+    }
+    if (m_changesSinceAutosave == 0 && QFileInfo::exists(autosavePath())) return {};
+    const QString file = autosavePath();
+    QDir().mkpath(QFileInfo(file).absolutePath());
+    if (Status s = saveDocument(file.toStdString(), m_mode.toStdString(), fieldsOf(m_root)); !s) return s;
+    m_changesSinceAutosave = 0;
+    return {};
+}
+
+void Project::removeAutosave() { QFile::remove(autosavePath()); }
+
+Status Project::recoverFrom(const QString& autosaveFile) {
+    auto doc = loadDocument(autosaveFile.toStdString());
+    if (!doc) return doc.error();
+    m_root = doc->root;
+    m_mode = QString::fromStdString(doc->mode);
+    m_recovered = true;
+    m_changesSinceAutosave = 1;
+    emit changed(QString());
+    emit modifiedChanged(true);
+    return {};
+}
+
+}  // namespace tl::app

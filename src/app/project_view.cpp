@@ -1,0 +1,321 @@
+#include "app/project_view.h"
+
+#include <QAction>
+#include <QComboBox>
+#include <QCryptographicHash>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileInfo>
+#include <QKeyEvent>
+#include <QLabel>
+#include <QPointer>
+#include <QScrollArea>
+#include <QSplitter>
+#include <QStandardPaths>
+#include <QToolBar>
+#include <QVBoxLayout>
+
+#include "app/job.h"
+#include "app/modes.h"
+#include "app/preferences.h"
+#include "app/project.h"
+#include "app/properties_panel.h"
+#include "app/timeline.h"
+#include "app/viewport.h"
+#include "core/color/transfer.h"
+#include "core/document/mode_registry.h"
+#include "core/io/image_io.h"
+
+namespace tl::app {
+
+ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& page, JobRunner* jobs, QWidget* parent)
+    : QWidget(parent), m_project(std::move(project)), m_page(page), m_jobs(jobs) {
+    auto* column = new QVBoxLayout(this);
+    column->setContentsMargins(0, 0, 0, 0);
+    column->setSpacing(0);
+    m_toolBar = new QToolBar;
+    m_toolBar->setIconSize(QSize(16, 16));
+    column->addWidget(m_toolBar);
+
+    auto* split = new QSplitter(Qt::Horizontal);
+    split->setChildrenCollapsible(false);
+    auto* centre = new QWidget;
+    auto* centreColumn = new QVBoxLayout(centre);
+    centreColumn->setContentsMargins(0, 0, 0, 0);
+    centreColumn->setSpacing(0);
+    m_viewport = new Viewport;
+    centreColumn->addWidget(m_viewport, 1);
+    m_timeline = new Timeline;
+    centreColumn->addWidget(m_timeline);
+    split->addWidget(centre);
+
+    auto* side = new QWidget;
+    side->setObjectName("propertiesSide");
+    auto* sideColumn = new QVBoxLayout(side);
+    sideColumn->setContentsMargins(0, 0, 0, 0);
+    sideColumn->setSpacing(0);
+    auto* sideTitle = new QLabel("  Properties");
+    sideTitle->setObjectName("panelTitle");
+    sideColumn->addWidget(sideTitle);
+    m_properties = new PropertiesPanel(m_project.get());
+    m_propertiesScroll = new QScrollArea;
+    m_propertiesScroll->setWidget(m_properties);
+    m_propertiesScroll->setWidgetResizable(true);
+    m_propertiesScroll->setFrameShape(QFrame::NoFrame);
+    sideColumn->addWidget(m_propertiesScroll, 1);
+    m_info = new QLabel;
+    m_info->setWordWrap(true);
+    m_info->setObjectName("inputInfo");
+    m_info->setContentsMargins(10, 8, 10, 8);
+    m_info->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    sideColumn->addWidget(m_info);
+    split->addWidget(side);
+    split->setStretchFactor(0, 1);
+    split->setStretchFactor(1, 0);
+    split->setSizes({900, 300});
+    column->addWidget(split, 1);
+
+    auto* footer = new QWidget;
+    footer->setObjectName("viewerFooter");
+    auto* footerRow = new QHBoxLayout(footer);
+    footerRow->setContentsMargins(8, 2, 8, 2);
+    m_readout = new QLabel(" ");
+    QFont mono("monospace");
+    mono.setStyleHint(QFont::TypeWriter);
+    mono.setPointSizeF(8.5);
+    m_readout->setFont(mono);
+    m_readout->setObjectName("pixelReadout");
+    footerRow->addWidget(m_readout, 1);
+    auto* zoomLabel = new QLabel;
+    zoomLabel->setFont(mono);
+    footerRow->addWidget(zoomLabel);
+    column->addWidget(footer);
+
+    connect(m_viewport, &Viewport::readoutChanged, this, [this](const QString& t) { m_readout->setText(t.isEmpty() ? " " : t); });
+    connect(m_viewport, &Viewport::zoomChanged, zoomLabel, [zoomLabel](double z) { zoomLabel->setText(QString("%1%").arg(z * 100, 0, 'f', z < 0.1 ? 1 : 0)); });
+    connect(m_timeline, &Timeline::frameChanged, this, &ProjectView::showFrame);
+    connect(m_project.get(), &Project::changed, this, &ProjectView::documentChanged);
+    connect(m_project.get(), &Project::modifiedChanged, this, &ProjectView::titleChanged);
+    connect(m_project.get(), &Project::pathChanged, this, &ProjectView::titleChanged);
+
+    m_renderDebounce.setSingleShot(true);
+    m_renderDebounce.setInterval(500);
+    connect(&m_renderDebounce, &QTimer::timeout, this, &ProjectView::renderPreview);
+    connect(m_jobs, &JobRunner::finished, this, [this] {
+        if (m_previewQueued && !m_jobs->isRunning()) m_renderDebounce.start(0);
+    });
+
+    buildToolBar();
+    openInput();
+    if (canRender()) {
+        m_viewport->setCompare(Viewport::Compare::SideBySide);
+        m_compare->setCurrentIndex(2);
+        renderPreview();
+    } else {
+        m_viewport->setPlaceholder(Viewport::B, "The " + m_project->mode() + " engine is not in this build yet: "
+                                                 "the viewer shows the project's input.");
+    }
+}
+
+ProjectView::~ProjectView() {
+    // The page this view sits on may be going too: the project's last signals are not for it.
+    m_project->disconnect(this);
+    disconnect(m_project.get(), nullptr, nullptr, nullptr);
+}
+
+void ProjectView::buildToolBar() {
+    auto add = [&](const QString& text, const QKeySequence& key, const QString& tip, auto slot) {
+        auto* a = new QAction(text, this);
+        a->setShortcut(key);
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        a->setToolTip(tip + (key.isEmpty() ? "" : "  (" + key.toString() + ")"));
+        connect(a, &QAction::triggered, this, slot);
+        addAction(a);
+        return a;
+    };
+    m_toolBar->addWidget(new QLabel("  View "));
+    m_compare = new QComboBox;
+    m_compare->addItems({"A  input", "B  render", "A | B  side by side"});
+    m_compare->setToolTip("What the viewer shows (keys A, B, S; T toggles A and B)");
+    connect(m_compare, &QComboBox::currentIndexChanged, this, [this](int i) {
+        m_viewport->setCompare(i == 0 ? Viewport::Compare::A : i == 1 ? Viewport::Compare::B : Viewport::Compare::SideBySide);
+    });
+    m_toolBar->addWidget(m_compare);
+    m_toolBar->addSeparator();
+    // Plain keys (F, 1, A, B, S, T, the transport keys) are handled in keyPressEvent, so a text or
+    // number field with the focus keeps them.
+    m_toolBar->addAction(add("Fit", QKeySequence(), "Fit the image in the viewer  (F)", [this] { m_viewport->setAutoFit(true); m_viewport->zoomToFit(); }));
+    m_toolBar->addAction(add("1:1", QKeySequence(), "One image pixel per screen pixel  (1)", [this] { m_viewport->zoomOneToOne(); }));
+    m_toolBar->addSeparator();
+    m_toolBar->addWidget(new QLabel("  Exposure "));
+    m_exposure = new QDoubleSpinBox;
+    m_exposure->setRange(-16, 16);
+    m_exposure->setSingleStep(0.5);
+    m_exposure->setDecimals(1);
+    m_exposure->setSuffix(" EV");
+    m_exposure->setToolTip("Display exposure in stops (the image is not changed)");
+    connect(m_exposure, &QDoubleSpinBox::valueChanged, m_viewport, &Viewport::setExposure);
+    m_toolBar->addWidget(m_exposure);
+    m_toolBar->addWidget(new QLabel("  Gamma "));
+    m_gamma = new QDoubleSpinBox;
+    m_gamma->setRange(0.1, 5);
+    m_gamma->setSingleStep(0.1);
+    m_gamma->setDecimals(2);
+    m_gamma->setValue(1.0);
+    m_gamma->setToolTip("Display gamma before the sRGB encode (1: none)");
+    connect(m_gamma, &QDoubleSpinBox::valueChanged, m_viewport, &Viewport::setGamma);
+    m_toolBar->addWidget(m_gamma);
+    m_toolBar->addAction(add("Reset", QKeySequence(), "Exposure 0, gamma 1", [this] { m_exposure->setValue(0); m_gamma->setValue(1); }));
+    m_toolBar->addSeparator();
+    QAction* render = add("Render", QKeySequence("Ctrl+R"), "Render the preview again", [this] { renderPreview(); });
+    render->setEnabled(canRender());
+    m_toolBar->addAction(render);
+
+}
+
+void ProjectView::keyPressEvent(QKeyEvent* e) {
+    if (e->modifiers() & ~(Qt::KeypadModifier | Qt::ShiftModifier)) return QWidget::keyPressEvent(e);
+    switch (e->key()) {
+    case Qt::Key_Space: m_timeline->togglePlay(); break;
+    case Qt::Key_K: m_timeline->stop(); break;
+    case Qt::Key_L: m_timeline->shuttleForward(); break;
+    case Qt::Key_J: m_timeline->shuttleBackward(); break;
+    case Qt::Key_Left: m_timeline->stepFrames(e->modifiers() & Qt::ShiftModifier ? -10 : -1); break;
+    case Qt::Key_Right: m_timeline->stepFrames(e->modifiers() & Qt::ShiftModifier ? 10 : 1); break;
+    case Qt::Key_Home: m_timeline->goToStart(); break;
+    case Qt::Key_End: m_timeline->goToEnd(); break;
+    case Qt::Key_I: m_timeline->setInMark(); break;
+    case Qt::Key_O: m_timeline->setOutMark(); break;
+    case Qt::Key_F: m_viewport->setAutoFit(true); m_viewport->zoomToFit(); break;
+    case Qt::Key_1: m_viewport->zoomOneToOne(); break;
+    case Qt::Key_A: m_compare->setCurrentIndex(0); break;
+    case Qt::Key_B: m_compare->setCurrentIndex(1); break;
+    case Qt::Key_S: m_compare->setCurrentIndex(2); break;
+    case Qt::Key_T: m_compare->setCurrentIndex(m_compare->currentIndex() == 0 ? 1 : 0); break;
+    default: return QWidget::keyPressEvent(e);
+    }
+    e->accept();
+}
+
+void ProjectView::openInput() {
+    m_source.reset();
+    m_inputError.clear();
+    m_shownFrame = -1;
+    const QString path = m_project->inputPath();
+    if (path.isEmpty()) {
+        m_inputError = "The document has no input (/input/path).";
+    } else {
+        auto src = openFrameSource(path.toStdString());
+        if (src) m_source = std::move(*src);
+        else m_inputError = QString::fromStdString(src.error().message);
+    }
+    if (!m_source) {
+        m_viewport->setImage(Viewport::A, nullptr);
+        m_viewport->setPlaceholder(Viewport::A, m_inputError);
+        m_info->setText("<b>Input</b><br>" + m_inputError.toHtmlEscaped());
+        m_timeline->setClip(1, 0);
+        m_timeline->setVisible(m_page.video);
+        return;
+    }
+    const SourceInfo& info = m_source->info();
+    m_info->setText(QString("<b>Input</b> %1<br>%2 × %3, %4 frame%5%6<br>%7, read as %8")
+                        .arg(QFileInfo(path).fileName().toHtmlEscaped())
+                        .arg(info.width).arg(info.height).arg(info.frameCount).arg(info.frameCount == 1 ? "" : "s")
+                        .arg(info.fps > 0 ? QString(", %1 fps").arg(info.fps, 0, 'g', 5) : QString())
+                        .arg(QString::fromStdString(info.description).toHtmlEscaped())
+                        .arg(QString::fromStdString(colorSpaceName(m_project->inputColorSpace()))));
+    m_timeline->setClip(info.frameCount, info.fps);
+    m_timeline->setVisible(m_page.video || info.frameCount > 1);
+    showFrame(m_timeline->frame());
+}
+
+void ProjectView::showFrame(int frame) {
+    if (!m_source) return;
+    const ColorSpace cs = m_project->inputColorSpace();
+    const std::string key = m_source->id() + "|linear-float|" + colorSpaceName(cs);
+    auto f = FrameCache::global().getOrLoad(key, frame, [&]() -> Expected<Image> {
+        auto raw = m_source->read(frame);
+        if (!raw) return raw.error();
+        return toLinearFloat(raw->view(), cs);
+    });
+    if (!f) {
+        emit errorRaised(QString::fromStdString(f.error().message));
+        return;
+    }
+    m_shownFrame = frame;
+    m_viewport->setImage(Viewport::A, *f, QString("A · input · frame %1").arg(frame));
+}
+
+void ProjectView::documentChanged(const QString& pointer) {
+    if (pointer.isEmpty() || pointer.startsWith("/input")) openInput();
+    if (canRender()) m_renderDebounce.start();
+}
+
+bool ProjectView::canRender() const { return findMode(m_project->mode().toStdString()) != nullptr; }
+
+QString ProjectView::previewPath() const {
+    QString folder;
+    if (m_project->path().isEmpty()) folder = QStandardPaths::writableLocation(QStandardPaths::CacheLocation) + "/preview";
+    else folder = QFileInfo(m_project->path()).absolutePath() + "/.timelight-cache/preview";
+    QDir().mkpath(folder);
+    const QString id = QCryptographicHash::hash((m_project->path().isEmpty() ? m_project->displayName() : m_project->path()).toUtf8(),
+                                                QCryptographicHash::Sha1).toHex().left(12);
+    return folder + "/" + QFileInfo(m_project->displayName()).completeBaseName() + "-" + id + ".exr";
+}
+
+bool ProjectView::renderPreview() {
+    const ModeInfo* mode = findMode(m_project->mode().toStdString());
+    if (!mode) return false;
+    if (m_jobs->isRunning()) {
+        // One job at a time: a preview of an older document is not worth finishing.
+        if (m_previewPending) m_jobs->cancel();
+        m_previewQueued = true;
+        return false;
+    }
+    m_previewQueued = false;
+    m_previewPending = true;
+    const LoadedDocument doc = m_project->loaded();
+    const QString out = previewPath();
+    const std::string gpu = Preferences::load().gpuChoice();
+    m_viewport->setPlaceholder(Viewport::B, "Rendering…");
+    return m_jobs->start("Rendering the preview", [mode, doc, out, gpu](Progress& p) -> Status {
+        RenderOptions o;
+        o.quiet = true;
+        o.gpu = gpu;
+        return mode->render(RenderJob{doc, out.toStdString(), o}, p);
+    }, [self = QPointer<ProjectView>(this), this, out](const Status& s) {
+        if (!self) return;
+        m_previewPending = false;
+        if (!s) {
+            if (s.error().kind == ErrorKind::Cancelled) return;
+            m_viewport->setImage(Viewport::B, nullptr);
+            m_viewport->setPlaceholder(Viewport::B, "The render failed: " + QString::fromStdString(s.error().message));
+            return;
+        }
+        auto img = readImage(out.toStdString());
+        if (!img) {
+            m_viewport->setPlaceholder(Viewport::B, QString::fromStdString(img.error().message));
+            return;
+        }
+        auto lin = std::make_shared<const Image>(toLinearFloat(img->view(), ColorSpace::linear()));
+        m_viewport->setImage(Viewport::B, lin, "B · render · " + m_project->mode());
+    });
+}
+
+bool ProjectView::renderTo(const QString& output, std::function<void(const Status&)> done) {
+    const ModeInfo* mode = findMode(m_project->mode().toStdString());
+    if (!mode || m_jobs->isRunning()) return false;
+    const LoadedDocument doc = m_project->loaded();
+    const std::string gpu = Preferences::load().gpuChoice();
+    return m_jobs->start("Rendering " + QFileInfo(output).fileName(), [mode, doc, output, gpu](Progress& p) -> Status {
+        RenderOptions o;
+        o.quiet = true;
+        o.gpu = gpu;
+        return mode->render(RenderJob{doc, output.toStdString(), o}, p);
+    }, [self = QPointer<ProjectView>(this), this, done](const Status& s) {
+        if (self && !s && s.error().kind != ErrorKind::Cancelled) emit errorRaised(QString::fromStdString(s.error().message));
+        if (done) done(s);
+    });
+}
+
+}  // namespace tl::app

@@ -1,0 +1,97 @@
+#pragma once
+// One open project on its mode's page: the skeleton every mode editor shares — a tool bar, the
+// central viewport, a properties panel and, for clips, a timeline. Until a mode's editor lands it
+// is a viewer: slot A shows the project's input at the timeline's frame, slot B the render of the
+// document (its still: the mode's `render` to an EXR in the project's cache folder, on the worker
+// thread, redone after each edit), side by side or as an A/B toggle.
+//
+// Preview renders go to <project folder>/.timelight-cache/preview/ (untitled projects: the user
+// cache folder), one file per project, replaced atomically by each render.
+#include <QTimer>
+#include <QWidget>
+
+#include <memory>
+
+#include "core/cache/frame_cache.h"
+#include "core/io/frame_source.h"
+
+class QAction;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QToolBar;
+class QScrollArea;
+
+namespace tl::app {
+
+class JobRunner;
+class Project;
+class PropertiesPanel;
+class Timeline;
+class Viewport;
+struct StudioMode;
+
+class ProjectView : public QWidget {
+    Q_OBJECT
+public:
+    ProjectView(std::unique_ptr<Project> project, const StudioMode& page, JobRunner* jobs, QWidget* parent = nullptr);
+    ~ProjectView() override;
+
+    Project* project() const { return m_project.get(); }
+    Viewport* viewport() const { return m_viewport; }
+    Timeline* timeline() const { return m_timeline; }
+    PropertiesPanel* properties() const { return m_properties; }
+    /// The input's frame source (null when it failed to open; inputError() says why).
+    FrameSource* source() const { return m_source.get(); }
+    QString inputError() const { return m_inputError; }
+    /// The frame of the input shown in slot A.
+    int shownFrame() const { return m_shownFrame; }
+
+    /// True when the document's mode has a render engine in this build.
+    bool canRender() const;
+    /// Render the document's still into the preview slot (B) on the worker; false when the worker
+    /// is busy (the request is kept and runs when it frees) or the mode has no engine.
+    bool renderPreview();
+    bool previewPending() const { return m_previewPending; }
+    /// Render to a file on the worker, with the progress bar and Cancel; `done` gets the status.
+    bool renderTo(const QString& output, std::function<void(const Status&)> done = {});
+
+signals:
+    void titleChanged();
+    /// An error for the user (the engine's message), for a dialog.
+    void errorRaised(const QString& message);
+
+protected:
+    /// The viewer's and the transport's plain keys, wherever the focus is in this project but in
+    /// a field that takes them itself.
+    void keyPressEvent(QKeyEvent* e) override;
+
+private:
+    void buildToolBar();
+    void openInput();
+    void showFrame(int frame);
+    void documentChanged(const QString& pointer);
+    QString previewPath() const;
+
+    std::unique_ptr<Project> m_project;
+    const StudioMode& m_page;
+    JobRunner* m_jobs;
+    QToolBar* m_toolBar;
+    Viewport* m_viewport;
+    Timeline* m_timeline;
+    PropertiesPanel* m_properties;
+    QScrollArea* m_propertiesScroll;
+    QLabel* m_info;
+    QLabel* m_readout;
+    QComboBox* m_compare;
+    QDoubleSpinBox* m_exposure;
+    QDoubleSpinBox* m_gamma;
+    QTimer m_renderDebounce;
+    std::unique_ptr<FrameSource> m_source;
+    QString m_inputError;
+    int m_shownFrame = -1;
+    bool m_previewPending = false;
+    bool m_previewQueued = false;
+};
+
+}  // namespace tl::app
