@@ -218,12 +218,14 @@ void ProjectView::openInput() {
         return;
     }
     const SourceInfo& info = m_source->info();
-    m_info->setText(QString("<b>Input</b> %1<br>%2 × %3, %4 frame%5%6<br>%7, read as %8")
+    m_info->setText(QString("<b>Input</b> %1<br>%2 × %3, %4 frame%5%6<br>%7, read as %8<br>%9")
                         .arg(QFileInfo(path).fileName().toHtmlEscaped())
                         .arg(info.width).arg(info.height).arg(info.frameCount).arg(info.frameCount == 1 ? "" : "s")
                         .arg(info.fps > 0 ? QString(", %1 fps").arg(info.fps, 0, 'g', 5) : QString())
                         .arg(QString::fromStdString(info.description).toHtmlEscaped())
-                        .arg(QString::fromStdString(colorSpaceName(m_project->inputColorSpace()))));
+                        .arg(QString::fromStdString(colorSpaceName(m_project->inputColorSpace())))
+                        .arg(canRender() ? "<b>Render</b> the " + m_project->mode() + " engine: the document's still, in B"
+                                         : "<b>Render</b> the " + m_project->mode() + " engine is not in this build yet"));
     m_timeline->setClip(info.frameCount, info.fps);
     m_timeline->setVisible(m_page.video || info.frameCount > 1);
     showFrame(m_timeline->frame());

@@ -2,6 +2,7 @@
 // viewport draws the pass's output texture as it is, without a read-back.
 #include <gtest/gtest.h>
 
+#include <QPainter>
 #include <QTest>
 
 #include <cmath>
@@ -77,6 +78,35 @@ TEST(QtGlContext, AComputePassOutputIsShownWithoutAReadBack) {
             }
         }
     EXPECT_LE(worst, 1) << "the pass's texture, drawn by the viewport, is the weighted sum";
+}
+
+}  // namespace tl
+
+namespace tl {
+
+TEST(Viewport, OverlayHooksDrawInImageCoordinates) {
+    SKIP_WITHOUT_DISPLAY();
+    Viewport view;
+    view.resize(300, 200);
+    view.show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(&view));
+    auto img = std::make_shared<Image>(80, 60, 3, PixelType::Float);
+    view.setImage(Viewport::A, img);
+    view.zoomOneToOne();
+    int calls = 0;
+    const int id = view.addOverlay([&](QPainter& p, const QTransform& t) {
+        ++calls;
+        p.fillRect(t.mapRect(QRectF(10, 10, 10, 10)), QColor(255, 0, 0));
+    });
+    QImage shot = view.grab().toImage();
+    EXPECT_GT(calls, 0);
+    const QPointF inside = view.imageToWidget().map(QPointF(15, 15));
+    const QPointF outside = view.imageToWidget().map(QPointF(40, 40));
+    EXPECT_EQ(QColor(shot.pixel(inside.toPoint())), QColor(255, 0, 0));
+    EXPECT_EQ(QColor(shot.pixel(outside.toPoint())), QColor(0, 0, 0));  // the image: linear 0 is black
+    view.removeOverlay(id);
+    shot = view.grab().toImage();
+    EXPECT_EQ(QColor(shot.pixel(inside.toPoint())), QColor(0, 0, 0));
 }
 
 }  // namespace tl

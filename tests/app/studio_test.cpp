@@ -25,6 +25,8 @@
 #include "app_test.h"
 #include "core/color/transfer.h"
 #include "core/document/document.h"
+#include "core/document/mode_registry.h"
+#include "core/progress.h"
 #include "core/io/frame_source.h"
 #include "core/io/image_io.h"
 #include "core/io/video.h"
@@ -421,6 +423,35 @@ TEST(Studio, ScreenshotsOfEachModePage) {
     QTest::qWait(80);
     ASSERT_TRUE(empty->grab().save(QString::fromStdString((out / "studio-empty.png").string())));
     empty->close();
+}
+
+TEST(Studio, OpensTheDemoProjectsWithTheirRenders) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    Studio s;
+    int opened = 0;
+    SilentProgress progress;
+    for (const ModeInfo* mode : registeredModes()) {
+        if (!mode->makeDemo) continue;
+        auto projects = mode->makeDemo(dir.path() / "projects", progress);
+        ASSERT_TRUE(projects.ok()) << projects.error().message;
+        for (const DemoProject& p : *projects) {
+            ProjectView* v = s.window->openFile(QString::fromStdString(p.project));
+            ASSERT_NE(v, nullptr) << s.errors.join("; ").toStdString();
+            settle(*s.window);
+            EXPECT_TRUE(v->viewport()->hasImage(Viewport::A));
+            EXPECT_TRUE(v->viewport()->hasImage(Viewport::B)) << p.project << ": the render is shown";
+            ++opened;
+        }
+    }
+    EXPECT_GE(opened, 2);
+    ProjectView* first = s.window->page("shutter")->views().value(0);
+    ASSERT_NE(first, nullptr);
+    s.window->page("shutter")->setCurrentView(first);
+    first->timeline()->setFrame(20);
+    QTest::qWait(120);
+    ASSERT_TRUE(s.window->grab().save(QString::fromStdString((artifactDir() / "studio-demo.png").string())));
+    EXPECT_TRUE(s.errors.isEmpty()) << s.errors.join("; ").toStdString();
 }
 
 }  // namespace tl
