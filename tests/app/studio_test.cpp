@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QMimeData>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTest>
@@ -14,6 +15,8 @@
 #include <filesystem>
 
 #include "app/job.h"
+#include "app/preferences.h"
+#include "core/cache/frame_cache.h"
 #include "app/main_window.h"
 #include "app/mode_page.h"
 #include "app/modes.h"
@@ -423,6 +426,52 @@ TEST(Studio, ScreenshotsOfEachModePage) {
     QTest::qWait(80);
     ASSERT_TRUE(empty->grab().save(QString::fromStdString((out / "studio-empty.png").string())));
     empty->close();
+}
+
+TEST(Studio, DroppedFilesOpenAndJoinTheRecentFiles) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    writePngSequence(dir, 12);
+    const std::string project = writeMixProject(dir, 8);
+    ASSERT_TRUE(writeImage(dir.file("photo.png"), patternFrame(0)).ok());
+    Studio s;
+    QMimeData mime;
+    mime.setUrls({QUrl::fromLocalFile(QString::fromStdString(project)), QUrl::fromLocalFile(QString::fromStdString(dir.file("photo.png")))});
+    QDragEnterEvent enter(QPoint(200, 200), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(s.window.get(), &enter);
+    EXPECT_TRUE(enter.isAccepted());
+    QDropEvent drop(QPointF(200, 200), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(s.window.get(), &drop);
+    settle(*s.window);
+    EXPECT_EQ(s.window->page("shutter")->views().size(), 1);
+    EXPECT_EQ(s.window->page("motionblur")->views().size(), 1);
+    const QStringList recent = s.window->recentFiles();
+    ASSERT_GE(recent.size(), 2);
+    EXPECT_EQ(recent[0], QString::fromStdString(dir.file("photo.png")));
+    EXPECT_EQ(recent[1], QString::fromStdString(project));
+    // Opening a project that is open already shows it rather than opening it twice.
+    EXPECT_EQ(s.window->openFile(QString::fromStdString(project)), s.window->page("shutter")->views().value(0));
+    EXPECT_EQ(s.window->page("shutter")->views().size(), 1);
+}
+
+TEST(Studio, PreferencesPersistAndSetTheCacheBudget) {
+    SKIP_WITHOUT_DISPLAY();
+    const std::size_t before = FrameCache::global().budget();
+    app::Preferences p = app::Preferences::load();
+    EXPECT_EQ(p.autosaveSeconds, 60);  // the default: every minute
+    p.cacheMiB = 64;
+    p.gpu = false;
+    p.stillFormat = "png";
+    p.save();
+    const app::Preferences q = app::Preferences::load();
+    EXPECT_EQ(q.cacheMiB, 64);
+    EXPECT_FALSE(q.gpu);
+    EXPECT_EQ(q.gpuChoice(), "none");
+    EXPECT_EQ(q.stillFormat, "png");
+    q.apply();
+    EXPECT_EQ(FrameCache::global().budget(), std::size_t(64) << 20);
+    FrameCache::global().setBudget(before);
+    app::Preferences{}.save();
 }
 
 TEST(Studio, OpensTheDemoProjectsWithTheirRenders) {
