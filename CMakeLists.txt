@@ -26,7 +26,9 @@ endif()
 # a chunked render is bit-identical to a whole one whatever the thread count.
 add_compile_options(-fPIC -Wall -Wextra -Wpedantic -Wno-missing-field-initializers -ffp-contract=off)
 if(TL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports false -Wmaybe-uninitialized in <regex> under the sanitizers.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
