@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite: set up, build (Release), run every test through ctest, then build the
-# core layer's tests with AddressSanitizer + UndefinedBehaviorSanitizer and run them too.
+# tests of core/ and the CPU solvers with AddressSanitizer + UndefinedBehaviorSanitizer and run them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -17,7 +17,7 @@ echo "== tests (Release) =="
 echo "== tests (studio, under Xvfb) =="
 (cd build && xvfb-run -a -s "-screen 0 1920x1080x24" ctest --output-on-failure --timeout 600 -L app)
 
-echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer: core) =="
+echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer: core, solvers) =="
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTL_SANITIZE=ON -DTL_CORE_ONLY=ON > build-asan.log 2>&1 \
   || { cat build-asan.log; exit 1; }
 rm -f build-asan.log
