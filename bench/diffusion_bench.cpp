@@ -26,11 +26,11 @@
 #include <ctime>
 
 #include "core/parallel.h"
-#include "solvers/diffusion.cpp"
-#include "solvers/multigrid.cpp"
-#include "solvers/reference.cpp"
+#include "solvers/diffusion.h"
+#include "solvers/multigrid.h"
+#include "solvers/reference.h"
 #include "gpu/select.h"
-#include "solvers/gpu/diffusion.cpp"
+#include "solvers/gpu/diffusion.h"
 
 namespace {
 
@@ -230,11 +230,7 @@ void BM_DiffusionPlainJacobi(benchmark::State& state) {
                 for (int ch = 0; ch < 4; ++ch)
                     u.at<float>(x, y, ch) = fixed[std::size_t(y) * w + x] ? c.problem.constraints.at<float>(x, y, ch) : 0.0f;
         state.ResumeTiming();
-        const std::ptrdiff_t s = std::ptrdiff_t(u.stride() / sizeof(float));
-        for (int k = 0; k < sweeps; k += 2) {
-            mg::jacobiFine<4>(u.row<float>(0), s, scratch.row<float>(0), s, fixed.data(), w, h);
-            mg::jacobiFine<4>(scratch.row<float>(0), s, u.row<float>(0), s, fixed.data(), w, h);
-        }
+        mg::plainJacobi(u.view(), scratch.view(), fixed.data(), sweeps);
         benchmark::ClobberMemory();
     }
     state.SetLabel(std::to_string(w) + "x" + std::to_string(h) + "x4, " + std::to_string(sweeps) + " sweeps, " +

@@ -19,9 +19,9 @@
 #include <string>
 
 #include "core/parallel.h"
-#include "solvers/diffusion.cpp"
-#include "solvers/multigrid.cpp"
-#include "solvers/poisson.cpp"
+#include "solvers/diffusion.h"
+#include "solvers/multigrid.h"
+#include "solvers/poisson.h"
 
 namespace {
 

@@ -665,4 +665,26 @@ double relativeResidual(const Field& f, float epsilon) {
     });
 }
 
+namespace {
+template <int C>
+void plainJacobiOf(ImageView u, ImageView scratch, const std::uint8_t* fixed, int sweeps) {
+    const std::ptrdiff_t su = std::ptrdiff_t(u.stride() / sizeof(float));
+    const std::ptrdiff_t ss = std::ptrdiff_t(scratch.stride() / sizeof(float));
+    for (int k = 0; k < sweeps; k += 2) {
+        jacobiFine<C>(u.row<float>(0), su, scratch.row<float>(0), ss, fixed, u.width(), u.height());
+        jacobiFine<C>(scratch.row<float>(0), ss, u.row<float>(0), su, fixed, u.width(), u.height());
+    }
+}
+}  // namespace
+
+void plainJacobi(ImageView u, ImageView scratch, const std::uint8_t* fixed, int sweeps) {
+    switch (u.channels()) {
+        case 1: plainJacobiOf<1>(u, scratch, fixed, sweeps); break;
+        case 2: plainJacobiOf<2>(u, scratch, fixed, sweeps); break;
+        case 3: plainJacobiOf<3>(u, scratch, fixed, sweeps); break;
+        case 4: plainJacobiOf<4>(u, scratch, fixed, sweeps); break;
+        default: break;
+    }
+}
+
 }  // namespace tl::solvers::mg

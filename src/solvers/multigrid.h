@@ -23,6 +23,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/image/image.h"
 #include "core/progress.h"
 
 namespace tl::solvers::mg {
@@ -63,5 +64,11 @@ CycleResult vcycles(const Field& f, const CycleSettings& s, Progress& progress);
 
 /// The worst channel's ‖r(u)‖ / ‖r(u with free cells 0)‖ (0 when the denominator is 0).
 double relativeResidual(const Field& f, float epsilon);
+
+/// Plain Jacobi on the finest level only, the baseline the multigrid pass is measured against
+/// (bench/diffusion_bench): `sweeps` (rounded up to even) sweeps of u ← the mean of its four
+/// neighbours at free pixels, ping-ponging between u and scratch (same spec, Float, 1–4
+/// channels); constraints (fixed != 0, one byte a pixel) keep their values.
+void plainJacobi(ImageView u, ImageView scratch, const std::uint8_t* fixed, int sweeps);
 
 }  // namespace tl::solvers::mg
