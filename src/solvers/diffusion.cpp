@@ -1,5 +1,6 @@
 #include "solvers/diffusion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -14,16 +15,28 @@ std::string shape(ConstImageView v) {
     return std::to_string(v.width()) + "x" + std::to_string(v.height()) + "x" + std::to_string(v.channels());
 }
 
-/// Copy src (any type) into a Float image of its shape.
-void toFloat(ConstImageView src, ImageView dst) {
-    if (src.type() == PixelType::Float) {
-        copyPixels(src, dst);
-        return;
+/// Row y of src (any sample type) as float into dst (integers normalized to 0…1).
+void rowToFloat(ConstImageView src, int y, float* dst) {
+    const int n = src.width() * src.channels();
+    switch (src.type()) {
+        case PixelType::U8: {
+            const auto* r = src.row<std::uint8_t>(y);
+            for (int i = 0; i < n; ++i) dst[i] = r[i] * (1.0f / 255.0f);
+            break;
+        }
+        case PixelType::U16: {
+            const auto* r = src.row<std::uint16_t>(y);
+            for (int i = 0; i < n; ++i) dst[i] = r[i] * (1.0f / 65535.0f);
+            break;
+        }
+        case PixelType::Half: {
+            const auto* r = src.row<half>(y);
+            for (int i = 0; i < n; ++i) dst[i] = float(r[i]);
+            break;
+        }
+        case PixelType::Float: std::copy_n(src.row<float>(y), n, dst); break;
     }
-    Image f = convert(src, PixelType::Float);
-    copyPixels(f.view(), dst);
 }
-
 }  // namespace
 
 std::vector<std::uint8_t> constraintMap(ConstImageView mask) {
@@ -66,14 +79,17 @@ Expected<DiffusionInput> prepareDiffusion(ConstImageView mask, ConstImageView co
                                shape(mask) + " and " + shape(constraints));
     const int w = constraints.width(), h = constraints.height(), ch = constraints.channels();
     DiffusionInput in;
-    in.values = Image(w, h, ch, PixelType::Float);
+    // One parallel pass over the constraints: copy them as float (into memory not zeroed first,
+    // as every sample is written) and find the first non-finite constraint of each row.
+    in.values = Image::uninitialized(ImageSpec{w, h, ch, PixelType::Float});
     if (in.values.empty()) return in;
-    toFloat(constraints, in.values.view());
     in.fixed = constraintMap(mask);
     std::vector<int> badColumn(h, -1);  // per row, the first non-finite constraint
+    ImageView values = in.values.view();
     parallelFor(h, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
-            const float* r = in.values.row<float>(y);
+            float* r = values.row<float>(y);
+            rowToFloat(constraints, y, r);
             const std::uint8_t* fr = in.fixed.data() + std::size_t(y) * w;
             for (int x = 0; x < w && badColumn[y] < 0; ++x) {
                 if (!fr[x]) continue;

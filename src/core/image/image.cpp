@@ -30,7 +30,11 @@ const char* pixelTypeName(PixelType t) {
 
 void Image::FreeAligned::operator()(std::byte* p) const { std::free(p); }
 
-Image::Image(const ImageSpec& spec) : m_spec(spec) {
+Image::Image(const ImageSpec& spec) : Image(spec, true) {}
+
+Image Image::uninitialized(const ImageSpec& spec) { return Image(spec, false); }
+
+Image::Image(const ImageSpec& spec, bool zeroFill) : m_spec(spec) {
     if (spec.empty()) {
         m_spec = ImageSpec{0, 0, spec.channels, spec.type};
         return;
@@ -40,7 +44,7 @@ Image::Image(const ImageSpec& spec) : m_spec(spec) {
     std::size_t bytes = m_stride * static_cast<std::size_t>(spec.height);
     auto* p = static_cast<std::byte*>(std::aligned_alloc(kAlign, bytes));
     if (!p) throw std::bad_alloc();
-    std::memset(p, 0, bytes);
+    if (zeroFill) std::memset(p, 0, bytes);
     m_data.reset(p);
 }
 

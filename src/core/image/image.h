@@ -97,6 +97,9 @@ public:
     Image() = default;
     /// Allocates width × height × channels samples, zero-filled.
     explicit Image(const ImageSpec& spec);
+    /// Allocates without filling, for a producer that writes every sample itself (saves a pass
+    /// over memory on large frames); the padding at row ends is left as it is too.
+    static Image uninitialized(const ImageSpec& spec);
     Image(int width, int height, int channels, PixelType type)
         : Image(ImageSpec{width, height, channels, type}) {}
 
@@ -132,6 +135,7 @@ public:
 
 private:
     struct FreeAligned { void operator()(std::byte* p) const; };
+    Image(const ImageSpec& spec, bool zeroFill);
     ImageSpec m_spec;
     std::size_t m_stride = 0;
     std::unique_ptr<std::byte[], FreeAligned> m_data;

@@ -64,3 +64,16 @@ TEST(Image, IdenticalComparesValuesNotPadding) {
 }
 
 }  // namespace tl
+
+namespace tl {
+
+TEST(Image, UninitializedHasTheSpecAndAlignedRows) {
+    Image img = Image::uninitialized(ImageSpec{33, 7, 4, PixelType::Float});
+    EXPECT_EQ(img.spec(), (ImageSpec{33, 7, 4, PixelType::Float}));
+    EXPECT_EQ(img.stride() % 64, 0u);
+    img.at<float>(32, 6, 3) = 1.5f;
+    EXPECT_EQ(img.at<float>(32, 6, 3), 1.5f);
+    EXPECT_TRUE(Image::uninitialized(ImageSpec{0, 5, 1, PixelType::U8}).empty());
+}
+
+}  // namespace tl
