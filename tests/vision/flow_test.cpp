@@ -16,37 +16,14 @@
 #include "core/io/frame_source.h"
 #include "core/io/image_io.h"
 #include "support/test_support.h"
+#include "vision/wave_texture.h"
 #include "vision/flow.h"
 #include "vision/flow_cache.h"
 
 namespace tl::vision {
 namespace {
 
-// A band-limited procedural texture (a sum of plane waves, periods 6–40 px), exact at any
-// sub-pixel position, so moved copies have a known flow. Linear values in about 0.05–0.85.
-class Texture {
-public:
-    explicit Texture(std::uint32_t seed, int waves = 32) {
-        std::uint32_t s = seed * 2654435761u + 12345u;
-        auto uniform = [&] {
-            s = s * 1664525u + 1013904223u;
-            return float(s >> 8) / float(1u << 24);
-        };
-        for (int i = 0; i < waves; ++i) {
-            const float period = 6.0f + 34.0f * uniform(), angle = 6.2831853f * uniform();
-            m_waves.push_back({std::cos(angle) / period, std::sin(angle) / period, 6.2831853f * uniform()});
-        }
-    }
-    float operator()(float x, float y) const {
-        float v = 0.0f;
-        for (const Wave& w : m_waves) v += std::sin(6.2831853f * (w.fx * x + w.fy * y) + w.phase);
-        return 0.45f + 0.4f * v / std::sqrt(float(m_waves.size())) / 1.6f;
-    }
-
-private:
-    struct Wave { float fx, fy, phase; };
-    std::vector<Wave> m_waves;
-};
+using Texture = tl::test::WaveTexture;  // tests/vision/wave_texture.h
 
 // A 1-channel float frame whose pixel (x, y) shows tex at source(x, y).
 template <class Source>
