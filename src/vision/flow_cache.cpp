@@ -1,13 +1,9 @@
 #include "vision/flow_cache.h"
 
-#include <condition_variable>
 #include <cstdlib>
-#include <exception>
-#include <list>
-#include <mutex>
-#include <optional>
 #include <string_view>
-#include <unordered_map>
+
+#include "core/cache/budgeted_cache.h"
 
 namespace tl::vision {
 
@@ -35,99 +31,22 @@ Key makeKey(const std::string& clipId, int from, int to, const DisFlowParams& p,
     return {clipId, from, to, flowParamsKey(p) + "|" + colorSpaceName(cs)};
 }
 
-struct InFlight {
-    std::condition_variable done;
-    bool finished = false;
-    std::optional<Expected<FlowPtr>> result;
-};
-
 }  // namespace
 
 struct FlowCache::Impl {
-    struct Entry {
-        FlowPtr flow;
-        std::size_t bytes = 0;
-        std::list<Key>::iterator lru;  // front: most recent
-    };
-
-    mutable std::mutex mutex;
-    std::size_t budget = 0;
-    std::size_t used = 0;
-    std::size_t hits = 0;
-    std::size_t misses = 0;
-    std::uint64_t generation = 0;  // bumped by clear() and erase(): computes begun before are not inserted
-    std::list<Key> lru;
-    std::unordered_map<Key, Entry, KeyHash> entries;
-    std::unordered_map<Key, std::shared_ptr<InFlight>, KeyHash> inFlight;
-
-    void evictTo(std::size_t limit) {  // requires the lock
-        while (used > limit && !lru.empty()) {
-            auto it = entries.find(lru.back());
-            used -= it->second.bytes;
-            entries.erase(it);
-            lru.pop_back();
-        }
-    }
-    void touch(Entry& e) { lru.splice(lru.begin(), lru, e.lru); }
-    void insert(const Key& key, FlowPtr flow) {
-        const std::size_t bytes = flow->byteSize();
-        if (bytes > budget) return;
-        evictTo(budget - bytes);
-        lru.push_front(key);
-        entries.emplace(key, Entry{std::move(flow), bytes, lru.begin()});
-        used += bytes;
-    }
+    explicit Impl(std::size_t budget) : cache(budget) {}
+    BudgetedCache<Key, FlowPair, KeyHash> cache;
 };
 
-FlowCache::FlowCache(std::size_t budgetBytes) : m_impl(std::make_unique<Impl>()) { m_impl->budget = budgetBytes; }
+FlowCache::FlowCache(std::size_t budgetBytes) : m_impl(std::make_unique<Impl>(budgetBytes)) {}
 FlowCache::~FlowCache() = default;
 
 Expected<FlowPtr> FlowCache::getOrCompute(const std::string& clipId, int from, int to, const DisFlowParams& p,
                                           const ColorSpace& cs, const std::function<Expected<FlowPair>()>& compute) {
-    const Key key = makeKey(clipId, from, to, p, cs);
-    std::shared_ptr<InFlight> flight;
-    std::uint64_t generation = 0;
-    {
-        std::unique_lock lock(m_impl->mutex);
-        if (auto it = m_impl->entries.find(key); it != m_impl->entries.end()) {
-            ++m_impl->hits;
-            m_impl->touch(it->second);
-            return it->second.flow;
-        }
-        if (auto it = m_impl->inFlight.find(key); it != m_impl->inFlight.end()) {
-            std::shared_ptr<InFlight> other = it->second;
-            ++m_impl->hits;
-            other->done.wait(lock, [&] { return other->finished; });
-            return *other->result;
-        }
-        ++m_impl->misses;
-        flight = std::make_shared<InFlight>();
-        m_impl->inFlight.emplace(key, flight);
-        generation = m_impl->generation;
-    }
-
-    // Unlocked: a 1080p pair takes a fraction of a second and other pairs must stay available.
-    std::optional<Expected<FlowPtr>> result;
-    std::exception_ptr thrown;
-    try {
-        Expected<FlowPair> computed = compute();
-        if (computed) result.emplace(std::make_shared<const FlowPair>(std::move(computed).value()));
-        else result.emplace(computed.error());
-    } catch (...) {
-        thrown = std::current_exception();
-        result.emplace(Error::internal("optical flow between frames " + std::to_string(from) + " and " +
-                                       std::to_string(to) + " of " + quoted(clipId) + " failed with an exception."));
-    }
-    {
-        std::lock_guard lock(m_impl->mutex);
-        if (result->ok() && generation == m_impl->generation) m_impl->insert(key, result->value());
-        m_impl->inFlight.erase(key);
-        flight->result = result;
-        flight->finished = true;
-    }
-    flight->done.notify_all();
-    if (thrown) std::rethrow_exception(thrown);
-    return std::move(*result);
+    return m_impl->cache.getOrLoad(makeKey(clipId, from, to, p, cs), compute, [&] {
+        return "optical flow between frames " + std::to_string(from) + " and " + std::to_string(to) + " of " +
+               quoted(clipId);
+    });
 }
 
 Expected<FlowPtr> FlowCache::get(FrameSource& clip, int from, int to, const DisFlowParams& p, const ColorSpace& cs,
@@ -142,62 +61,17 @@ Expected<FlowPtr> FlowCache::get(FrameSource& clip, int from, int to, const DisF
 }
 
 FlowPtr FlowCache::find(const std::string& clipId, int from, int to, const DisFlowParams& p, const ColorSpace& cs) {
-    std::lock_guard lock(m_impl->mutex);
-    auto it = m_impl->entries.find(makeKey(clipId, from, to, p, cs));
-    if (it == m_impl->entries.end()) {
-        ++m_impl->misses;
-        return nullptr;
-    }
-    ++m_impl->hits;
-    m_impl->touch(it->second);
-    return it->second.flow;
+    return m_impl->cache.find(makeKey(clipId, from, to, p, cs));
 }
-
-std::size_t FlowCache::budget() const {
-    std::lock_guard lock(m_impl->mutex);
-    return m_impl->budget;
-}
-void FlowCache::setBudget(std::size_t bytes) {
-    std::lock_guard lock(m_impl->mutex);
-    m_impl->budget = bytes;
-    m_impl->evictTo(bytes);
-}
-std::size_t FlowCache::bytesUsed() const {
-    std::lock_guard lock(m_impl->mutex);
-    return m_impl->used;
-}
-std::size_t FlowCache::entryCount() const {
-    std::lock_guard lock(m_impl->mutex);
-    return m_impl->entries.size();
-}
-std::size_t FlowCache::hits() const {
-    std::lock_guard lock(m_impl->mutex);
-    return m_impl->hits;
-}
-std::size_t FlowCache::misses() const {
-    std::lock_guard lock(m_impl->mutex);
-    return m_impl->misses;
-}
-void FlowCache::clear() {
-    std::lock_guard lock(m_impl->mutex);
-    m_impl->entries.clear();
-    m_impl->lru.clear();
-    m_impl->used = 0;
-    ++m_impl->generation;
-}
+std::size_t FlowCache::budget() const { return m_impl->cache.budget(); }
+void FlowCache::setBudget(std::size_t bytes) { m_impl->cache.setBudget(bytes); }
+std::size_t FlowCache::bytesUsed() const { return m_impl->cache.bytesUsed(); }
+std::size_t FlowCache::entryCount() const { return m_impl->cache.entryCount(); }
+std::size_t FlowCache::hits() const { return m_impl->cache.hits(); }
+std::size_t FlowCache::misses() const { return m_impl->cache.misses(); }
+void FlowCache::clear() { m_impl->cache.clear(); }
 void FlowCache::erase(const std::string& clipId) {
-    std::lock_guard lock(m_impl->mutex);
-    for (auto it = m_impl->lru.begin(); it != m_impl->lru.end();) {
-        if (it->clip != clipId) {
-            ++it;
-            continue;
-        }
-        auto e = m_impl->entries.find(*it);
-        m_impl->used -= e->second.bytes;
-        m_impl->entries.erase(e);
-        it = m_impl->lru.erase(it);
-    }
-    ++m_impl->generation;
+    m_impl->cache.eraseIf([&](const Key& k) { return k.clip == clipId; });
 }
 
 FlowCache& FlowCache::global() {
