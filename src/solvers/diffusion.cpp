@@ -113,22 +113,19 @@ Expected<Image> diffuse(ConstImageView mask, ConstImageView constraints, const D
     Image out = std::move(prepared->values);
     const std::vector<std::uint8_t> fixed = std::move(prepared->fixed);
     if (out.empty()) return out;
-    const int w = out.width(), h = out.height(), ch = out.channels();
-
-    mg::Field f;
-    f.data = out.row<float>(0);
-    f.stride = std::ptrdiff_t(out.stride() / sizeof(float));
-    f.width = w;
-    f.height = h;
-    f.channels = ch;
-    f.fixed = fixed.data();
-
+    const mg::Field f = mg::fieldOf(out.view(), fixed.data());
     mg::PassSettings ps;
     ps.jacobiSmall = params.jacobiSmall;
     ps.jacobiLarge = params.jacobiLarge;
     ps.smallSize = params.smallLevelSize;
     if (!mg::shutterDiffusionPass(f, ps, progress)) return Error::cancelled();
+    if (Status s = finishDiffusion(out.view(), fixed, params, progress, stats); !s) return s.error();
+    return out;
+}
 
+Status finishDiffusion(ImageView values, const std::vector<std::uint8_t>& fixed, const DiffusionParams& params,
+                       Progress& progress, DiffusionStats* stats) {
+    const mg::Field f = mg::fieldOf(values, fixed.data());
     DiffusionStats st;
     if (params.converged) {
         mg::CycleSettings cs;
@@ -142,7 +139,7 @@ Expected<Image> diffuse(ConstImageView mask, ConstImageView constraints, const D
         st.relativeResidual = mg::relativeResidual(f, 0.0f);
     }
     if (stats) *stats = st;
-    return out;
+    return {};
 }
 
 }  // namespace tl::solvers

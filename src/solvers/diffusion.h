@@ -79,4 +79,9 @@ struct DiffusionInput {
 };
 Expected<DiffusionInput> prepareDiffusion(ConstImageView mask, ConstImageView constraints);
 
+/// After the coarse-to-fine pass (CPU or GPU) has filled `values`: the V-cycles when
+/// params.converged, and the stats when asked for. Cancelled → Error::cancelled().
+Status finishDiffusion(ImageView values, const std::vector<std::uint8_t>& fixed, const DiffusionParams& params,
+                       Progress& progress, DiffusionStats* stats);
+
 }  // namespace tl::solvers

@@ -37,6 +37,12 @@ struct Field {
     const std::uint8_t* fixed = nullptr;
 };
 
+/// The field over a Float image (1–4 channels) and its constraint flags (one byte a pixel).
+inline Field fieldOf(ImageView values, const std::uint8_t* fixed) {
+    return Field{values.row<float>(0), std::ptrdiff_t(values.stride() / sizeof(float)), values.width(),
+                 values.height(), values.channels(), fixed};
+}
+
 struct PassSettings {
     int jacobiSmall = 6;   // Jacobi iterations on levels up to smallSize × smallSize
     int jacobiLarge = 2;   // ... and on larger levels

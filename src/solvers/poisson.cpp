@@ -69,13 +69,7 @@ Expected<Image> poissonFill(ConstImageView image, ConstImageView mask, ConstImag
         }
     }
 
-    mg::Field f;
-    f.data = d.row<float>(0);
-    f.stride = std::ptrdiff_t(d.stride() / sizeof(float));
-    f.width = bw;
-    f.height = bh;
-    f.channels = ch;
-    f.fixed = fixed.data();
+    const mg::Field f = mg::fieldOf(d.view(), fixed.data());
     if (!mg::shutterDiffusionPass(f, mg::PassSettings{}, progress)) return Error::cancelled();
     mg::CycleSettings cs;
     cs.epsilon = params.epsilon;

@@ -172,26 +172,7 @@ Expected<Image> DiffusionPass::run(ConstImageView mask, ConstImageView constrain
     if (Status s = glErrors("the diffusion pass"); !s) return s.error();
     if (!progress.step("diffusion", ++done, total)) return Error::cancelled();
 
-    DiffusionStats st;
-    mg::Field f;
-    f.data = out.row<float>(0);
-    f.stride = std::ptrdiff_t(out.stride() / sizeof(float));
-    f.width = w;
-    f.height = h;
-    f.channels = out.channels();
-    f.fixed = fixed.data();
-    if (params.converged) {
-        mg::CycleSettings cs;
-        cs.tolerance = params.tolerance;
-        cs.maxCycles = params.maxCycles;
-        const mg::CycleResult r = mg::vcycles(f, cs, progress);
-        if (r.cancelled) return Error::cancelled();
-        st.cycles = r.cycles;
-        st.relativeResidual = r.relativeResidual;
-    } else if (stats) {
-        st.relativeResidual = mg::relativeResidual(f, 0.0f);
-    }
-    if (stats) *stats = st;
+    if (Status s = finishDiffusion(out.view(), fixed, params, progress, stats); !s) return s.error();
     return out;
 }
 

@@ -56,8 +56,9 @@ TEST_F(GpuFixture, DiffusionKeepsConstraintsAndConverges) {
     EXPECT_LT(stats.relativeResidual, 1e-6);
     for (int y = 0; y < 90; ++y)
         for (int x = 0; x < 160; ++x)
-            if (p.mask.at<std::uint8_t>(x, y))
+            if (p.mask.at<std::uint8_t>(x, y)) {
                 for (int c = 0; c < 4; ++c) ASSERT_EQ(g->at<float>(x, y, c), p.constraints.at<float>(x, y, c));
+            }
     EXPECT_IMAGES_NEAR(cpu(p.mask, p.constraints, params), *g, 1e-4f);
 }
 
