@@ -11,6 +11,9 @@ packages=(
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev ffmpeg  # movies
   libosmesa6-dev libglfw3-dev python3-glad                        # GPU: headless, desktop, loader
   libglm-dev libeigen3-dev nlohmann-json3-dev
+  librsvg2-dev                                                    # SVG drawings as light-painting input
+  libcgal-dev libgmp-dev libmpfr-dev                              # 3D Delaunay (light sculpting)
+  gegl                                                            # a peer the motion-blur benchmark times
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth                                                      # the studio's tests (a virtual display)
   libgl1-mesa-dri qt6-qpa-plugins                                 # Qt's X11 platform, Mesa's GLX under Xvfb

@@ -4,7 +4,13 @@ list(FILTER cli_srcs EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(tl_cli_lib STATIC ${cli_srcs})
 target_include_directories(tl_cli_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # Modes register themselves through static objects: link their libraries whole.
-target_link_libraries(tl_cli_lib PUBLIC tl_core tl_gpu "$<LINK_LIBRARY:WHOLE_ARCHIVE,tl_mix>")
+target_link_libraries(tl_cli_lib PUBLIC tl_core tl_gpu)
+foreach(mode tl_mix tl_shutter tl_motionblur tl_lightpaint tl_retime)
+  get_target_property(type ${mode} TYPE)
+  if(type STREQUAL "STATIC_LIBRARY")
+    target_link_libraries(tl_cli_lib PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,${mode}>")
+  endif()
+endforeach()
 add_executable(timelight main.cpp)
 # The executable is both the batch command line and the studio (app/), which it opens when
 # given no command or a file.

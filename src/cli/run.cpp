@@ -3,13 +3,17 @@
 
 #include "cli/commands.h"
 #include "core/document/mode_registry.h"
+#include "core/progress.h"
 
 namespace tl::cli {
 
 namespace {
 std::string help() {
-    std::string modes;
-    for (const ModeInfo* m : registeredModes()) modes += "  " + m->name + std::string(12 - std::min<std::size_t>(m->name.size(), 11), ' ') + m->summary + "\n";
+    std::string modes, modeCommands;
+    for (const ModeInfo* m : registeredModes()) {
+        modes += "  " + m->name + std::string(12 - std::min<std::size_t>(m->name.size(), 11), ' ') + m->summary + "\n";
+        for (const ModeCommand& c : m->commands) modeCommands += "  " + m->name + " " + c.name + " " + c.synopsis + "\n";
+    }
     return "usage: timelight COMMAND [ARGS]\n"
            "\n"
            "commands:\n"
@@ -20,6 +24,7 @@ std::string help() {
            "  demo [--batch] [-o DIR]      make the sample inputs and open the studio on the demo\n"
            "                               projects; with --batch (or no display) render them\n"
            "                               to DIR (default ./demo-out)\n"
+           + modeCommands +
            "  --version                    print the version\n"
            "  --help, COMMAND --help       print help\n"
            "\n"
@@ -54,6 +59,40 @@ int openStudio(const StudioEntry* studio, const Args& files) {
     return studio->open(files);
 }
 
+/// `timelight MODE COMMAND ARGS...`: a command a mode registered.
+int modeCommand(const ModeInfo& mode, const Args& args) {
+    const std::string name = mode.name;
+    auto list = [&] {
+        std::string s;
+        for (const ModeCommand& c : mode.commands) s += (s.empty() ? "" : ", ") + c.name;
+        return s;
+    };
+    if (args.empty()) return usage(name, "needs a command (" + list() + ")");
+    for (const ModeCommand& c : mode.commands) {
+        if (c.name != args[0]) continue;
+        const std::string full = name + " " + c.name;
+        Args rest(args.begin() + 1, args.end());
+        for (const std::string& a : rest)
+            if (a == "--help" || a == "-h") {
+                std::fputs(c.help.c_str(), stdout);
+                return 0;
+            }
+        bool quiet = false;
+        for (const std::string& a : rest) quiet = quiet || a == "--quiet" || a == "-q";
+        TerminalProgress progress(!quiet);
+        InterruptGuard guard(progress);
+        Status s = c.run(rest, progress);
+        if (s) return 0;
+        if (s.error().kind == ErrorKind::Usage) return usage(full, s.error().message);
+        if (s.error().kind == ErrorKind::Cancelled) {
+            std::fprintf(stderr, "\ntimelight %s: interrupted; nothing was left half-written.\n", full.c_str());
+            return 130;
+        }
+        return fail(s.error());
+    }
+    return usage(name, "unknown command '" + args[0] + "' (" + name + " has: " + list() + ")");
+}
+
 bool looksLikeFile(const std::string& arg) {
     return arg.find('.') != std::string::npos || arg.find('/') != std::string::npos;
 }
@@ -73,6 +112,7 @@ int run(int argc, char** argv, const StudioEntry* studio) {
     }
     if (cmd == "render") return renderCommand(rest);
     if (cmd == "demo") return demoCommand(rest, studio);
+    if (const ModeInfo* mode = findMode(cmd); mode && !mode->commands.empty()) return modeCommand(*mode, rest);
     if (cmd[0] != '-' && looksLikeFile(cmd)) return openStudio(studio, Args(argv + 1, argv + argc));
     std::fprintf(stderr, "timelight: unknown command '%s' (see timelight --help)\n", cmd.c_str());
     return 2;

@@ -2,7 +2,7 @@
 # No Qt and no GL here.
 tl_add_layer(tl_core ${CMAKE_CURRENT_SOURCE_DIR}
   DEPS ${OpenCV_LIBS} OpenImageIO::OpenImageIO Imath::Imath nlohmann_json::nlohmann_json
-       PkgConfig::FFMPEG Threads::Threads glm::glm)
+       PkgConfig::FFMPEG PkgConfig::RSVG Threads::Threads glm::glm)
 target_include_directories(tl_core PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(tl_core PUBLIC TL_VERSION="${PROJECT_VERSION}"
   TL_SHADER_DIR="${TL_SHADER_DIR}" TL_RESOURCE_DIR="${TL_RESOURCE_DIR}")

@@ -40,12 +40,23 @@ struct DemoProject {
     std::string output;
 };
 
+/// A command a mode adds to the command line: `timelight MODE NAME ARGS...` (e.g.
+/// `timelight lightpaint prepare VIDEO -o DIR`). `run` gets the arguments after NAME; a usage
+/// error is Error::usage (exit 2), "--help" is handled by the command line from `help`.
+struct ModeCommand {
+    std::string name;      // "prepare"
+    std::string synopsis;  // "VIDEO... -o CAPTURE_DIR [--ambient-frames N]" for the help list
+    std::string help;      // the full text of `timelight MODE NAME --help`
+    std::function<Status(const std::vector<std::string>& args, Progress&)> run;
+};
+
 struct ModeInfo {
     std::string name;     // the document's "mode"
     std::string summary;  // one line for --help
     std::function<Status(const RenderJob&, Progress&)> render;
     /// Write this mode's demo inputs and projects into `folder`; returns what to render.
     std::function<Expected<std::vector<DemoProject>>(const std::filesystem::path& folder, Progress&)> makeDemo;
+    std::vector<ModeCommand> commands;  // mode-specific commands, if any
 };
 
 void registerMode(ModeInfo mode);

@@ -1,0 +1,68 @@
+#pragma once
+// Derived data on disk (DESIGN.md "Documents"): capture bundles, propagated masks, diffused maps,
+// optical flow. They live in a cache folder beside the project ("shot.retime.json" →
+// "shot.retime.cache/"), one entry folder per kind of data, keyed by a hash of everything the data
+// was made from. An entry is written into a temporary folder and renamed into place only when
+// complete, with a manifest that repeats its key: a half-written entry, or one copied in from
+// another project or made by other settings, is never found, so it is rebuilt, never used.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+
+namespace tl {
+
+/// A 64-bit FNV-1a hash built from the inputs of some derived data; hex() names the entry.
+class CacheKey {
+public:
+    CacheKey& add(std::string_view bytes);
+    CacheKey& addJson(const nlohmann::json& value) { return add(std::string_view(value.dump())); }
+    CacheKey& add(std::int64_t value);
+    CacheKey& add(double value);
+    /// The media's identity (absolute path, size, modification time): edits make a new key.
+    CacheKey& addMedia(const std::string& path);
+    std::uint64_t value() const { return m_hash; }
+    std::string hex() const;  // 16 hex digits
+
+private:
+    std::uint64_t m_hash = 0xcbf29ce484222325ull;
+};
+
+/// The cache folder for a project file: its path without ".json", plus ".cache".
+std::filesystem::path projectCacheFolder(const std::filesystem::path& projectFile);
+
+/// The complete entry `kind` with this key in `cacheFolder`, or nullopt when it is missing,
+/// incomplete or was made from other inputs.
+std::optional<std::filesystem::path> findCacheEntry(const std::filesystem::path& cacheFolder,
+                                                    const std::string& kind, const CacheKey& key);
+
+/// Writes one entry: fill dir() with files, then commit(); destroyed uncommitted, it removes its
+/// temporary folder (cancel, error). commit() replaces any older entry of the same kind.
+class CacheEntryWriter {
+public:
+    static Expected<CacheEntryWriter> begin(const std::filesystem::path& cacheFolder, const std::string& kind,
+                                            const CacheKey& key);
+    CacheEntryWriter(CacheEntryWriter&& other) noexcept;
+    CacheEntryWriter& operator=(CacheEntryWriter&&) = delete;
+    ~CacheEntryWriter();
+
+    const std::filesystem::path& dir() const { return m_tmp; }
+    /// Write the manifest (`info` plus the key), rename into place; returns the final folder.
+    Expected<std::filesystem::path> commit(nlohmann::json info = nlohmann::json::object());
+
+private:
+    CacheEntryWriter() = default;
+    std::filesystem::path m_folder, m_tmp;
+    std::string m_kind;
+    std::string m_key;
+};
+
+/// The manifest of a complete entry (what commit() was given), or an error naming the file.
+Expected<nlohmann::json> readCacheManifest(const std::filesystem::path& entry);
+
+}  // namespace tl
