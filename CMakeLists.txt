@@ -37,7 +37,7 @@ include(TimelightHelpers)
 
 find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video optflow ximgproc features2d calib3d)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc video optflow ximgproc features2d calib3d tracking)
 find_package(OpenImageIO REQUIRED)
 find_package(Imath REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
