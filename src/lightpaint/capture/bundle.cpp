@@ -1,0 +1,142 @@
+#include "lightpaint/capture/bundle.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "core/io/image_io.h"
+
+namespace tl::lightpaint {
+
+namespace fs = std::filesystem;
+
+CaptureBundle::~CaptureBundle() {
+    for (Mapping& m : m_maps)
+        if (m.data) munmap(m.data, m.bytes);
+}
+
+ConstImageView CaptureBundle::light(int i) const {
+    const Mapping& m = m_maps[i];
+    ImageSpec s{m_width, m_height, 3, PixelType::Half};
+    return {s, static_cast<const std::byte*>(m.data), s.rowBytes()};
+}
+
+Status writeLightFile(const fs::path& path, ConstImageView rgb) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) return Error::badInput(quoted(path.string()) + ": cannot create the lighting image file.");
+    std::vector<half> row(static_cast<std::size_t>(rgb.width()) * 3);
+    bool ok = true;
+    for (int y = 0; y < rgb.height() && ok; ++y) {
+        if (rgb.type() == PixelType::Half) {
+            std::memcpy(row.data(), rgb.row<half>(y), row.size() * sizeof(half));
+        } else {
+            const float* s = rgb.row<float>(y);
+            for (std::size_t i = 0; i < row.size(); ++i) row[i] = half(s[i]);
+        }
+        ok = std::fwrite(row.data(), sizeof(half), row.size(), f) == row.size();
+    }
+    ok = (std::fclose(f) == 0) && ok;
+    if (!ok) return Error::badInput(quoted(path.string()) + ": could not write the lighting image (disk full?).");
+    return {};
+}
+
+nlohmann::json bundleManifest(int width, int height, const Linearization& lin, const std::vector<CaptureLayer>& layers,
+                              const std::vector<CapturedLight>& lights, const nlohmann::json& params) {
+    nlohmann::json j;
+    j["format"] = kBundleFormat;
+    j["version"] = kBundleVersion;
+    j["width"] = width;
+    j["height"] = height;
+    j["linearization"] = writeFields(lin);
+    j["layers"] = nlohmann::json::array();
+    for (const CaptureLayer& l : layers)
+        j["layers"].push_back({{"video", l.video}, {"frames", l.frames}, {"fps", l.fps},
+                               {"ambient_frames", l.ambientFrames}, {"ambient", l.ambient}});
+    j["lights"] = nlohmann::json::array();
+    for (const CapturedLight& l : lights)
+        j["lights"].push_back({{"file", l.file}, {"x", l.position.x}, {"y", l.position.y}, {"size", l.size},
+                               {"pass", l.pass}, {"person", l.person == Side::Left ? "left" : "right"},
+                               {"layer", l.layer}, {"first_frame", l.firstFrame}, {"frame_count", l.frameCount},
+                               {"occluded", l.occluded}});
+    j["params"] = params;
+    return j;
+}
+
+Expected<std::shared_ptr<CaptureBundle>> CaptureBundle::open(const fs::path& folder) {
+    const fs::path manifest = folder / "bundle.json";
+    std::ifstream in(manifest);
+    if (!in)
+        return Error::badInput(quoted(folder.string()) + ": not a capture bundle (no bundle.json); run `timelight lightpaint prepare`.");
+    nlohmann::json j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const std::exception& e) {
+        return Error::badInput(quoted(manifest.string()) + ": unreadable (" + e.what() + ").");
+    }
+    const std::string where = quoted(manifest.string());
+    if (!j.is_object() || j.value("format", std::string()) != kBundleFormat)
+        return Error::badInput(where + " is not a timelight light-painting capture bundle.");
+    const int version = j.value("version", 0);
+    if (version != kBundleVersion)
+        return Error::badInput(where + " is a capture bundle of version " + std::to_string(version) +
+                               "; this timelight reads version " + std::to_string(kBundleVersion) +
+                               ": run `timelight lightpaint prepare` again on the capture video.");
+    std::shared_ptr<CaptureBundle> b(new CaptureBundle());
+    b->m_folder = folder;
+    try {
+        b->m_width = j.at("width").get<int>();
+        b->m_height = j.at("height").get<int>();
+        if (Status s = readFields(j.at("linearization"), b->m_lin, {manifest.string(), "/linearization"}); !s)
+            return s.error();
+        for (const auto& l : j.at("layers"))
+            b->m_layers.push_back({l.at("video").get<std::string>(), l.at("frames").get<int>(), l.at("fps").get<double>(),
+                                   l.at("ambient_frames").get<int>(), l.at("ambient").get<std::string>()});
+        for (const auto& l : j.at("lights")) {
+            CapturedLight c;
+            c.file = l.at("file").get<std::string>();
+            c.position = {l.at("x").get<float>(), l.at("y").get<float>()};
+            c.size = l.at("size").get<float>();
+            c.pass = l.at("pass").get<int>();
+            c.person = l.at("person").get<std::string>() == "right" ? Side::Right : Side::Left;
+            c.layer = l.at("layer").get<int>();
+            c.firstFrame = l.at("first_frame").get<int>();
+            c.frameCount = l.at("frame_count").get<int>();
+            c.occluded = l.at("occluded").get<bool>();
+            b->m_lights.push_back(c);
+        }
+    } catch (const std::exception& e) {
+        return Error::badInput(where + " is damaged (" + e.what() + "); run `timelight lightpaint prepare` again.");
+    }
+    if (b->m_layers.empty() || b->m_width <= 0 || b->m_height <= 0)
+        return Error::badInput(where + " describes no capture; run `timelight lightpaint prepare` again.");
+    auto amb = readImage((folder / b->m_layers[0].ambient).string());
+    if (!amb) return amb.error();
+    if (amb->width() != b->m_width || amb->height() != b->m_height || amb->channels() != 3)
+        return Error::badInput(quoted((folder / b->m_layers[0].ambient).string()) + " does not match the bundle's size.");
+    b->m_ambient = convert(amb->view(), PixelType::Float);
+    const std::size_t bytes = static_cast<std::size_t>(b->m_width) * b->m_height * 3 * sizeof(half);
+    b->m_maps.resize(b->m_lights.size());
+    for (std::size_t i = 0; i < b->m_lights.size(); ++i) {
+        const fs::path p = folder / b->m_lights[i].file;
+        const int fd = ::open(p.c_str(), O_RDONLY);
+        if (fd < 0) return Error::badInput(quoted(p.string()) + ": a lighting image of the bundle is missing.");
+        struct stat st {};
+        if (fstat(fd, &st) != 0 || static_cast<std::size_t>(st.st_size) != bytes) {
+            ::close(fd);
+            return Error::badInput(quoted(p.string()) + ": the lighting image has " + std::to_string(st.st_size) +
+                                   " bytes; the bundle says " + std::to_string(bytes) + ".");
+        }
+        void* data = mmap(nullptr, bytes, PROT_READ, MAP_SHARED, fd, 0);
+        ::close(fd);
+        if (data == MAP_FAILED) return Error::internal(quoted(p.string()) + ": mmap failed.");
+        b->m_maps[i] = {data, bytes};
+    }
+    return b;
+}
+
+}  // namespace tl::lightpaint

@@ -1,0 +1,63 @@
+#pragma once
+// Rendering a light-painting document (document.h):
+//
+//   out = exposure · (ambient · A + Σ_i a_i(x) L_i + trail + flare)
+//
+// A the capture's ambient image per frame, a_i the coefficients every stroke sample and drawing
+// light adds (relight/relighter.h), accumulated incrementally into one image (accumulate.h) on
+// the CPU or, with a GPU context, by the GPU twin. A still output renders the strokes and
+// drawings; with an animation, frame f adds the light moving along the animated stroke's path
+// between progress(f) and progress(f + 1) — alone (short exposure) or on top of every earlier
+// frame's (accumulating long exposure). The capture comes from the project's cache (prepared
+// on demand with progress, or an error naming the command when RenderOptions::noPrepare), or
+// from an exported bundle folder.
+#include <memory>
+
+#include "core/document/mode_registry.h"
+#include "lightpaint/accumulate.h"
+#include "lightpaint/document.h"
+#include "lightpaint/strokes.h"
+
+namespace tl::lightpaint {
+
+/// The capture a document paints with: its cache entry (prepared now when missing, unless
+/// noPrepare) or its exported bundle.
+Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, const LightpaintDocument& d,
+                                                    bool noPrepare, Progress& progress);
+
+/// An incremental painting: the accumulated lighting, the visible trail and the coefficients so
+/// far. add() costs the new samples' images only.
+class Painting {
+public:
+    explicit Painting(std::shared_ptr<const Relighter> relighter, gpu::Context* context = nullptr);
+    Painting clone() const;
+    /// Add point lights (a stroke's samples, a drawing's pixels); trail drawn when `drawTrail`.
+    Status add(std::span<const LightSample> samples, bool withTrail = true);
+    /// The coefficients the samples would add (no accumulation).
+    Coefficients coefficients(std::span<const LightSample> samples) const;
+    const Image& lighting() const { return m_acc; }   // Σ a_i L_i
+    Image& trail() { return m_trail; }
+    const Coefficients& total() const { return m_total; }
+    /// exposure · (ambient · A + lighting + trail + flare) as a new Float RGB image.
+    Image compose(float exposure, float ambient, const Starburst& flare) const;
+
+private:
+    std::shared_ptr<const Relighter> m_relighter;
+    gpu::Context* m_context;
+    Image m_acc, m_trail;
+    Coefficients m_total;
+};
+
+/// Frames outside the image are an error naming the point; checks every stroke and drawing.
+Status checkInsideFrame(const LoadedDocument& doc, const LightpaintDocument& d, int width, int height);
+
+Status renderLightpaint(const RenderJob& job, Progress& progress);
+
+/// `timelight lightpaint prepare VIDEO... -o DIR [--ambient-frames N] [--color-space CS] [--quiet]`.
+Status prepareCommand(const std::vector<std::string>& args, Progress& progress);
+
+/// The demo: a synthetic capture (sample_capture.h) and two projects (a still painting and an
+/// animation).
+Expected<std::vector<DemoProject>> makeLightpaintDemo(const std::filesystem::path& folder, Progress& progress);
+
+}  // namespace tl::lightpaint

@@ -1,0 +1,135 @@
+#include "lightpaint_fixture.h"
+
+#include <glm/geometric.hpp>
+
+#include "core/io/frame_sink.h"
+
+namespace tl::lightpaint::test {
+
+const GroundTruth& groundTruth() {
+    static GroundTruth* gt = [] {
+        auto* g = new GroundTruth();
+        g->dir = std::make_unique<tl::test::ScratchDir>();
+        g->video = g->dir->file("capture.mkv");
+        EXPECT_TRUE(writeSampleCapture(g->params, g->video).ok());
+        g->bundleDir = g->dir->file("bundle");
+        PrepareParams pp;
+        pp.colorSpace = ColorSpace::power(2.2f);
+        SilentProgress progress;
+        Status s = exportCapture({g->video}, pp, g->bundleDir, progress);
+        EXPECT_TRUE(s.ok()) << (s ? "" : s.error().message);
+        auto b = CaptureBundle::open(g->bundleDir);
+        EXPECT_TRUE(b.ok()) << (b ? "" : b.error().message);
+        if (b) g->bundle = *b;
+        return g;
+    }();
+    return *gt;
+}
+
+Image renderSamples(const std::shared_ptr<CaptureBundle>& b, const RelightParams& rp, std::span<const LightSample> s) {
+    auto r = Relighter::create(b, rp);
+    EXPECT_TRUE(r.ok());
+    Painting p(*r);
+    EXPECT_TRUE(p.add(s, false).ok());
+    return p.compose(1.0f, 1.0f, Starburst{});
+}
+
+Image truthFor(const SampleCaptureParams& p, std::span<const LightSample> s) {
+    Image out = trueAmbient(p);
+    for (const LightSample& x : s) addTrueLighting(p, x.position, x.emission.x, out.view());
+    return out;
+}
+
+std::vector<LightSample> lineSamples(glm::vec2 a, glm::vec2 b, float spacing, float intensity) {
+    std::vector<LightSample> out;
+    const float len = glm::length(b - a);
+    const int n = std::max(1, static_cast<int>(len / spacing));
+    for (int i = 0; i <= n; ++i) {
+        LightSample s;
+        s.position = a + (b - a) * (static_cast<float>(i) / n);
+        s.emission = glm::vec3(intensity);
+        out.push_back(s);
+    }
+    return out;
+}
+
+}  // namespace tl::lightpaint::test
+
+// ---- the ground-truth tests ---------------------------------------------------------------
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/io/image_io.h"
+
+namespace tl::lightpaint {
+
+using test::groundTruth;
+
+TEST(GroundTruth, TrackedPositionsWithinOnePointFivePixelsMedian) {
+    const auto& gt = groundTruth();
+    ASSERT_TRUE(gt.bundle);
+    std::vector<float> err;
+    for (const CapturedLight& l : gt.bundle->lights()) {
+        glm::vec2 truth{0.0f};
+        for (int f = l.firstFrame; f < l.firstFrame + l.frameCount; ++f) truth += *sampleLightPosition(gt.params, f);
+        truth /= static_cast<float>(l.frameCount);
+        err.push_back(glm::length(truth - l.position));
+    }
+    const int lit = 2 * gt.params.passFrames;
+    EXPECT_GE(static_cast<int>(err.size()), lit * 8 / 10) << "most frames with the light become lighting images";
+    std::nth_element(err.begin(), err.begin() + err.size() / 2, err.end());
+    const float median = err[err.size() / 2];
+    std::printf("lights %zu, median position error %.3f px, max %.3f px\n", err.size(), median,
+                *std::max_element(err.begin(), err.end()));
+    EXPECT_LE(median, 1.5f);
+}
+
+TEST(GroundTruth, AmbientFramesAreDetectedAndTheAmbientImageMatches) {
+    const auto& gt = groundTruth();
+    ASSERT_TRUE(gt.bundle);
+    const int n = gt.bundle->layers()[0].ambientFrames;
+    EXPECT_GE(n, gt.params.ambientFrames - 1);
+    EXPECT_LE(n, gt.params.ambientFrames);
+    Image truth = trueAmbient(gt.params);
+    const double db = tl::test::psnr(gt.bundle->ambient().view(), truth.view());
+    std::printf("ambient PSNR %.2f dB\n", db);
+    EXPECT_GE(db, 40.0);
+}
+
+TEST(GroundTruth, BothPassesAndThePersonSideAreRecognized) {
+    const auto& gt = groundTruth();
+    ASSERT_TRUE(gt.bundle);
+    int passOk = 0, sideOk = 0, n = 0;
+    for (const CapturedLight& l : gt.bundle->lights()) {
+        const int truePass = samplePass(gt.params, l.firstFrame);
+        passOk += l.pass == truePass;
+        sideOk += l.person == (truePass == 0 ? Side::Left : Side::Right);
+        ++n;
+    }
+    std::printf("pass right %d / %d, person side right %d / %d\n", passOk, n, sideOk, n);
+    EXPECT_GE(passOk, n - 2);
+    EXPECT_GE(sideOk, n * 95 / 100);
+}
+
+TEST(GroundTruth, StrokeRendersMatchTheTrueLongExposure) {
+    const auto& gt = groundTruth();
+    ASSERT_TRUE(gt.bundle);
+    const float w = static_cast<float>(gt.params.width), h = static_cast<float>(gt.params.height);
+    struct Case { glm::vec2 a, b; };
+    for (Case c : {Case{{0.15f * w, 0.45f * h}, {0.85f * w, 0.45f * h}}, Case{{0.3f * w, 0.3f * h}, {0.7f * w, 0.6f * h}},
+                   Case{{0.5f * w, 0.35f * h}, {0.52f * w, 0.36f * h}}}) {
+        auto s = test::lineSamples(c.a, c.b, 2.0f, 1.0f);
+        for (LightSample& x : s) x.emission /= static_cast<float>(s.size());  // one frame's light in all
+        Image truth = test::truthFor(gt.params, s);
+        Image got = test::renderSamples(gt.bundle, RelightParams{}, s);
+        const double db = tl::test::psnr(got.view(), truth.view());
+        std::printf("stroke (%g,%g)-(%g,%g): %zu samples, PSNR %.2f dB\n", c.a.x, c.a.y, c.b.x, c.b.y, s.size(), db);
+        EXPECT_GE(db, 30.0);
+        static int k = 0;
+        writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-gt-" + std::to_string(k) + "-got.png", encodeForOutput(got.view(), "x.png"));
+        writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-gt-" + std::to_string(k++) + "-truth.png", encodeForOutput(truth.view(), "x.png"));
+    }
+}
+
+}  // namespace tl::lightpaint
