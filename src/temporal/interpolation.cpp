@@ -136,10 +136,10 @@ double ShutterSet::interpolate(std::span<const float> cIn, std::span<float> q, c
     for (int j = 0; j < m; ++j) c[j] = static_cast<float>(c[j] / openSum);
 
     const int last = W + 1;           // knots 0…Τ+1: the index one past is W + 1
-    double qStart = 0.0, qEnd = 0.0;  // Q⁻¹(0) and Q⁻¹(1): where q's support starts and ends
+    float qStart = 0.f, qEnd = 0.f;  // Q⁻¹(0) and Q⁻¹(1): where q's support starts and ends
     for (int j = 0; j < m; ++j) {
-        qStart += c[j] * m_start[static_cast<std::size_t>(idx[j])];
-        qEnd += c[j] * m_end[static_cast<std::size_t>(idx[j])];
+        qStart += c[j] * static_cast<float>(m_start[static_cast<std::size_t>(idx[j])]);
+        qEnd += c[j] * static_cast<float>(m_end[static_cast<std::size_t>(idx[j])]);
     }
     int boundsLo[kMaxShutters], los[kMaxShutters], his[kMaxShutters], found[kMaxShutters];
     for (int j = 0; j < m; ++j) boundsLo[j] = 0;
@@ -157,14 +157,15 @@ double ShutterSet::interpolate(std::span<const float> cIn, std::span<float> q, c
             float zlo = 0.f, zhi = 1.f;
             for (int it = 0; it < p.iterations; ++it) {
                 float z = 0.5f * (zlo + zhi);
-                double val = 0.0;
+                float val = 0.f;  // in float, term by term, as the GLSL twin
                 for (int j = 0; j < m; ++j) {
                     const auto& S = m_acc[static_cast<std::size_t>(idx[j])].knots;
                     InverseValue iv = inverseAccumulation(S, z, los[j], his[j]);
-                    val += c[j] * iv.u;
+                    const float term = c[j] * iv.u;
+                    val = val + term;
                     found[j] = iv.index;
                 }
-                if (val <= tau) {
+                if (val <= static_cast<float>(tau)) {
                     zlo = z;
                     if (p.shrink) for (int j = 0; j < m; ++j) los[j] = found[j];
                 } else {
@@ -174,8 +175,8 @@ double ShutterSet::interpolate(std::span<const float> cIn, std::span<float> q, c
             }
             Qtau = 0.5f * (zlo + zhi);
             // Outside the support Q is 0 or 1 exactly (no 2^-10 leak into frames q does not reach).
-            if (zlo == 0.f && qStart > tau) Qtau = 0.f;
-            else if (zhi == 1.f && qEnd <= tau) Qtau = 1.f;
+            if (zlo == 0.f && qStart > static_cast<float>(tau)) Qtau = 0.f;
+            else if (zhi == 1.f && qEnd <= static_cast<float>(tau)) Qtau = 1.f;
             if (p.shrink) for (int j = 0; j < m; ++j) boundsLo[j] = los[j];
         }
         q[static_cast<std::size_t>(tau - 1)] = static_cast<float>((Qtau - Qprev) * e);

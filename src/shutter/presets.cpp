@@ -1,0 +1,151 @@
+#include "shutter/presets.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace tl::shutter {
+
+namespace fs = std::filesystem;
+
+std::string presetFolder() {
+    if (const char* env = std::getenv("TL_RESOURCE_DIR"); env && *env) return (fs::path(env) / "shutters").string();
+    return (fs::path(TL_RESOURCE_DIR) / "shutters").string();
+}
+
+namespace {
+Expected<Preset> readPreset(const fs::path& file) {
+    std::ifstream in(file);
+    if (!in) return Error::badInput(quoted(file.string()) + ": could not be read.");
+    nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return Error::badInput(quoted(file.string()) + ": is not a JSON object.");
+    Preset p;
+    auto str = [&](const char* k) { return j.contains(k) && j[k].is_string() ? j[k].get<std::string>() : std::string(); };
+    p.name = str("name");
+    p.label = str("label");
+    p.description = str("description");
+    p.generator = str("generator");
+    if (p.name.empty() || p.generator.empty())
+        return Error::badInput(quoted(file.string()) + ": needs a \"name\" and a \"generator\".");
+    if (j.contains("params")) p.params = j["params"];
+    if (j.contains("setup")) p.setup = j["setup"];
+    return p;
+}
+}  // namespace
+
+Expected<std::vector<Preset>> listPresets(const std::string& folder) {
+    std::vector<Preset> out;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(folder, ec)) {
+        if (e.path().extension() != ".json") continue;
+        auto p = readPreset(e.path());
+        if (!p) return p.error();
+        out.push_back(std::move(*p));
+    }
+    if (ec) return Error::badInput(quoted(folder) + ": the preset folder could not be read (" + ec.message() + ").");
+    std::sort(out.begin(), out.end(), [](const Preset& a, const Preset& b) { return a.name < b.name; });
+    return out;
+}
+
+Expected<Preset> findPreset(const std::string& name, const std::string& folder) {
+    auto all = listPresets(folder);
+    if (!all) return all.error();
+    for (auto& p : *all)
+        if (p.name == name) return p;
+    std::string names;
+    for (auto& p : *all) names += (names.empty() ? "" : ", ") + p.name;
+    return Error::badInput("there is no shutter preset \"" + name + "\" (presets: " + names + ").");
+}
+
+namespace {
+double num(const nlohmann::json& p, const char* k, double dflt) {
+    return p.contains(k) && p[k].is_number() ? p[k].get<double>() : dflt;
+}
+}  // namespace
+
+Expected<temporal::ShutterFunction> generateShutter(const Preset& p, int W) {
+    if (W < 1) return Error::badInput("a shutter window must hold at least one frame.");
+    temporal::ShutterFunction s;
+    s.weights.assign(static_cast<std::size_t>(W), 0.f);
+    auto& w = s.weights;
+    const auto& q = p.params;
+    const std::string bad = "shutter preset \"" + p.name + "\": ";
+    if (p.generator == "delta") {
+        int k = 0;
+        if (q.contains("offset") && q["offset"].is_string()) {
+            std::string o = q["offset"];
+            if (o == "first") k = 0;
+            else if (o == "middle") k = (W - 1) / 2;
+            else if (o == "last") k = W - 1;
+            else return Error::badInput(bad + "offset must be a frame or \"first\", \"middle\", \"last\".");
+        } else {
+            k = static_cast<int>(num(q, "offset", 0));
+        }
+        if (k < 0 || k >= W) return Error::badInput(bad + "offset " + std::to_string(k) + " is outside the window of " + std::to_string(W) + ".");
+        w[static_cast<std::size_t>(k)] = 1.f;
+    } else if (p.generator == "box" || p.generator == "angle") {
+        int n = W;
+        if (p.generator == "angle") n = static_cast<int>(std::lround(W * num(q, "degrees", 360) / 360.0));
+        else if (q.contains("frames")) n = static_cast<int>(num(q, "frames", W));
+        else if (q.contains("fraction")) n = static_cast<int>(std::ceil(W * num(q, "fraction", 1.0) - 1e-9));
+        n = std::clamp(n, 1, W);
+        std::fill(w.begin(), w.begin() + n, 1.f);
+    } else if (p.generator == "ramp") {
+        bool open = !(q.contains("direction") && q["direction"] == "close");
+        for (int k = 0; k < W; ++k) {
+            float r = static_cast<float>(k + 1) / static_cast<float>(W);
+            w[static_cast<std::size_t>(open ? k : W - 1 - k)] = r;
+        }
+    } else if (p.generator == "triangle") {
+        for (int k = 0; k < W; ++k) {
+            double x = (k + 0.5) / W;
+            w[static_cast<std::size_t>(k)] = static_cast<float>(1.0 - std::abs(2.0 * x - 1.0));
+        }
+    } else if (p.generator == "stutter" || p.generator == "echo" || p.generator == "strobe") {
+        int period = std::max(1, static_cast<int>(num(q, "period", 4)));
+        double decay = num(q, "decay", 0.5);
+        int open = std::clamp(static_cast<int>(num(q, "open", 1)), 1, period);
+        for (int k = 0; k < W; ++k) {
+            if (p.generator == "strobe") {
+                if (k % period < open) w[static_cast<std::size_t>(k)] = 1.f;
+            } else if (k % period == 0) {
+                w[static_cast<std::size_t>(k)] =
+                    p.generator == "echo" ? static_cast<float>(std::pow(std::clamp(decay, 0.0, 1.0), k / period)) : 1.f;
+            }
+        }
+    } else {
+        return Error::badInput(bad + "unknown generator \"" + p.generator + "\".");
+    }
+    return s;
+}
+
+Expected<nlohmann::json> presetSetup(const Preset& p, int width, int height, int window) {
+    if (p.generator != "setup" || !p.setup.is_object())
+        return Error::badInput("shutter preset \"" + p.name + "\" is not a setup.");
+    // Shutter weights come from nested presets by name; coordinates are fractions of the frame.
+    nlohmann::json out = p.setup;
+    std::function<Status(nlohmann::json&)> fill = [&](nlohmann::json& shutter) -> Status {
+        if (shutter.contains("preset") && !shutter.contains("weights")) {
+            auto pre = findPreset(shutter["preset"].get<std::string>());
+            if (!pre) return pre.error();
+            auto s = generateShutter(*pre, window);
+            if (!s) return s.error();
+            shutter["weights"] = s->weights;
+        }
+        if (shutter.contains("annotations"))
+            for (auto& a : shutter["annotations"])
+                for (auto& k : a["keys"])
+                    for (auto& pt : k["points"]) pt = {pt[0].get<double>() * width, pt[1].get<double>() * height};
+        return {};
+    };
+    if (out.contains("default_shutter"))
+        if (Status s = fill(out["default_shutter"]); !s) return s.error();
+    if (out.contains("shutters"))
+        for (auto& s : out["shutters"])
+            if (Status st = fill(s); !st) return st.error();
+    return out;
+}
+
+}  // namespace tl::shutter

@@ -1,0 +1,50 @@
+#pragma once
+// The shutter preset library (resources/shutters/*.json), listed by the editor and named by a
+// shutter's "preset" field. A preset is a generator with parameters, so it fits any window:
+//
+//   {"name": "cinema-180", "label": "180° cinema shutter", "description": "...",
+//    "generator": "angle", "params": {"degrees": 180}}
+//
+// Generators (window W = Τ+1):
+//   delta   {"offset": k | "first" | "middle" | "last"}      one frame
+//   box     {"frames": N} or {"fraction": f}                the first N (or ⌈f·W⌉) frames
+//   angle   {"degrees": θ}                                 a cinema shutter: the first θ/360 of the window
+//   ramp    {"direction": "open" | "close"}                slow open (0 → 1) or slow close (1 → 0)
+//   triangle {}                                            0 → 1 → 0
+//   stutter {"period": P}                                  a delta every P frames
+//   echo    {"period": P, "decay": d}                      deltas every P frames, weights 1, d, d², …
+//   strobe  {"period": P, "open": O}                       O open frames out of every P
+// A setup preset ("generator": "setup") instead holds a whole shutter configuration with
+// coordinates in fractions of the frame: the two-shutter rolling shutter (top row first frame,
+// bottom row last frame).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "temporal/shutter_function.h"
+
+namespace tl::shutter {
+
+struct Preset {
+    std::string name, label, description, generator;
+    nlohmann::json params = nlohmann::json::object();
+    nlohmann::json setup;  // generator "setup" only
+};
+
+/// The folder of the presets: $TL_RESOURCE_DIR/shutters (environment) or the build's.
+std::string presetFolder();
+
+/// Every preset in the folder, sorted by name; an error names a malformed file.
+Expected<std::vector<Preset>> listPresets(const std::string& folder = presetFolder());
+Expected<Preset> findPreset(const std::string& name, const std::string& folder = presetFolder());
+
+/// The weights a generator gives for a window (errors: unknown generator, bad parameters).
+Expected<temporal::ShutterFunction> generateShutter(const Preset& p, int window);
+
+/// The rolling-shutter setup (or any "setup" preset) as document fields "default_shutter" and
+/// "shutters" for a width × height frame and window.
+Expected<nlohmann::json> presetSetup(const Preset& p, int width, int height, int window);
+
+}  // namespace tl::shutter
