@@ -133,3 +133,102 @@ TEST(GroundTruth, StrokeRendersMatchTheTrueLongExposure) {
 }
 
 }  // namespace tl::lightpaint
+
+namespace tl::lightpaint {
+
+namespace {
+
+/// Pixels some frame's person covered, as a mask.
+std::vector<std::uint8_t> personRegion(const SampleCaptureParams& p) {
+    std::vector<std::uint8_t> m(static_cast<std::size_t>(p.width) * p.height, 0);
+    for (int f = 0; f < sampleFrameCount(p); ++f) {
+        auto e = samplePerson(p, f);
+        if (!e) continue;
+        for (int y = 0; y < p.height; ++y)
+            for (int x = 0; x < p.width; ++x) {
+                const glm::vec2 d = (glm::vec2(x + 0.5f, y + 0.5f) - e->first) / e->second;
+                if (glm::dot(d, d) <= 1.0f) m[static_cast<std::size_t>(y) * p.width + x] = 1;
+            }
+    }
+    return m;
+}
+
+double regionRms(ConstImageView a, ConstImageView b, const std::vector<std::uint8_t>& m) {
+    double s = 0;
+    long n = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            if (!m[static_cast<std::size_t>(y) * a.width() + x]) continue;
+            for (int c = 0; c < 3; ++c) {
+                const double d = a.row<float>(y)[3 * x + c] - b.row<float>(y)[3 * x + c];
+                s += d * d;
+                ++n;
+            }
+        }
+    return std::sqrt(s / std::max(1L, n));
+}
+
+}  // namespace
+
+TEST(GroundTruth, ThePersonLeavesNoGhost) {
+    const auto& gt = groundTruth();
+    ASSERT_TRUE(gt.bundle);
+    const float w = static_cast<float>(gt.params.width), h = static_cast<float>(gt.params.height);
+    auto s = test::lineSamples({0.1f * w, 0.5f * h}, {0.9f * w, 0.4f * h}, 2.0f, 1.0f);
+    for (LightSample& x : s) x.emission /= static_cast<float>(s.size()) / 2.0f;
+    Image truth = test::truthFor(gt.params, s);
+    RelightParams aware, plain;
+    plain.personAware = false;
+    Image a = test::renderSamples(gt.bundle, aware, s), b = test::renderSamples(gt.bundle, plain, s);
+    auto region = personRegion(gt.params);
+    const double ea = regionRms(a.view(), truth.view(), region), eb = regionRms(b.view(), truth.view(), region);
+    std::printf("RMS error where the person stood: person-aware %.5f, plain %.5f (truth mean level %.3f)\n", ea, eb,
+                regionRms(truth.view(), Image(truth.spec()).view(), region));
+    writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-ghost-aware.png", encodeForOutput(a.view(), "x.png"));
+    writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-ghost-plain.png", encodeForOutput(b.view(), "x.png"));
+    EXPECT_LE(ea, 0.02);  // about 4 % of the light there (38 dB); the ghost is 30 %
+    EXPECT_GE(eb, 5.0 * ea) << "without person-aware weights the person's ghost shows";
+}
+
+TEST(GroundTruth, ALightAtACapturedPositionReproducesItsImage) {
+    const auto& gt = groundTruth();
+    ASSERT_TRUE(gt.bundle);
+    const auto& lights = gt.bundle->lights();
+    for (int k : {10, 40, 75, 100}) {
+        ASSERT_LT(k, static_cast<int>(lights.size()));
+        LightSample s;
+        s.position = lights[k].position;
+        RelightParams plain;
+        plain.personAware = false;
+        auto r = Relighter::create(gt.bundle, plain);
+        ASSERT_TRUE(r.ok());
+        Painting p(*r);
+        ASSERT_TRUE(p.add(std::span<const LightSample>(&s, 1), false).ok());
+        Image Lk = convert(gt.bundle->light(k), PixelType::Float);
+        EXPECT_IMAGES_NEAR(p.lighting().view(), Lk.view(), 1e-6f);
+
+        // Person-aware: exactly L_k on its valid side, beyond the ramp and the other pass's reach.
+        auto ra = Relighter::create(gt.bundle, RelightParams{});
+        ASSERT_TRUE(ra.ok());
+        auto cw = (*ra)->columnWeights(s.position);
+        ASSERT_TRUE(cw.count(k));
+        Painting pa(*ra);
+        ASSERT_TRUE(pa.add(std::span<const LightSample>(&s, 1), false).ok());
+        int exact = 0, side = 0;
+        const bool personLeft = lights[k].person == Side::Left;
+        for (int x = 0; x < gt.bundle->width(); ++x) {
+            const float beyond = personLeft ? x + 0.5f - (s.position.x + 32.0f) : (s.position.x - 32.0f) - (x + 0.5f);
+            if (beyond < 0) continue;
+            ++side;
+            if (cw[k][x] < 1.0f - 1e-5f) continue;
+            ++exact;
+            for (int y = 0; y < gt.bundle->height(); ++y)
+                for (int c = 0; c < 3; ++c)
+                    ASSERT_NEAR(pa.lighting().at<float>(x, y, c), Lk.at<float>(x, y, c), 1e-5f) << x << "," << y;
+        }
+        std::printf("light %d: %d of %d columns beyond the ramp reproduce L_k exactly\n", k, exact, side);
+        EXPECT_GE(exact, side * 3 / 4);
+    }
+}
+
+}  // namespace tl::lightpaint

@@ -40,13 +40,18 @@ int detectAmbientFrames(int firstSeen, const std::vector<double>& b) {
 std::vector<int> assignPasses(const std::vector<TrackSample>& t) {
     const int n = static_cast<int>(t.size());
     std::vector<int> pass(n, -1);
-    int turn = -1;
+    int turn = -1, first = n, last = -1;
+    for (int i = 0; i < n; ++i)
+        if (t[i].state != TrackState::None) { first = std::min(first, i); last = i; }
     float best = -1e30f;
     for (int i = 0; i < n; ++i) {
         if (t[i].state == TrackState::None) continue;
         double s = 0;
         int c = 0;
-        for (int k = std::max(0, i - 15); k <= std::min(n - 1, i + 15); ++k)
+        // One window size for every frame, whole windows only: the ends are not biased.
+        const int half = std::min(15, (last - first) / 4);
+        if (i - half < first || i + half > last) continue;
+        for (int k = i - half; k <= i + half; ++k)
             if (t[k].state != TrackState::None) { s += t[k].position.x; ++c; }
         const float x = static_cast<float>(s / c);
         if (x > best) { best = x; turn = i; }
