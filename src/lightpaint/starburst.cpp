@@ -30,8 +30,9 @@ Image starburstKernel(const Starburst& s) {
         for (int x = 0; x < N; ++x) shifted.at<float>((y + N / 2) % N, (x + N / 2) % N) = spec.at<float>(y, x);
     const int size = static_cast<int>(std::lround(s.sizePx));
     const int K = 2 * size + 1;
-    // The pattern's useful part: the central N/2 region, scaled to the kernel.
-    cv::Mat centre = shifted(cv::Rect(N / 4, N / 4, N / 2, N / 2)).clone(), kernel;
+    // The pattern's useful part: the central (N/2 + 1)² region, centred on the zero frequency at
+    // N/2 (odd, so that its centre maps onto the kernel's centre), scaled to the kernel.
+    cv::Mat centre = shifted(cv::Rect(N / 4, N / 4, N / 2 + 1, N / 2 + 1)).clone(), kernel;
     cv::resize(centre, kernel, cv::Size(K, K), 0, 0, cv::INTER_AREA);
     for (int y = size - 1; y <= size + 1; ++y)
         for (int x = size - 1; x <= size + 1; ++x) kernel.at<float>(y, x) = 0.0f;

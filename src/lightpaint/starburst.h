@@ -5,8 +5,9 @@
 // of radius 1/8 of a 256² grid, rotated by rotationDeg; |FFT|² is centred, resampled to a
 // (2·sizePx + 1)² kernel, its central 3×3 core removed (the undiffracted light is already the
 // trail) and normalized to sum 1. The flare is strength × (kernel ∗ light), the light being the
-// visible trail image, added to the render. Polygons with an even blade count give `blades`
-// spikes, odd ones 2·blades (as real irises do).
+// visible trail image, added to the render. The spikes run perpendicular to the blades' edges
+// (for a hexagon with a vertex at 0°: at 30°, 90°, 150°, ...); an even blade count gives
+// `blades` spikes, an odd one 2·blades (as real irises do).
 #include "core/image/image.h"
 #include "lightpaint/document.h"
 

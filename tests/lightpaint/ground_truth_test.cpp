@@ -232,3 +232,29 @@ TEST(GroundTruth, ALightAtACapturedPositionReproducesItsImage) {
 }
 
 }  // namespace tl::lightpaint
+
+namespace tl::lightpaint {
+
+TEST(GroundTruth, PersonAwareColumnWeightsAreNonNegativeAndSumToOne) {
+    const auto& gt = groundTruth();
+    ASSERT_TRUE(gt.bundle);
+    for (bool aware : {true, false})
+        for (RelightParams rp : {RelightParams{}, RelightParams{Interpolation::Shepard, 4.0f, true, 32.0f}}) {
+            rp.personAware = aware;
+            auto r = Relighter::create(gt.bundle, rp);
+            ASSERT_TRUE(r.ok());
+            for (glm::vec2 p : {glm::vec2(20, 30), glm::vec2(160, 90), glm::vec2(300, 150), glm::vec2(1, 179),
+                                glm::vec2(205, 60)}) {
+                auto cw = (*r)->columnWeights(p);
+                std::vector<double> sum(gt.bundle->width(), 0.0);
+                for (const auto& [light, v] : cw)
+                    for (int x = 0; x < gt.bundle->width(); ++x) {
+                        ASSERT_GE(v[x], -1e-7f);
+                        sum[x] += v[x];
+                    }
+                for (int x = 0; x < gt.bundle->width(); ++x) ASSERT_NEAR(sum[x], 1.0, 1e-5) << "column " << x;
+            }
+        }
+}
+
+}  // namespace tl::lightpaint
