@@ -72,7 +72,8 @@ Status renderProject(const std::string& project, const std::string& out, RenderO
 }
 
 std::string docExample() {
-    std::ifstream f(std::string(TL_TEST_DATA_DIR) + "/../../docs/project-format.md");
+    // tests/data may not exist: go up lexically.
+    std::ifstream f(fs::path(TL_TEST_DATA_DIR).parent_path().parent_path() / "docs" / "project-format.md");
     std::stringstream ss;
     ss << f.rdbuf();
     std::string text = ss.str();
