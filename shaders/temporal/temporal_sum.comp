@@ -56,21 +56,18 @@ void main() {
     ivec2 cp = u_aggregate != 0 ? p / 2 : p;
     int cbase = (cp.y * u_coefSize.x + cp.x) * u_n;
 
-    // The (up to) four largest coefficients.
-    int best[4] = int[4](-1, -1, -1, -1);
+    // The (up to) four largest coefficients: shutter i is chosen when fewer than four others
+    // rank before it (larger, or equal with a lower index), as the CPU's insertion does.
+    float csum = 0.0;
     for (int i = 0; i < u_n; ++i) {
         float v = u_coef[cbase + i];
-        for (int k = 0; k < 4; ++k) {
-            if (best[k] < 0 || v > u_coef[cbase + best[k]]) {
-                for (int j = 3; j > k; --j) best[j] = best[j - 1];
-                best[k] = i;
-                break;
-            }
+        int rank = 0;
+        for (int j = 0; j < u_n; ++j) {
+            float o = u_coef[cbase + j];
+            if (o > v || (o == v && j < i)) ++rank;
         }
+        if (rank < 4) csum += max(v, 0.0);
     }
-    float csum = 0.0;
-    for (int k = 0; k < 4; ++k)
-        if (best[k] >= 0) csum += max(u_coef[cbase + best[k]], 0.0);
     vec4 acc = vec4(0.0);
     if (csum <= 0.0) { imageStore(u_out, p, acc); return; }
     int idx[4];
@@ -78,10 +75,14 @@ void main() {
     int m = 0;
     float e = 0.0, openSum = 0.0;
     // Ascending shutter order, as the CPU visits them.
-    for (int i = 0; i < u_n; ++i) {
-        bool chosen = false;
-        for (int k = 0; k < 4; ++k) chosen = chosen || best[k] == i;
-        if (!chosen) continue;
+    for (int i = 0; i < u_n && m < 4; ++i) {
+        float v = u_coef[cbase + i];
+        int rank = 0;
+        for (int j = 0; j < u_n; ++j) {
+            float o = u_coef[cbase + j];
+            if (o > v || (o == v && j < i)) ++rank;
+        }
+        if (rank >= 4) continue;
         float ci = max(u_coef[cbase + i], 0.0) / csum;
         if (ci <= 0.0) continue;
         float ei = u_info[3 * i];

@@ -10,6 +10,7 @@
 
 #include "core/io/frame_source.h"
 #include "core/io/image_io.h"
+#include "gpu/select.h"
 #include "shutter/coefficients.h"
 #include "shutter/document.h"
 #include "shutter/full_exposure.h"
@@ -379,6 +380,37 @@ TEST(ShutterRender, DemoRendersSharpAndLongExposureRegions) {
     };
     EXPECT_LT(near(sharp, 0, 60, 0, 80), 2e-3);
     EXPECT_LT(near(mean, 240, 320, 0, 180), 2e-3);
+}
+
+}  // namespace
+}  // namespace tl::shutter
+
+namespace tl::shutter {
+namespace {
+
+TEST(ShutterRender, GpuRenderMatchesTheCpu) {
+    auto ctx = gpu::acquire(gpu::GpuChoice::OSMesa, false);
+    if (!ctx) GTEST_SKIP() << "no OpenGL 4.3 context: " << ctx.error().message;
+    tl::test::ScratchDir dir;
+    auto clip = writeExrClip(dir, 64, 40, 20);
+    auto fields = nlohmann::json::parse(R"({"window": 8, "output": {"step": 3},
+        "default_shutter": {"preset": "delta-first"},
+        "shutters": [{"preset": "box", "annotations": [{"kind": "lasso", "influence_radius": 0.3,
+            "keys": [{"t": 0, "points": [[40, 0], [64, 0], [64, 40], [40, 40]]}, {"t": 12, "position": [-10, 0]}]}]},
+          {"preset": "delta-last", "annotations": [{"kind": "scribble", "width": 6, "keys": [{"t": 0, "points": [[5, 35], [30, 35]]}]}]}],
+        "interpolation": {"method": "exact"}})");
+    fields["input"] = {{"path", clip}, {"color_space", "linear"}};
+    auto p = test::writeProject(dir, fields);
+    RenderOptions cpu, gpuo;
+    gpuo.gpu = "osmesa";
+    ASSERT_TRUE(test::render(p, dir.file("cpu_%03d.exr"), cpu));
+    auto s = test::render(p, dir.file("gpu_%03d.exr"), gpuo);
+    ASSERT_TRUE(s) << s.error().message;
+    for (int i = 0; i < 5; ++i) {
+        char n[32];
+        std::snprintf(n, sizeof n, "_%03d.exr", i);
+        EXPECT_IMAGES_NEAR(readOut(dir.file(std::string("gpu") + n)).view(), readOut(dir.file(std::string("cpu") + n)).view(), 1e-3f);
+    }
 }
 
 }  // namespace
