@@ -1,0 +1,255 @@
+#include "motionblur/composite.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/parallel.h"
+
+namespace tl::motionblur {
+
+bool LayerObject::moving() const {
+    if (!field.empty()) return maxFieldLength(field.view()) >= 1.0f;
+    for (const Kernel& k : kernels)
+        if (!k.isDirac()) return true;
+    return false;
+}
+
+float LayerObject::reach() const {
+    if (!field.empty()) return maxFieldLength(field.view()) + 1.0f;
+    float r = 0;
+    for (const Kernel& k : kernels) r = std::max(r, k.reach());
+    return r;
+}
+
+namespace {
+
+PixelRect grow(PixelRect r, int by, int W, int H) {
+    return {std::max(r.x0 - by, 0), std::max(r.y0 - by, 0), std::min(r.x1 + by, W), std::min(r.y1 + by, H)};
+}
+
+std::vector<PixelRect> objectBounds(const std::vector<std::uint16_t>& depth, int W, int H, int n) {
+    std::vector<PixelRect> b(n, PixelRect{W, H, 0, 0});
+    for (int y = 0; y < H; ++y) {
+        const std::uint16_t* d = depth.data() + static_cast<std::size_t>(y) * W;
+        for (int x = 0; x < W; ++x) {
+            PixelRect& r = b[d[x]];
+            r.x0 = std::min(r.x0, x);
+            r.x1 = std::max(r.x1, x + 1);
+            r.y0 = std::min(r.y0, y);
+            r.y1 = std::max(r.y1, y + 1);
+        }
+    }
+    return b;
+}
+
+glm::vec2 directionAt(const LayerObject& o, int x, int y) {
+    if (!o.field.empty()) {
+        const float* f = o.field.row<float>(y) + 2 * x;
+        float l = std::hypot(f[0], f[1]);
+        return l >= 1e-3f ? glm::vec2(f[0] / l, f[1] / l) : glm::vec2(0.0f);
+    }
+    return o.direction;
+}
+
+/// Reflect index i back and forth inside [0, m): 0 1 … m−1 m−1 … 0 0 1 …
+inline int pingPong(int i, int m) {
+    int r = i % (2 * m);
+    return r < m ? r : 2 * m - 1 - r;
+}
+
+}  // namespace
+
+int mirrorInpaint(const CompositeInput& in, int k, ImageView premult) {
+    const int W = in.photo.width(), H = in.photo.height();
+    const std::vector<std::uint16_t>& depth = *in.depth;
+    const int n = static_cast<int>(in.objects.size());
+    const LayerObject& ok = in.objects[k];
+    bool kMoving = ok.moving();
+    bool nearMoving = false;
+    float nearReach = 0;
+    for (int j = k + 1; j < n; ++j) {
+        nearMoving |= in.objects[j].moving();
+        nearReach = std::max(nearReach, in.objects[j].reach());
+    }
+    if (!kMoving && !nearMoving) return 0;
+    const int R = static_cast<int>(std::ceil(ok.reach() + nearReach)) + 2;
+
+    PixelRect box = objectBounds(depth, W, H, n)[k];
+    if (box.empty()) return 0;
+    PixelRect region = grow(box, R, W, H);
+    cv::Mat notK(region.height(), region.width(), CV_8U);
+    for (int y = 0; y < region.height(); ++y) {
+        const std::uint16_t* d = depth.data() + static_cast<std::size_t>(y + region.y0) * W + region.x0;
+        std::uint8_t* m = notK.ptr<std::uint8_t>(y);
+        for (int x = 0; x < region.width(); ++x) m[x] = d[x] == k ? 0 : 255;
+    }
+    cv::Mat dist;
+    cv::distanceTransform(notK, dist, cv::DIST_L2, 3);
+
+    auto depthAt = [&](int x, int y) { return static_cast<int>(depth[static_cast<std::size_t>(y) * W + x]); };
+    std::atomic<int> filled{0};
+    parallelFor(region.height(), [&](int b, int e) {
+        int count = 0;
+        for (int ry = b; ry < e; ++ry) {
+            int y = ry + region.y0;
+            const float* drow = dist.ptr<float>(ry);
+            float* out = premult.row<float>(y);
+            for (int x = region.x0; x < region.x1; ++x) {
+                int owner = depthAt(x, y);
+                if (owner <= k || drow[x - region.x0] > float(R)) continue;
+                glm::vec2 dir = kMoving ? directionAt(ok, x, y) : directionAt(in.objects[owner], x, y);
+                float major = std::max(std::abs(dir.x), std::abs(dir.y));
+                if (major < 1e-6f) continue;
+                glm::vec2 s = dir / major;  // one pixel along the major axis per step
+                glm::vec2 pc(x + 0.5f, y + 0.5f);
+                int bestA = 0, bestSign = 0;
+                for (int sign = 1; sign >= -1; sign -= 2) {
+                    for (int t = 1; t <= R && (bestA == 0 || t < bestA); ++t) {
+                        int qx = static_cast<int>(std::floor(pc.x + sign * t * s.x));
+                        int qy = static_cast<int>(std::floor(pc.y + sign * t * s.y));
+                        if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
+                        int dq = depthAt(qx, qy);
+                        if (dq > k) continue;
+                        if (dq == k) {
+                            bestA = t;
+                            bestSign = sign;
+                        }
+                        break;
+                    }
+                }
+                if (bestA == 0) continue;
+                // The run of O_k pixels after the exit, as long as the mirror needs (a pixels).
+                int m = 0;
+                int qx = 0, qy = 0;
+                for (int t = bestA; t < 2 * bestA; ++t) {
+                    qx = static_cast<int>(std::floor(pc.x + bestSign * t * s.x));
+                    qy = static_cast<int>(std::floor(pc.y + bestSign * t * s.y));
+                    if (qx < 0 || qy < 0 || qx >= W || qy >= H || depthAt(qx, qy) != k) break;
+                    ++m;
+                }
+                int idx = pingPong(bestA - 1, m);
+                qx = static_cast<int>(std::floor(pc.x + bestSign * (bestA + idx) * s.x));
+                qy = static_cast<int>(std::floor(pc.y + bestSign * (bestA + idx) * s.y));
+                const float* src = in.photo.row<float>(qy) + 3 * qx;
+                float* o = out + 4 * x;
+                o[0] = src[0];
+                o[1] = src[1];
+                o[2] = src[2];
+                o[3] = 1.0f;
+                ++count;
+            }
+        }
+        filled += count;
+    });
+    return filled.load();
+}
+
+Expected<Image> compositeLayers(const CompositeInput& in, Progress& progress) {
+    const int W = in.photo.width(), H = in.photo.height();
+    const std::vector<std::uint16_t>& depth = *in.depth;
+    const int n = static_cast<int>(in.objects.size());
+    std::vector<PixelRect> bounds = objectBounds(depth, W, H, n);
+    std::vector<float> reach(n);
+    for (int k = 0; k < n; ++k) reach[k] = in.objects[k].reach();
+
+    Image B(W, H, 4, PixelType::Float);
+    Image P(W, H, 4, PixelType::Float);
+    std::array<Image, 3> Q;
+    PixelRect dirty{};
+    for (int k = 0; k < n; ++k) {
+        const LayerObject& o = in.objects[k];
+        PixelRect box = bounds[k];
+        if (box.empty()) continue;
+        float nearReach = 0;
+        for (int j = k + 1; j < n; ++j) nearReach = std::max(nearReach, reach[j]);
+        int fillDepth = static_cast<int>(std::ceil(reach[k] + nearReach)) + 2;
+        PixelRect region = grow(grow(box, fillDepth, W, H), static_cast<int>(std::ceil(reach[k])) + 1, W, H);
+
+        // 1. M_k I_k (premultiplied) and M_k; clear what the previous object left.
+        for (int y = dirty.y0; y < dirty.y1; ++y)
+            std::fill(P.row<float>(y) + 4 * dirty.x0, P.row<float>(y) + 4 * dirty.x1, 0.0f);
+        dirty = region;
+        parallelFor(box.height(), [&](int b, int e) {
+            for (int y = box.y0 + b; y < box.y0 + e; ++y) {
+                const std::uint16_t* d = depth.data() + static_cast<std::size_t>(y) * W;
+                const float* s = in.photo.row<float>(y);
+                float* p = P.row<float>(y);
+                for (int x = box.x0; x < box.x1; ++x)
+                    if (d[x] == k) {
+                        p[4 * x] = s[3 * x];
+                        p[4 * x + 1] = s[3 * x + 1];
+                        p[4 * x + 2] = s[3 * x + 2];
+                        p[4 * x + 3] = 1.0f;
+                    }
+            }
+        });
+        // 2. Disocclusions.
+        if (in.inpaint) mirrorInpaint(in, k, P.view());
+        if (!progress.step("composite", k + 0.5, n)) return Error::cancelled();
+
+        // 3. Blur and compose.
+        bool perChannel = !o.field.empty() ? false
+                                           : !(o.kernels[0].taps == o.kernels[1].taps && o.kernels[1].taps == o.kernels[2].taps &&
+                                               o.kernels[0].originX == o.kernels[1].originX &&
+                                               o.kernels[0].originY == o.kernels[1].originY &&
+                                               o.kernels[1].originX == o.kernels[2].originX &&
+                                               o.kernels[1].originY == o.kernels[2].originY);
+        int passes = perChannel ? 3 : 1;
+        for (int c = 0; c < passes; ++c) {
+            if (Q[c].empty()) Q[c] = Image::uninitialized({W, H, 4, PixelType::Float});
+            if (!o.field.empty()) integrateField(P.view(), o.field.view(), o.fieldParams, Q[c].view(), region);
+            else convolve(P.view(), o.kernels[c], Q[c].view(), region);
+        }
+        parallelFor(region.height(), [&](int b, int e) {
+            for (int y = region.y0 + b; y < region.y0 + e; ++y) {
+                float* bp = B.row<float>(y);
+                const float* q0 = Q[0].row<float>(y);
+                const float* q1 = Q[passes == 3 ? 1 : 0].row<float>(y);
+                const float* q2 = Q[passes == 3 ? 2 : 0].row<float>(y);
+                for (int x = region.x0; x < region.x1; ++x) {
+                    float* px = bp + 4 * x;
+                    const float* r = q0 + 4 * x;
+                    const float* g = q1 + 4 * x;
+                    const float* bl = q2 + 4 * x;
+                    px[0] = r[0] + (1.0f - r[3]) * px[0];
+                    px[1] = g[1] + (1.0f - g[3]) * px[1];
+                    px[2] = bl[2] + (1.0f - bl[3]) * px[2];
+                    px[3] = g[3] + (1.0f - g[3]) * px[3];
+                }
+            }
+        });
+        // 4. Trail: the sharp object over its blur.
+        if (o.trail && o.trailOpacity > 0.0f) {
+            float a = o.trailOpacity;
+            for (int y = box.y0; y < box.y1; ++y) {
+                const std::uint16_t* d = depth.data() + static_cast<std::size_t>(y) * W;
+                const float* s = in.photo.row<float>(y);
+                float* bp = B.row<float>(y);
+                for (int x = box.x0; x < box.x1; ++x)
+                    if (d[x] == k) {
+                        for (int c = 0; c < 3; ++c) bp[4 * x + c] = a * s[3 * x + c] + (1.0f - a) * bp[4 * x + c];
+                        bp[4 * x + 3] = a + (1.0f - a) * bp[4 * x + 3];
+                    }
+            }
+        }
+        if (!progress.step("composite", k + 1, n)) return Error::cancelled();
+    }
+
+    Image out = Image::uninitialized({W, H, 3, PixelType::Float});
+    parallelFor(H, [&](int b, int e) {
+        for (int y = b; y < e; ++y) {
+            const float* bp = B.row<float>(y);
+            float* o = out.row<float>(y);
+            for (int x = 0; x < W; ++x) {
+                float a = bp[4 * x + 3];
+                float inv = a > 1e-6f ? 1.0f / a : 0.0f;
+                for (int c = 0; c < 3; ++c) o[3 * x + c] = bp[4 * x + c] * inv;
+            }
+        }
+    });
+    return out;
+}
+
+}  // namespace tl::motionblur

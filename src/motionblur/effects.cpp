@@ -1,0 +1,77 @@
+#include "motionblur/effects.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/parallel.h"
+
+namespace tl::motionblur {
+
+float hdrExpand(float x, float t, float T) {
+    if (!(x > t)) return x;
+    return t * std::pow(1.0f + (x - t) / (1.0f - t), T);
+}
+
+Image linearizeWithHdr(ConstImageView encoded, const ColorSpace& cs, std::span<const HdrBox> boxes) {
+    const int W = encoded.width(), H = encoded.height(), C = encoded.channels();
+    Image out = Image::uninitialized({W, H, 3, PixelType::Float});
+    std::vector<std::vector<HdrBox>> rowBoxes(H);
+    for (const HdrBox& b : boxes)
+        for (int y = std::max(b.rect.y0, 0); y < std::min(b.rect.y1, H); ++y) rowBoxes[y].push_back(b);
+    parallelFor(H, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            float* d = out.row<float>(y);
+            for (int x = 0; x < W; ++x)
+                for (int c = 0; c < 3; ++c) {
+                    float e = sampleAsFloat(encoded, x, y, C >= 3 ? c : 0);
+                    float l = toLinear(e, cs);
+                    for (const HdrBox& b : rowBoxes[y])
+                        if (x >= b.rect.x0 && x < b.rect.x1 && e > b.t) {
+                            l *= hdrExpand(e, b.t, b.T) / e;
+                            break;
+                        }
+                    d[x * 3 + c] = l;
+                }
+        }
+    });
+    return out;
+}
+
+namespace {
+
+/// The part of a polyline between arc lengths s0 ≤ s1.
+Polyline section(std::span<const glm::vec2> p, float s0, float s1) {
+    Polyline out{pointAtLength(p, s0)};
+    std::vector<float> cum = cumulativeLengths(p);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (cum[i] > s0 && cum[i] < s1) out.push_back(p[i]);
+    out.push_back(pointAtLength(p, s1));
+    return out;
+}
+
+Kernel pointKernel(glm::vec2 q, const PsfParams& p) {
+    glm::vec2 one[1] = {q};
+    return psfFromPath(one, p);
+}
+
+}  // namespace
+
+std::array<Kernel, 3> harrisKernels(std::span<const glm::vec2> traj, const PsfParams& p) {
+    if (traj.empty()) return {Kernel{}, Kernel{}, Kernel{}};
+    float L = polylineLength(traj);
+    glm::vec2 mid = pointAtLength(traj, 0.5f * L);
+    Polyline first = section(traj, 0.0f, 0.5f * L), second = section(traj, 0.5f * L, L);
+    return {psfFromPath(first, p), pointKernel(mid, p), psfFromPath(second, p)};
+}
+
+glm::vec2 reflectVector(glm::vec2 v, const Axis& axis) {
+    glm::vec2 u = axis.b - axis.a;
+    float n = std::hypot(u.x, u.y);
+    if (n == 0.0f) return v;
+    u /= n;
+    return 2.0f * (v.x * u.x + v.y * u.y) * u - v;
+}
+
+glm::vec2 reflectPoint(glm::vec2 p, const Axis& axis) { return axis.a + reflectVector(p - axis.a, axis); }
+
+}  // namespace tl::motionblur

@@ -1,0 +1,406 @@
+#include "motionblur/render.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "core/geometry/spline.h"
+#include "core/io/frame_sink.h"
+#include "core/io/image_io.h"
+#include "motionblur/effects.h"
+#include "motionblur/fields.h"
+#include "motionblur/sample_photo.h"
+
+namespace tl::motionblur {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const ModeRegistrar kRegistrar(ModeInfo{"motionblur",
+                                        "motion blur added to one photo: layered objects, occlusion-correct blur, "
+                                        "direction fields, HDR, Harris shutter, trails",
+                                        renderMotionBlur, makeMotionBlurDemo});
+
+PixelRect rectOf(const std::vector<float>& r) {
+    return {static_cast<int>(std::floor(r[0])), static_cast<int>(std::floor(r[1])), static_cast<int>(std::ceil(r[2])),
+            static_cast<int>(std::ceil(r[3]))};
+}
+
+Axis axisOf(const MirrorAxis& m) { return {toPoint(m.from), toPoint(m.to)}; }
+
+Motion mirrored(const Motion& m, const Axis& axis) {
+    Motion r = m;
+    if (m.vector.size() == 2) {
+        glm::vec2 v = reflectVector(toPoint(m.vector), axis);
+        r.vector = {v.x, v.y};
+    }
+    auto reflectList = [&](std::vector<std::vector<float>>& list) {
+        for (auto& p : list) {
+            glm::vec2 q = reflectPoint({p[0], p[1]}, axis);
+            p = {q.x, q.y};
+        }
+    };
+    reflectList(r.path);
+    for (FieldSegment& s : r.segments) {
+        glm::vec2 a = reflectPoint(toPoint(s.from), axis), b = reflectPoint(toPoint(s.to), axis);
+        s.from = {a.x, a.y};
+        s.to = {b.x, b.y};
+        reflectList(s.brush);
+    }
+    return r;
+}
+
+constexpr int kBackground = -1;
+constexpr int kUnnamed = -2;  // components no object names: static
+
+/// The motion an object was given, through its mirror_of link.
+const Motion& ownMotion(const MotionBlurDocument& d, int spec, Motion& storage) {
+    if (spec == kBackground) return d.background.motion;
+    if (spec == kUnnamed) {
+        storage = Motion{};
+        return storage;
+    }
+    const ObjectSpec& o = d.objects[spec];
+    if (o.mirrorOf.empty() || !d.mirror) return o.motion;
+    for (const ObjectSpec& s : d.objects)
+        if (s.id == o.mirrorOf) {
+            storage = mirrored(s.motion, axisOf(*d.mirror));
+            return storage;
+        }
+    return o.motion;
+}
+
+int followedSpec(const MotionBlurDocument& d) {
+    for (std::size_t i = 0; i < d.objects.size(); ++i) {
+        if (!d.follow.empty() ? d.objects[i].id == d.follow
+                              : (d.objects[i].motion.type == MotionType::Vector || d.objects[i].motion.type == MotionType::Path))
+            return static_cast<int>(i);
+    }
+    return -1;
+}
+
+Polyline difference(const Polyline& a, const Polyline& b) {
+    int n = (a.size() == 2 && b.size() == 2) ? 2 : 65;
+    Polyline ra = resampleCount(a, n), rb = resampleCount(b, n), out(n);
+    for (int i = 0; i < n; ++i) out[i] = ra[i] - rb[i];
+    return out;
+}
+
+Anchor anchorOf(const MotionBlurDocument& d, int spec, const Motion& m) {
+    if (spec < 0 && d.camera == CameraMode::Panning) {  // the camera's exposure
+        int f = followedSpec(d);
+        if (f >= 0) return d.objects[f].motion.anchor;
+    }
+    return m.anchor;
+}
+
+std::vector<FieldAnnotation> annotationsOf(const Motion& m) {
+    std::vector<FieldAnnotation> out;
+    for (const FieldSegment& s : m.segments) {
+        FieldAnnotation a;
+        a.from = toPoint(s.from);
+        a.to = toPoint(s.to);
+        a.widthPx = s.widthPx;
+        a.brush = toPoints(s.brush);
+        a.brushWidthPx = s.brushWidthPx;
+        out.push_back(std::move(a));
+    }
+    return out;
+}
+
+}  // namespace
+
+Polyline relativeTrajectory(const Motion& m) {
+    Polyline p;
+    if (m.type == MotionType::Vector && m.vector.size() == 2) {
+        p = {glm::vec2(0.0f), toPoint(m.vector)};
+    } else if (m.type == MotionType::Path && m.path.size() >= 2) {
+        Polyline pts = toPoints(m.path);
+        p = m.curve ? sampleCatmullRom(pts) : pts;
+        glm::vec2 o = p.front();
+        for (glm::vec2& q : p) q -= o;
+    } else {
+        p = {glm::vec2(0.0f), glm::vec2(0.0f)};
+    }
+    return p;
+}
+
+std::optional<Polyline> effectiveTrajectory(const MotionBlurDocument& d, int spec) {
+    Motion storage;
+    const Motion& m = ownMotion(d, spec, storage);
+    if (m.type == MotionType::Field) return std::nullopt;
+    Polyline rel = relativeTrajectory(m);
+    if (d.camera == CameraMode::Panning) {
+        int f = followedSpec(d);
+        if (f >= 0 && d.objects[f].motion.type != MotionType::Field) {
+            Motion fs;
+            Polyline followed = relativeTrajectory(ownMotion(d, f, fs));
+            rel = spec == f ? Polyline{glm::vec2(0.0f), glm::vec2(0.0f)} : difference(rel, followed);
+        }
+    }
+    return anchorTrajectory(rel, anchorOf(d, spec, m));
+}
+
+Expected<Scene> buildScene(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
+                           const JsonLocation& at, Progress& progress) {
+    Scene s;
+    s.width = photo.width();
+    s.height = photo.height();
+    LayerInput li;
+    li.photo = photo;
+    if (!d.rect.empty()) li.rect = rectOf(d.rect);
+    for (const LabelledScribble& sc : d.scribbles) li.scribbles.push_back({sc.label, toPoints(sc.points), sc.widthPx});
+    li.importedMasks = std::move(masks);
+    li.params = d.segmentation;
+    bool anyLayerInput = !d.rect.empty() || !d.scribbles.empty();
+    for (const Image& m : li.importedMasks) anyLayerInput |= !m.empty();
+    if (anyLayerInput) {
+        auto labels = segmentLayers(li, progress);
+        if (!labels) return labels.error().kind == ErrorKind::Cancelled ? labels.error()
+                                                                       : Error::badInput(quoted(at.file) + ": " + labels.error().message);
+        s.labels = std::move(*labels);
+    } else {
+        s.labels = Image(s.width, s.height, 1, PixelType::U8);
+    }
+    Components comps = layerComponents(s.labels.view());
+
+    // Claim components: first the objects picked by a point, then whole-layer objects.
+    const int nc = static_cast<int>(comps.list.size());
+    std::vector<int> owner(nc, -1);  // index into d.objects
+    for (std::size_t i = 0; i < d.objects.size(); ++i) {
+        const ObjectSpec& o = d.objects[i];
+        if (o.at.empty()) continue;
+        int c = componentAt(comps, o.layer, toPoint(o.at));
+        JsonLocation oat = at.child("objects").child(i).child("at");
+        if (c < 0) {
+            char where[64];
+            std::snprintf(where, sizeof where, "[%g, %g]", o.at[0], o.at[1]);
+            return oat.error(std::string(where) + " is not on layer " + std::to_string(o.layer) +
+                             " (the segmentation has no component of that layer there).");
+        }
+        if (owner[c] >= 0)
+            return oat.error("picks the component object \"" + d.objects[owner[c]].id + "\" already picked.");
+        owner[c] = static_cast<int>(i);
+    }
+    for (std::size_t i = 0; i < d.objects.size(); ++i) {
+        const ObjectSpec& o = d.objects[i];
+        if (!o.at.empty()) continue;
+        for (int c = 0; c < nc; ++c)
+            if (owner[c] < 0 && comps.list[c].layer == o.layer && comps.list[c].area >= d.minObjectPx) owner[c] = int(i);
+    }
+    // Small components join the object whose picked component's box holds their centre.
+    for (int c = 0; c < nc; ++c) {
+        if (owner[c] >= 0 || comps.list[c].area >= d.minObjectPx) continue;
+        for (int b = 0; b < nc && owner[c] < 0; ++b) {
+            if (owner[b] < 0 || comps.list[b].layer != comps.list[c].layer || comps.list[b].area < d.minObjectPx) continue;
+            PixelRect r = comps.list[b].bounds;
+            glm::vec2 q = comps.list[c].centre;
+            if (q.x >= r.x0 - 8 && q.x < r.x1 + 8 && q.y >= r.y0 - 8 && q.y < r.y1 + 8) owner[c] = owner[b];
+        }
+    }
+
+    // Objects back to front: background, then by layer (document order inside a layer), with
+    // `order` permuting the named objects among their slots.
+    struct Entry {
+        int layer, spec, rank;
+    };
+    std::vector<Entry> entries;
+    for (std::size_t i = 0; i < d.objects.size(); ++i) entries.push_back({d.objects[i].layer, int(i), int(i)});
+    std::vector<bool> unnamedLayer(5, false);
+    for (int c = 0; c < nc; ++c)
+        if (owner[c] < 0) unnamedLayer[comps.list[c].layer] = true;
+    for (int k = 1; k <= 4; ++k)
+        if (unnamedLayer[k]) entries.push_back({k, -k - 1, -1});  // unnamed: before the layer's named ones
+    std::stable_sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) {
+        if (a.layer != b.layer) return a.layer < b.layer;
+        return a.rank < b.rank;
+    });
+    if (!d.order.empty()) {
+        std::vector<int> slots;
+        for (std::size_t e = 0; e < entries.size(); ++e)
+            if (entries[e].spec >= 0) slots.push_back(int(e));
+        std::map<std::string, int> specOf;
+        for (std::size_t i = 0; i < d.objects.size(); ++i) specOf[d.objects[i].id] = int(i);
+        for (std::size_t i = 0; i < d.order.size(); ++i) entries[slots[i]].spec = specOf[d.order[i]];
+    }
+    s.objects.push_back({"background", 0, -1});
+    std::vector<int> indexOfSpec(d.objects.size(), 0), indexOfUnnamed(5, 0);
+    for (const Entry& e : entries) {
+        int idx = static_cast<int>(s.objects.size());
+        if (e.spec >= 0) {
+            s.objects.push_back({d.objects[e.spec].id, d.objects[e.spec].layer, e.spec});
+            indexOfSpec[e.spec] = idx;
+        } else {
+            int k = -e.spec - 1;
+            s.objects.push_back({"layer" + std::to_string(k), k, -1});
+            indexOfUnnamed[k] = idx;
+        }
+    }
+    std::vector<std::uint16_t> compIndex(nc);
+    for (int c = 0; c < nc; ++c)
+        compIndex[c] = static_cast<std::uint16_t>(owner[c] >= 0 ? indexOfSpec[owner[c]] : indexOfUnnamed[comps.list[c].layer]);
+    s.depth.assign(static_cast<std::size_t>(s.width) * s.height, 0);
+    for (int y = 0; y < s.height; ++y) {
+        const int* ids = comps.ids.ptr<int>(y);
+        std::uint16_t* dp = s.depth.data() + static_cast<std::size_t>(y) * s.width;
+        for (int x = 0; x < s.width; ++x)
+            if (ids[x] >= 0) dp[x] = compIndex[ids[x]];
+    }
+    return s;
+}
+
+Expected<std::vector<LayerObject>> buildLayerObjects(const MotionBlurDocument& d, const Scene& scene,
+                                                     const JsonLocation& at, Progress& progress) {
+    if (d.camera == CameraMode::Panning) {
+        int f = followedSpec(d);
+        if (f >= 0 && d.objects[f].motion.type == MotionType::Field)
+            return at.child("follow").error("names \"" + d.objects[f].id +
+                                            "\", whose motion is a field; a panning camera follows a vector or a path.");
+    }
+    std::vector<LayerObject> out;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const SceneObject& so = scene.objects[i];
+        LayerObject lo;
+        bool isBackground = i == 0;
+        int spec = isBackground ? -1 : so.spec;
+        bool unnamed = !isBackground && spec < 0;
+        if (unnamed) spec = kUnnamed;
+        Motion storage;
+        const Motion& m = ownMotion(d, spec, storage);
+        bool harris = isBackground ? d.background.harris : unnamed ? false : d.objects[spec].harris;
+        if (!isBackground && !unnamed) {
+            lo.trail = d.objects[spec].trail;
+            lo.trailOpacity = d.objects[spec].trailOpacity;
+        }
+        if (m.type == MotionType::Field) {
+            auto ann = annotationsOf(m);
+            auto field = diffuseMotionField(scene.width, scene.height, ann, d.diffusion, progress);
+            if (!field) return field.error();
+            lo.field = std::move(*field);
+            lo.fieldParams.streamline = m.integration == Integration::Streamline;
+            lo.fieldParams.anchor = m.anchor;
+        } else {
+            Polyline traj = *effectiveTrajectory(d, spec);
+            if (harris) {
+                lo.kernels = harrisKernels(traj, d.psf);
+            } else {
+                Kernel k = psfFromPath(traj, d.psf);
+                lo.kernels = {k, k, k};
+            }
+            glm::vec2 net = traj.back() - traj.front();
+            if (std::hypot(net.x, net.y) < 0.5f && traj.size() >= 2) net = traj[1] - traj[0];
+            float n = std::hypot(net.x, net.y);
+            if (n > 1e-3f) lo.direction = net / n;
+        }
+        out.push_back(std::move(lo));
+    }
+    return out;
+}
+
+Expected<Image> renderPhoto(const MotionBlurDocument& d, ConstImageView photo, const ColorSpace& cs,
+                            std::array<Image, 4> masks, const JsonLocation& at, Progress& progress) {
+    auto scene = buildScene(d, photo, std::move(masks), at, progress);
+    if (!scene) return scene.error();
+    auto objects = buildLayerObjects(d, *scene, at, progress);
+    if (!objects) return objects.error();
+    std::vector<HdrBox> boxes;
+    for (const HdrRegion& h : d.hdr) boxes.push_back({rectOf(h.rect), h.threshold, h.exponent});
+    Image linear = linearizeWithHdr(photo, cs, boxes);
+    CompositeInput ci;
+    ci.photo = linear.view();
+    ci.depth = &scene->depth;
+    ci.objects = std::move(*objects);
+    return compositeLayers(ci, progress);
+}
+
+Status renderMotionBlur(const RenderJob& job, Progress& progress) {
+    auto doc = readMotionBlurDocument(job.document);
+    if (!doc) return doc.error();
+    const MotionBlurDocument& d = *doc;
+    auto kind = outputKindOf(job.output);
+    if (!kind) return kind.error();
+    if (*kind != OutputKind::Still)
+        return Error::usage(quoted(job.output) + ": a motion blur render is one image; give a .png, .tif, .exr, .jpg or .hdr output.");
+    std::string photoPath = job.document.resolve(d.photo.path);
+    auto photo = readImage(photoPath);
+    if (!photo) return photo.error();
+    if (photo->channels() != 3 && photo->channels() != 4 && photo->channels() != 1)
+        return job.document.at("/photo").error("has " + std::to_string(photo->channels()) +
+                                               " channels; a photo has 1, 3 or 4.");
+    Image rgb;
+    if (photo->channels() == 1) {  // grey: the segmentation needs colour channels
+        rgb = Image(photo->width(), photo->height(), 3, PixelType::Float);
+        for (int y = 0; y < photo->height(); ++y)
+            for (int x = 0; x < photo->width(); ++x)
+                for (int c = 0; c < 3; ++c) rgb.at<float>(x, y, c) = sampleAsFloat(photo->view(), x, y, 0);
+        if (photo->type() == PixelType::U8 || photo->type() == PixelType::U16) rgb = convert(rgb.view(), photo->type());
+    }
+    ConstImageView pv = rgb.empty() ? photo->view() : rgb.view();
+    std::array<Image, 4> masks;
+    for (std::size_t i = 0; i < d.masks.size(); ++i) {
+        auto m = readImage(job.document.resolve(d.masks[i].mask.path));
+        if (!m) return m.error();
+        if (m->width() != pv.width() || m->height() != pv.height())
+            return job.document.at("/masks/" + std::to_string(i) + "/mask")
+                .error("is " + std::to_string(m->width()) + "x" + std::to_string(m->height()) + "; the photo is " +
+                       std::to_string(pv.width()) + "x" + std::to_string(pv.height()) + ".");
+        Image one(m->width(), m->height(), 1, PixelType::Float);
+        for (int y = 0; y < m->height(); ++y)
+            for (int x = 0; x < m->width(); ++x) one.at<float>(x, y) = sampleAsFloat(m->view(), x, y, 0);
+        masks[d.masks[i].layer - 1] = std::move(one);
+    }
+    auto out = renderPhoto(d, pv, d.photo.effectiveColorSpace(), std::move(masks), job.document.at(), progress);
+    if (!out) return out.error();
+    auto sink = FrameSink::open(job.output, out->width(), out->height(), 24.0);
+    if (!sink) return sink.error();
+    if (Status s = (*sink)->write(0, out->view()); !s) return s;
+    return (*sink)->finish();
+}
+
+Expected<std::vector<DemoProject>> makeMotionBlurDemo(const fs::path& folder, Progress& progress) {
+    fs::path media = folder / "media";
+    std::error_code ec;
+    fs::create_directories(media, ec);
+    if (ec) return Error::badInput(quoted(media.string()) + ": could not create the folder (" + ec.message() + ").");
+    Image linear = renderSamplePhoto(640, 360);
+    encodeInPlace(linear.view(), ColorSpace::srgb());
+    if (Status s = writeImage((media / "street.png").string(), convert(linear.view(), PixelType::U8)); !s) return s.error();
+    if (!progress.step("demo photo", 1, 1)) return Error::cancelled();
+
+    using nlohmann::json;
+    json segmentation = {
+        {"rect", {130, 150, 420, 310}},
+        {"scribbles",
+         json::array({{{"label", "background"}, {"width_px", 10}, {"points", {{140, 160}, {410, 160}}}},
+                      {{"label", "background"}, {"width_px", 10}, {"points", {{140, 300}, {300, 300}}}},
+                      {{"label", "layer1"}, {"width_px", 8}, {"points", {{160, 235}, {250, 235}, {320, 215}}}},
+                      {{"label", "layer1"}, {"width_px", 6}, {"points", {{190, 262}, {190, 274}}}},
+                      {{"label", "layer1"}, {"width_px", 6}, {"points", {{250, 185}, {300, 185}}}},
+                      {{"label", "layer2"}, {"width_px", 10}, {"points", {{350, 255}, {395, 270}}}}})}};
+    json objects = json{{"photo", {{"path", "media/street.png"}}},
+                        {"objects",
+                         json::array({{{"id", "car"}, {"layer", 1}, {"at", {240, 240}},
+                                       {"motion", {{"type", "vector"}, {"vector", {60, 0}}, {"anchor", "end"}}}},
+                                      {{"id", "ball"}, {"layer", 2}, {"at", {372, 262}},
+                                       {"motion", {{"type", "path"}, {"curve", true},
+                                                   {"path", {{340, 230}, {356, 250}, {372, 262}, {390, 252}}}}}}})},
+                        {"hdr", json::array({{{"rect", {370, 215, 400, 245}}}})}};
+    objects.update(segmentation);
+    json panning = json{{"photo", {{"path", "media/street.png"}}},
+                        {"camera", "panning"},
+                        {"follow", "car"},
+                        {"objects",
+                         json::array({{{"id", "car"}, {"layer", 1}, {"motion", {{"type", "vector"}, {"vector", {50, 0}}}}},
+                                      {{"id", "ball"}, {"layer", 2}, {"at", {372, 262}},
+                                       {"motion", {{"type", "vector"}, {"vector", {50, 0}}}}, {"trail", false}}})}};
+    panning.update(segmentation);
+    std::string a = (folder / "motionblur-objects.json").string(), b = (folder / "motionblur-panning.json").string();
+    if (Status s = saveDocument(a, "motionblur", objects); !s) return s.error();
+    if (Status s = saveDocument(b, "motionblur", panning); !s) return s.error();
+    return std::vector<DemoProject>{{a, "motionblur-objects.png"}, {b, "motionblur-panning.png"}};
+}
+
+}  // namespace tl::motionblur

@@ -1,0 +1,67 @@
+#pragma once
+// Rendering a motion blur document (motionblur/document.h): the photo is read and linearized
+// (with its HDR regions expanded), its layers segmented (or imported), split into objects,
+// ordered back to front, each object given its kernel or field (after the mirror axis and the
+// camera mode have made its effective motion), and composited (composite.h). The output is one
+// image (.png .tif .exr .jpg .hdr). The same functions serve the command line, the studio and
+// the tests.
+//
+// Camera modes. Static: each motion is as drawn. Panning: the camera follows one object
+// (`follow`, default the first object with a vector or path motion): that object is sharp, and
+// every other object and the background move by their own motion minus the followed one's,
+// sampled at equal fractions of the exposure, so a static background streaks against it.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/document/mode_registry.h"
+#include "motionblur/composite.h"
+#include "motionblur/document.h"
+#include "motionblur/segmentation.h"
+
+namespace tl::motionblur {
+
+struct SceneObject {
+    std::string id;     // "background", a document id, or "layerK" for unnamed components
+    int layer = 0;
+    int spec = -1;      // index into document.objects; −1: background or unnamed
+};
+
+/// The photo's layers and objects: labels (U8 0–4), per-pixel object index (back to front) and
+/// the objects in that order ([0] is the background).
+struct Scene {
+    int width = 0, height = 0;
+    Image labels;
+    std::vector<std::uint16_t> depth;
+    std::vector<SceneObject> objects;
+};
+
+/// Segment (or import) the layers and make the objects. `masks` are the imported masks per
+/// layer (empty where not imported). Errors name the document's JSON pointer.
+Expected<Scene> buildScene(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
+                           const JsonLocation& at, Progress& progress);
+
+/// The displacement trajectory of a motion relative to its start (before anchoring).
+Polyline relativeTrajectory(const Motion& m);
+
+/// The motion of object `spec` (−1: the background, −2: a component no object names) after the mirror axis and the
+/// camera mode, as an anchored trajectory; nullopt for a field motion.
+std::optional<Polyline> effectiveTrajectory(const MotionBlurDocument& d, int spec);
+
+/// The compositor's objects for a scene. Errors: cancellation, a panning camera that follows a
+/// field motion.
+Expected<std::vector<LayerObject>> buildLayerObjects(const MotionBlurDocument& d, const Scene& scene,
+                                                     const JsonLocation& at, Progress& progress);
+
+/// The whole engine on a photo already in memory (encoded as stored, tagged `cs`): linear Float
+/// 3-channel result.
+Expected<Image> renderPhoto(const MotionBlurDocument& d, ConstImageView photo, const ColorSpace& cs,
+                            std::array<Image, 4> masks, const JsonLocation& at, Progress& progress);
+
+Status renderMotionBlur(const RenderJob& job, Progress& progress);
+
+/// Write the demo photo and projects into `folder`.
+Expected<std::vector<DemoProject>> makeMotionBlurDemo(const std::filesystem::path& folder, Progress& progress);
+
+}  // namespace tl::motionblur

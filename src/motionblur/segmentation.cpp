@@ -1,0 +1,121 @@
+#include "motionblur/segmentation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace tl::motionblur {
+
+namespace {
+
+std::vector<vision::Scribble> scribblesFor(const LayerInput& in, int layer) {
+    std::vector<vision::Scribble> out;
+    for (const LayerScribble& s : in.scribbles) {
+        vision::Scribble v;
+        v.points = s.points;
+        v.widthPx = s.widthPx;
+        v.label = s.label >= layer ? vision::ScribbleLabel::Foreground : vision::ScribbleLabel::Background;
+        out.push_back(std::move(v));
+    }
+    return out;
+}
+
+PixelRect boundsOf(const cv::Mat& mask) {
+    cv::Rect r = cv::boundingRect(mask);
+    return {r.x, r.y, r.x + r.width, r.y + r.height};
+}
+
+}  // namespace
+
+Expected<Image> segmentLayers(const LayerInput& in, Progress& progress) {
+    const int W = in.photo.width(), H = in.photo.height();
+    Image labels(W, H, 1, PixelType::U8);
+    cv::Mat lab = toMat(labels.view());
+    cv::Mat previous;  // layer k − 1 as 0/255
+    for (int k = 1; k <= 4; ++k) {
+        cv::Mat layer;
+        const Image& imported = in.importedMasks[k - 1];
+        if (!imported.empty()) {
+            Image f = convert(imported.view(), PixelType::Float);
+            cv::compare(toMat(f.view()), 0.5, layer, cv::CMP_GT);
+        } else {
+            bool wanted = false;
+            for (const LayerScribble& s : in.scribbles) wanted |= s.label >= k;
+            if (k == 1) wanted |= in.rect.has_value();
+            if (!wanted) {
+                previous.release();
+                continue;
+            }
+            vision::SegmentationInput si;
+            si.image = in.photo;
+            si.scribbles = scribblesFor(in, k);
+            if (k == 1) {
+                si.rect = in.rect.value_or(PixelRect{0, 0, W, H});
+            } else {
+                if (previous.empty() || cv::countNonZero(previous) == 0) continue;
+                PixelRect b = boundsOf(previous);
+                si.rect = {std::max(b.x0 - 1, 0), std::max(b.y0 - 1, 0), std::min(b.x1 + 1, W), std::min(b.y1 + 1, H)};
+            }
+            auto r = vision::segment(si, in.params, progress);
+            if (!r) {
+                if (r.error().kind == ErrorKind::Cancelled) return r.error();
+                return Error::badInput("segmenting layer " + std::to_string(k) + ": " + r.error().message);
+            }
+            layer = toMat(r->mask.view()).clone();
+            if (k > 1) cv::bitwise_and(layer, previous, layer);
+        }
+        lab.setTo(k, layer);
+        previous = layer;
+        if (!progress.step("layers", k, 4)) return Error::cancelled();
+    }
+    return labels;
+}
+
+Components layerComponents(ConstImageView labels) {
+    Components c;
+    cv::Mat lab = toMat(labels);
+    c.ids = cv::Mat(lab.size(), CV_32S, cv::Scalar(-1));
+    for (int k = 1; k <= 4; ++k) {
+        cv::Mat m = lab == k;
+        if (cv::countNonZero(m) == 0) continue;
+        cv::Mat ids, stats, centroids;
+        int n = cv::connectedComponentsWithStats(m, ids, stats, centroids, 8, CV_32S);
+        int base = static_cast<int>(c.list.size());
+        for (int i = 1; i < n; ++i) {
+            Component comp;
+            comp.layer = k;
+            comp.area = stats.at<int>(i, cv::CC_STAT_AREA);
+            int x = stats.at<int>(i, cv::CC_STAT_LEFT), y = stats.at<int>(i, cv::CC_STAT_TOP);
+            comp.bounds = {x, y, x + stats.at<int>(i, cv::CC_STAT_WIDTH), y + stats.at<int>(i, cv::CC_STAT_HEIGHT)};
+            comp.centre = {float(centroids.at<double>(i, 0)) + 0.5f, float(centroids.at<double>(i, 1)) + 0.5f};
+            c.list.push_back(comp);
+        }
+        for (int y = 0; y < ids.rows; ++y) {
+            const int* s = ids.ptr<int>(y);
+            int* d = c.ids.ptr<int>(y);
+            for (int x = 0; x < ids.cols; ++x)
+                if (s[x] > 0) d[x] = base + s[x] - 1;
+        }
+    }
+    return c;
+}
+
+int componentAt(const Components& c, int layer, glm::vec2 p, int searchPx) {
+    int px = static_cast<int>(std::floor(p.x)), py = static_cast<int>(std::floor(p.y));
+    int best = -1;
+    long bestD = std::numeric_limits<long>::max();
+    for (int y = std::max(py - searchPx, 0); y <= std::min(py + searchPx, c.ids.rows - 1); ++y)
+        for (int x = std::max(px - searchPx, 0); x <= std::min(px + searchPx, c.ids.cols - 1); ++x) {
+            int id = c.ids.at<int>(y, x);
+            if (id < 0 || c.list[id].layer != layer) continue;
+            long d = long(x - px) * (x - px) + long(y - py) * (y - py);
+            if (d < bestD) {
+                bestD = d;
+                best = id;
+            }
+        }
+    return best;
+}
+
+}  // namespace tl::motionblur

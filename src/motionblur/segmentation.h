@@ -1,0 +1,70 @@
+#pragma once
+// Depth layers and objects of a photo (dissertation 3.3.1, "Object Selection").
+//
+// Layers. Layer 1 is the foreground of the vision layer's coarse-to-fine GrabCut
+// (vision/segmentation.h) from the rectangle, with every layer-k scribble (k ≥ 1) as foreground
+// and background scribbles as background. Overlapping objects are separated recursively, as the
+// text says: layer k + 1 is GrabCut run again on the previous foreground only — its rectangle is
+// the bounding box of layer k, its foreground scribbles those labelled k + 1 or higher, its
+// background scribbles those labelled k or lower, and its result is intersected with layer k.
+// Layer k + 1 is run only when some scribble is labelled k + 1 or higher. An imported mask
+// defines its layer instead (values > 0.5), without segmentation. A pixel's label is the
+// highest layer containing it (0: background), so a higher layer is nearer.
+//
+// Objects. Each layer's pixels split into 8-connected components (cv::connectedComponents);
+// objects of the document pick components by a point (or take a whole layer). Components
+// smaller than `minObjectPx` are not objects of their own: they join the object whose picked
+// component's box (grown by 8 px) holds their centre, else they stay put.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "core/error.h"
+#include "core/geometry/raster.h"
+#include "core/image/image.h"
+#include "core/progress.h"
+#include "vision/segmentation.h"
+
+namespace tl::motionblur {
+
+struct LayerScribble {
+    int label = 1;                      // 0 background, 1–4 layer
+    std::vector<glm::vec2> points;
+    float widthPx = 8.0f;
+};
+
+struct LayerInput {
+    ConstImageView photo;               // encoded (U8/U16) or linear (Half/Float), 3–4 channels
+    std::optional<PixelRect> rect;
+    std::vector<LayerScribble> scribbles;
+    std::array<Image, 4> importedMasks; // per layer 1–4; empty: segment that layer
+    vision::SegmentationParams params;
+};
+
+/// U8 label image, the photo's size: 0 background, k the highest layer holding the pixel.
+/// Errors name the layer (e.g. GrabCut found nothing left as background for layer 2).
+Expected<Image> segmentLayers(const LayerInput& in, Progress& progress);
+
+struct Component {
+    int layer = 0;
+    int area = 0;
+    PixelRect bounds;
+    glm::vec2 centre{0.0f};
+};
+
+/// 8-connected components of each layer 1–4 of a label image: ids (CV_32S, −1 on background,
+/// else the index into `components`).
+struct Components {
+    cv::Mat ids;
+    std::vector<Component> list;
+};
+Components layerComponents(ConstImageView labels);
+
+/// The component of `layer` holding point p, else the nearest one within `searchPx`; −1 if none.
+int componentAt(const Components& c, int layer, glm::vec2 p, int searchPx = 12);
+
+}  // namespace tl::motionblur
