@@ -187,6 +187,7 @@ struct MotionBlurDocument {
     std::vector<MaskImport> masks;
     vision::SegmentationParams segmentation;
     int minObjectPx = 16;                       // smaller components are not objects (stay put)
+    int edgeGrowPx = 1;                         // segmented layers grow this much into what lies behind
     std::vector<ObjectSpec> objects;
     std::vector<std::string> order;             // ids back to front; empty: by layer
     BackgroundSpec background;
@@ -207,6 +208,7 @@ void visitFields(V& v, Self& d) {
     v.field("masks", d.masks, "Imported layer masks");
     v.field("segmentation", d.segmentation, "GrabCut settings");
     v.field("min_object_px", d.minObjectPx, Range{1, 1 << 30}, "Smallest component that is an object (px)");
+    v.field("edge_grow_px", d.edgeGrowPx, Range{0, 8}, "Grow segmented layers over their anti-aliased edge (px)");
     v.field("objects", d.objects, "Objects with their motions and effects");
     v.field("order", d.order, "Object ids back to front");
     v.field("background", d.background, "The background's motion");

@@ -155,6 +155,7 @@ Expected<Scene> buildScene(const MotionBlurDocument& d, ConstImageView photo, st
     for (const LabelledScribble& sc : d.scribbles) li.scribbles.push_back({sc.label, toPoints(sc.points), sc.widthPx});
     li.importedMasks = std::move(masks);
     li.params = d.segmentation;
+    li.edgeGrowPx = d.edgeGrowPx;
     bool anyLayerInput = !d.rect.empty() || !d.scribbles.empty();
     for (const Image& m : li.importedMasks) anyLayerInput |= !m.empty();
     if (anyLayerInput) {
@@ -379,6 +380,7 @@ Expected<std::vector<DemoProject>> makeMotionBlurDemo(const fs::path& folder, Pr
                       {{"label", "layer1"}, {"width_px", 8}, {"points", {{160, 235}, {250, 235}, {320, 215}}}},
                       {{"label", "layer1"}, {"width_px", 6}, {"points", {{190, 262}, {190, 274}}}},
                       {{"label", "layer1"}, {"width_px", 6}, {"points", {{250, 185}, {300, 185}}}},
+                      {{"label", "layer1"}, {"width_px", 5}, {"points", {{316, 270}, {322, 281}}}},
                       {{"label", "layer2"}, {"width_px", 10}, {"points", {{350, 255}, {395, 270}}}}})}};
     json objects = json{{"photo", {{"path", "media/street.png"}}},
                         {"objects",

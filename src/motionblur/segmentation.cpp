@@ -21,6 +21,38 @@ std::vector<vision::Scribble> scribblesFor(const LayerInput& in, int layer) {
     return out;
 }
 
+/// Pixels covered by half or more by a scribble of label `lo` ≤ label ≤ `hi`, as 0/255.
+cv::Mat scribbleCover(const LayerInput& in, int W, int H, int lo, int hi) {
+    Image cover(W, H, 1, PixelType::Float);
+    for (const LayerScribble& s : in.scribbles)
+        if (s.label >= lo && s.label <= hi) drawStroke(cover.view(), s.points, s.widthPx);
+    cv::Mat out;
+    cv::compare(toMat(cover.view()), 0.5, out, cv::CMP_GE);
+    return out;
+}
+
+cv::Mat backgroundScribbles(const LayerInput& in, int W, int H) { return scribbleCover(in, W, H, 0, 0); }
+
+/// Drop the components of `layer` that no scribble labelled k or higher touches.
+void keepScribbledComponents(cv::Mat& layer, const LayerInput& in, int k) {
+    cv::Mat marks = scribbleCover(in, layer.cols, layer.rows, k, 4);
+    cv::Mat ids;
+    int n = cv::connectedComponents(layer, ids, 8, CV_32S);
+    std::vector<bool> keep(n, false);
+    for (int y = 0; y < ids.rows; ++y) {
+        const int* id = ids.ptr<int>(y);
+        const std::uint8_t* m = marks.ptr<std::uint8_t>(y);
+        for (int x = 0; x < ids.cols; ++x)
+            if (m[x] && id[x] > 0) keep[id[x]] = true;
+    }
+    for (int y = 0; y < ids.rows; ++y) {
+        const int* id = ids.ptr<int>(y);
+        std::uint8_t* l = layer.ptr<std::uint8_t>(y);
+        for (int x = 0; x < ids.cols; ++x)
+            if (id[x] > 0 && !keep[id[x]]) l[x] = 0;
+    }
+}
+
 PixelRect boundsOf(const cv::Mat& mask) {
     cv::Rect r = cv::boundingRect(mask);
     return {r.x, r.y, r.x + r.width, r.y + r.height};
@@ -63,7 +95,20 @@ Expected<Image> segmentLayers(const LayerInput& in, Progress& progress) {
                 return Error::badInput("segmenting layer " + std::to_string(k) + ": " + r.error().message);
             }
             layer = toMat(r->mask.view()).clone();
-            if (k > 1) cv::bitwise_and(layer, previous, layer);
+            if (k > 1) {
+                cv::bitwise_and(layer, previous, layer);
+                keepScribbledComponents(layer, in, k);
+            }
+            if (in.edgeGrowPx > 0) {
+                cv::Mat grown;
+                cv::dilate(layer, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE,
+                                                                   {2 * in.edgeGrowPx + 1, 2 * in.edgeGrowPx + 1}));
+                // Only into what lies behind (lower labels), never past a background scribble.
+                cv::Mat behind = lab < k;
+                cv::bitwise_and(grown, behind, grown);
+                cv::bitwise_and(grown, ~backgroundScribbles(in, W, H), grown);
+                cv::bitwise_or(layer, grown, layer);
+            }
         }
         lab.setTo(k, layer);
         previous = layer;

@@ -11,6 +11,14 @@
 // defines its layer instead (values > 0.5), without segmentation. A pixel's label is the
 // highest layer containing it (0: background), so a higher layer is nearer.
 //
+// Two rules the text leaves open. (1) In the recursion (k ≥ 2) a component of the new layer that
+// no layer-k-or-higher scribble touches goes back to layer k − 1: GrabCut inside the previous
+// foreground has only the user's scribbles to tell the layers apart, and a region no scribble
+// claims (a car's roof next to a ball marked as layer 2) belongs with the layer it was found in.
+// (2) A segmented layer is grown by `edgeGrowPx` (default 1) into the layers behind it, so the
+// anti-aliased edge pixels, which mix the object's colour into the background's, move with the
+// object instead of staying behind as a thin outline. Imported masks are used as they are.
+//
 // Objects. Each layer's pixels split into 8-connected components (cv::connectedComponents);
 // objects of the document pick components by a point (or take a whole layer). Components
 // smaller than `minObjectPx` are not objects of their own: they join the object whose picked
@@ -43,6 +51,7 @@ struct LayerInput {
     std::vector<LayerScribble> scribbles;
     std::array<Image, 4> importedMasks; // per layer 1–4; empty: segment that layer
     vision::SegmentationParams params;
+    int edgeGrowPx = 1;
 };
 
 /// U8 label image, the photo's size: 0 background, k the highest layer holding the pixel.

@@ -64,6 +64,7 @@ TEST(Layers, OverlappingObjectsAreSegmentedIntoTwoDepthLayers) {
     Overlap o;
     Image photo = convert(o.photo().view(), PixelType::U8);
     MotionBlurDocument d = overlapDocument();
+    d.edgeGrowPx = 0;  // the segmentation itself
     SilentProgress progress;
     auto scene = buildScene(d, photo.view(), {}, kAt, progress);
     ASSERT_TRUE(scene.ok()) << scene.error().message;
