@@ -115,6 +115,20 @@ Status Painting::add(std::span<const LightSample> samples, bool withTrail) {
     return {};
 }
 
+Status Painting::add(const std::vector<std::vector<LightSample>>& strokes) {
+    Coefficients c(m_relighter->width());
+    for (const auto& g : strokes)
+        for (const LightSample& s : g) m_relighter->addLight(s.position, s.depth, s.emission, c);
+    if (m_context) {
+        if (Status s = accumulateGpu(*m_context, m_relighter->bundle(), c, m_acc.view()); !s) return s;
+    } else {
+        accumulate(m_relighter->bundle(), c, m_acc.view());
+    }
+    m_total.add(c);
+    for (const auto& g : strokes) drawTrail(g, m_trail.view());
+    return {};
+}
+
 Image Painting::compose(float exposure, float ambient, const Starburst& flare) const {
     const Image& A = m_relighter->bundle().ambient();
     Image out(m_acc.width(), m_acc.height(), 3, PixelType::Float);
@@ -147,13 +161,12 @@ Status checkInsideFrame(const LoadedDocument& doc, const LightpaintDocument& d, 
 
 namespace {
 
-Expected<std::vector<LightSample>> staticSamples(const LoadedDocument& doc, const LightpaintDocument& d, int w, int h,
-                                                 ImageView trail) {
-    std::vector<LightSample> all;
+Expected<std::vector<std::vector<LightSample>>> staticSamples(const LoadedDocument& doc, const LightpaintDocument& d,
+                                                              int w, int h, ImageView trail) {
+    std::vector<std::vector<LightSample>> all;
     for (const Stroke& s : d.strokes) {
         if (d.animation && d.animation->stroke == s.id) continue;  // the animated path is drawn per frame
-        auto v = sampleStroke(s);
-        all.insert(all.end(), v.begin(), v.end());
+        all.push_back(sampleStroke(s));
     }
     for (std::size_t i = 0; i < d.drawings.size(); ++i) {
         const std::string path = doc.resolve(d.drawings[i].path);
@@ -161,7 +174,7 @@ Expected<std::vector<LightSample>> staticSamples(const LoadedDocument& doc, cons
             return doc.at("/drawings/" + std::to_string(i) + "/path").error("names " + quoted(path) + ", which does not exist.");
         auto v = sampleDrawing(d.drawings[i], path, w, h, trail);
         if (!v) return v.error();
-        all.insert(all.end(), v->begin(), v->end());
+        all.push_back(std::move(*v));  // thickness 0: no trail of its own (the drawing is its image)
     }
     return all;
 }
@@ -293,8 +306,9 @@ Expected<std::vector<DemoProject>> makeLightpaintDemo(const fs::path& folder, Pr
         if (Status s = writeSampleCapture(p, video); !s) return s.error();
     progress.step("demo capture", 1, 1);
     nlohmann::json capture = {{"videos", {{{"path", "media/lightpaint-capture.mkv"}, {"color_space", "gamma2.2"}}}}};
-    auto point = [](float x, float y, std::vector<float> c, float thick = 3.0f) {
-        return nlohmann::json{{"x", x}, {"y", y}, {"color", c}, {"intensity", 0.25}, {"thickness", thick}};
+    // Intensities in frames of exposure per sample: ~200 samples of 0.01 add two frames' light.
+    auto point = [](float x, float y, std::vector<float> c, float thick = 3.0f, float intensity = 0.01f) {
+        return nlohmann::json{{"x", x}, {"y", y}, {"color", c}, {"intensity", intensity}, {"thickness", thick}};
     };
     nlohmann::json still = {
         {"capture", capture},
@@ -309,13 +323,14 @@ Expected<std::vector<DemoProject>> makeLightpaintDemo(const fs::path& folder, Pr
           {{"id", "line"},
            {"points", {point(80, 200, {1, 1, 1}, 2.0f), point(400, 205, {1, 1, 1}, 2.0f)}},
            {"spacing_px", 3.0}}}},
-        {"starburst", {{"enabled", true}, {"blades", 6}, {"size_px", 24}, {"strength", 0.6}}}};
+        {"starburst", {{"enabled", true}, {"blades", 6}, {"size_px", 32}, {"strength", 3.0}}}};
     nlohmann::json anim = {
         {"capture", capture},
         {"strokes",
          {{{"id", "path"},
            {"kind", "spline"},
-           {"points", {point(60, 120, {1.0f, 0.6f, 0.2f}), point(240, 70, {1.0f, 0.6f, 0.2f}), point(420, 130, {1.0f, 0.6f, 0.2f})}}}}},
+           {"points", {point(60, 120, {1.0f, 0.6f, 0.2f}, 3.0f, 0.15f), point(240, 70, {1.0f, 0.6f, 0.2f}, 3.0f, 0.15f),
+                       point(420, 130, {1.0f, 0.6f, 0.2f}, 3.0f, 0.15f)}}}}},
         {"animation", {{"stroke", "path"}, {"frames", 24}, {"fps", 24}, {"output", "accumulate"}, {"samples_per_frame", 8}}}};
     const std::string a = (folder / "lightpaint-still.json").string(), b = (folder / "lightpaint-animation.json").string();
     if (Status s = saveDocument(a, "lightpaint", still); !s) return s.error();

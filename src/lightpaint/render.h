@@ -33,6 +33,8 @@ public:
     Painting clone() const;
     /// Add point lights (a stroke's samples, a drawing's pixels); trail drawn when `drawTrail`.
     Status add(std::span<const LightSample> samples, bool withTrail = true);
+    /// Several strokes at once: one accumulation pass, each stroke's trail drawn on its own.
+    Status add(const std::vector<std::vector<LightSample>>& strokes);
     /// The coefficients the samples would add (no accumulation).
     Coefficients coefficients(std::span<const LightSample> samples) const;
     const Image& lighting() const { return m_acc; }   // Σ a_i L_i

@@ -72,6 +72,7 @@ LightSample sampleAt(const Stroke& s, const Polyline& path, const std::vector<fl
     LightSample out;
     out.position = pointAtLength(path, at);
     out.emission = p.color * (p.intensity * weight);
+    out.color = p.color;
     out.thickness = p.thickness;
     out.depth = p.depth;
     out.trail = s.trail;
@@ -132,7 +133,7 @@ void drawTrail(std::span<const LightSample> samples, ImageView rgb) {
         glm::vec2 local[2] = {seg[0] - glm::vec2(box.x0, box.y0), seg[1] - glm::vec2(box.x0, box.y0)};
         drawStroke(m.view(), std::span<const glm::vec2>(local, 2), width);
         // A single point: a disc, drawn as a zero-length segment's caps.
-        const glm::vec3 e = 0.5f * (a.emission + b.emission) * a.trail;
+        const glm::vec3 e = 0.5f * (a.color + b.color) * a.trail;
         for (int y = 0; y < box.height(); ++y) {
             const float* mm = m.row<float>(y);
             float* d = rgb.row<float>(box.y0 + y) + 3 * box.x0;
@@ -190,7 +191,7 @@ Expected<std::vector<LightSample>> sampleDrawing(const Drawing& d, const std::st
             const int fx = static_cast<int>(std::floor(rx)) + x, fy = static_cast<int>(std::floor(ry)) + y;
             if (fx >= 0 && fy >= 0 && fx < width && fy < height && d.trail > 0.0f) {
                 float* t = trail.row<float>(fy) + 3 * fx;
-                for (int k = 0; k < 3; ++k) t[k] = std::max(t[k], c[k] * tint[k] * d.intensity * d.trail);
+                for (int k = 0; k < 3; ++k) t[k] = std::max(t[k], c[k] * tint[k] * d.trail);
             }
             if (x % step || y % step || v <= d.threshold) continue;
             LightSample s;

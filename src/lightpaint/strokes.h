@@ -12,12 +12,14 @@
 //
 // The visible trail (the synthetic light source replacing the captured one): each segment
 // between samples drawn anti-aliased (core/geometry/raster.h) with the samples' thickness, its
-// colour × intensity × trail, combined by max so overlapping segments do not double.
+// value colour × trail (linear; the stroke's intensity sets the light it casts, not how bright
+// the source itself looks, which saturates in a real exposure), combined by max so overlapping
+// segments do not double.
 //
 // Drawings: a bitmap (read, resized to the placement) or an SVG (core/io/svg.h, rasterized at
 // the placement's size); every step_px-th pixel whose value × alpha exceeds the threshold is a
 // light of emission intensity × colour × value(linear) × alpha × step² (a pixel-light stands for
-// its step × step block); the drawing itself is added to the trail, × trail.
+// its step × step block); the drawing itself (value × tint × trail) is added to the trail.
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -30,7 +32,8 @@ namespace tl::lightpaint {
 
 struct LightSample {
     glm::vec2 position{0.0f};
-    glm::vec3 emission{1.0f};
+    glm::vec3 emission{1.0f};  // the light it casts (frames of exposure, RGB)
+    glm::vec3 color{1.0f};     // its tint (the visible trail's colour)
     float thickness = 0.0f;
     float depth = 0.0f;  // 0: none (2D)
     float trail = 0.0f;  // visible brightness factor
