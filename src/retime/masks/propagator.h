@@ -1,0 +1,109 @@
+#pragma once
+// Object masks through a clip (dissertation 5.3.1). The text selects an object with a rectangle
+// on the frame where it appears and lets a neural tracker (SiamMask) segment the following
+// frames; timelight cannot ship one, so the default propagator is classical and sits behind an
+// interface (MaskPropagator) so a learned one can be added:
+//
+//  1. First frame: the vision layer's GrabCut (vision/segmentation.h) from the rectangle and the
+//     user's scribbles.
+//  2. Each next frame t from t−1, on a crop around the object (its box grown by marginPx and by
+//     the tracker's box) reduced until its long side is at most workSidePx:
+//       - DIS flow both ways between the crops (vision/flow.h); the mask of t−1 is warped onto t
+//         with the backward flow, W(q) = M_{t−1}(q + G(q)) (bilinear);
+//       - the forward–backward check marks where the flow cannot be trusted;
+//       - a band of ±bandPx (full-resolution px) around W's 0.5 boundary, widened where the check
+//         fails, is re-decided by GrabCut (cv::grabCut seeded with the mask: sure foreground
+//         inside the band, sure background outside it and on the crop's border), colour models
+//         learnt from this frame's own pixels;
+//       - the result is brought back to full size and thresholded at 0.5, and connected
+//         components that do not touch the warped interior are dropped.
+//  3. Re-anchoring: a bounding-box tracker (OpenCV contrib's CSRT) follows the object; when the
+//     box of the propagated mask overlaps the tracker's box by less than driftIou (IoU), the
+//     flow has drifted: the frame is segmented again with GrabCut inside the tracker's box, the
+//     warped mask giving the probable labels, and the tracker restarts from the new mask's box.
+//
+// Masks are 1-channel U8, 255 on the object. Frames are linear light (float or half, 3 or 4
+// channels), converted to sRGB codes for colour models and to flowGrey() for the flow.
+#include <memory>
+#include <vector>
+
+#include "core/document/fields.h"
+#include "core/error.h"
+#include "core/image/image.h"
+#include "core/progress.h"
+#include "vision/flow.h"
+#include "vision/segmentation.h"
+
+namespace tl::retime {
+
+struct PropagationParams {
+    vision::DisPreset flowPreset = vision::DisPreset::Medium;
+    int workSidePx = 320;     // long side of the reduced crop the refinement runs on
+    int marginPx = 40;        // crop = object box grown by this (full-resolution px)
+    int bandPx = 6;           // half-width of the re-decided band (full-resolution px)
+    int grabCutIterations = 2;  // re-anchoring's GrabCut
+    float smoothness = 50.0f;   // γ of the band's graph cut (GrabCut's)
+    float priorWeight = 3.0f;   // weight of the warped mask's −log prior against the colour term
+    bool boxGrabCut = false;     // refine by GrabCut in the warped box seeded by its interior (else the band cut)
+    bool dropRevealed = false;   // the warped mask is 0 where the forward-backward check fails
+    float growPx = 0.0f;        // the warped mask grows by this before the refinement (px)
+    float foregroundBias = 1.0f; // subtracted from the foreground's data term (nats): > 0 keeps thin parts
+    float colourRate = 0.0f;    // how fast the colour histograms follow the latest frames (0: the first frame's)
+    float flowCheckPx = 2.0f; // forward–backward error above which the flow is not trusted (px)
+    bool tracker = true;      // re-anchor with CSRT
+    float driftIou = 0.2f;    // IoU of mask box and tracker box below which the flow has drifted
+    vision::SegmentationParams segmentation;  // the first frame's
+    bool operator==(const PropagationParams&) const = default;
+};
+
+template <class V, FieldsOf<PropagationParams> Self>
+void visitFields(V& v, Self& p) {
+    v.choice("flow_preset", p.flowPreset,
+             {{"ultrafast", vision::DisPreset::UltraFast}, {"fast", vision::DisPreset::Fast},
+              {"medium", vision::DisPreset::Medium}},
+             "DIS preset of the mask-warping flow");
+    v.field("work_side_px", p.workSidePx, Range{64, 4096}, "Long side of the reduced crop the refinement runs on (px)");
+    v.field("margin_px", p.marginPx, Range{0, 1000}, "Growth of the object's box into the crop (px)");
+    v.field("band_px", p.bandPx, Range{1, 200}, "Half-width of the band around the warped boundary that is re-decided (px)");
+    v.field("grabcut_iterations", p.grabCutIterations, Range{1, 10}, "GrabCut iterations per frame");
+    v.field("smoothness", p.smoothness, Range{0.f, 1000.f}, "Contrast-sensitive smoothness of the band's graph cut");
+    v.field("prior_weight", p.priorWeight, Range{0.f, 100.f}, "Weight of the warped mask against the colour models");
+    v.field("box_grabcut", p.boxGrabCut, "Refine by GrabCut in the warped mask's box, seeded by its interior (else a band graph cut)");
+    v.field("drop_revealed", p.dropRevealed, "Clear the warped mask where the flow check fails (uncovered background)");
+    v.field("grow_px", p.growPx, Range{0.f, 20.f}, "Growth of the warped mask before the refinement (px)");
+    v.field("foreground_bias", p.foregroundBias, Range{-10.f, 10.f}, "Bias of the band's data term towards the object (nats)");
+    v.field("colour_rate", p.colourRate, Range{0.f, 1.f}, "How fast the colour models follow the latest frames");
+    v.field("flow_check_px", p.flowCheckPx, Range{0.1f, 100.f}, "Forward-backward error above which the flow is not trusted (px)");
+    v.field("tracker", p.tracker, "Re-anchor with a bounding-box tracker (CSRT) when the flow drifts");
+    v.field("drift_iou", p.driftIou, Range{0.f, 1.f}, "Overlap of mask and tracker boxes below which the mask is re-anchored");
+    v.field("segmentation", p.segmentation, "GrabCut settings of the first frame");
+}
+
+/// Propagates one object's mask from frame to frame. start() takes the first frame and its mask;
+/// each next() takes the following frame and returns its mask; correct() replaces the current
+/// mask (a corrected mask is fed back to the following frames).
+class MaskPropagator {
+public:
+    virtual ~MaskPropagator() = default;
+    virtual Status start(ConstImageView frame, ConstImageView mask) = 0;
+    virtual Expected<Image> next(ConstImageView frame, Progress& progress) = 0;
+    virtual void correct(ConstImageView mask) = 0;
+    /// How many frames were re-anchored by the tracker so far (for tests and logs).
+    virtual int reanchorCount() const { return 0; }
+};
+
+/// The classical propagator of the header comment.
+std::unique_ptr<MaskPropagator> makeFlowPropagator(const PropagationParams& params);
+
+/// The first frame's mask: GrabCut from the rectangle and scribbles (vision/segmentation.h).
+Expected<Image> segmentFirstFrame(ConstImageView frame, const PixelRect& rect,
+                                  const std::vector<vision::Scribble>& scribbles, const PropagationParams& params,
+                                  Progress& progress);
+
+/// Frame (linear float/half, 3–4 channels) as 8-bit sRGB BGR for OpenCV's colour models.
+cv::Mat srgbBgr8(ConstImageView linear);
+
+/// The bounding box of the pixels > 127 of a U8 mask (empty rect when none).
+PixelRect maskBounds(ConstImageView mask);
+
+}  // namespace tl::retime
