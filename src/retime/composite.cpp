@@ -130,10 +130,14 @@ Expected<ObjectLayer> RetimeScene::sampled(int o, int t, double tau, glm::vec2 s
         auto ma = m_masks.mask(o, a), mb = m_masks.mask(o, b);
         if (!ma) return ma.error();
         if (!mb) return mb.error();
+        // The flow of the object's own layers (the object on black): the background and the other
+        // objects do not pull on its motion where they cross.
         vision::DisFlowParams fp;
-        auto flow = vision::FlowCache::global().get(m_clip.source(), a, b, fp, m_clip.colorSpace(), progress);
-        if (!flow) return flow.error();
         Image la = premultiplied((*fa)->view(), (*ma)->view()), lb = premultiplied((*fb)->view(), (*mb)->view());
+        auto flow = vision::FlowCache::global().getOrCompute(
+            m_clip.id() + "|retime-object:" + m_masks.identity(o), a, b, fp, m_clip.colorSpace(),
+            [&]() { return vision::computeFlowPair(la.view(), lb.view(), fp, progress); });
+        if (!flow) return flow.error();
         auto mid = vision::interpolateFrame(la.view(), lb.view(), **flow, float(u), m_d.interpolation);
         if (!mid) return mid.error();
         unpremultiply(mid->view(), (*fa)->channels(), L.owned, L.alpha);

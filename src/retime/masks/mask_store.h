@@ -61,6 +61,8 @@ public:
     Expected<FramePtr> mask(int o, int f);
     int width() const { return m_width; }
     int height() const { return m_height; }
+    /// Identifies the masks of object `o` (cache entry and key, or external media) for caches.
+    const std::string& identity(int o) const { return m_sources[o].cacheId; }
 
 private:
     struct Source {
