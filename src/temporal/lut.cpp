@@ -60,6 +60,12 @@ ShutterLut::ShutterLut(const ShutterSet& set, int resolution, const Interpolatio
             set.interpolate(c, std::span<float>(m_q.data() + static_cast<std::size_t>(r) * m_window, static_cast<std::size_t>(m_window)), p);
         }
     });
+    m_e.assign(m_rows, 0.f);
+    for (std::size_t r = 0; r < m_rows; ++r) {
+        double e = 0;
+        for (int t = 0; t < m_window; ++t) e += m_q[r * static_cast<std::size_t>(m_window) + static_cast<std::size_t>(t)];
+        m_e[r] = static_cast<float>(e);
+    }
     double emax = 0.0;
     for (int i = 0; i < m_count; ++i) emax = std::max(emax, set.accumulation(i).exposure);
     m_bound = set.spread() * d / m_res + std::ldexp(1.0, -p.iterations);

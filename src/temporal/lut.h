@@ -51,6 +51,10 @@ public:
     int cell(const float* c, const float** rows, float* weights) const;
     /// q at c (window() values).
     void lookup(const float* c, float* q) const;
+    /// e(q) of a row cell() returned (Σ of its weights).
+    float rowExposure(const float* row) const {
+        return m_e[static_cast<std::size_t>(row - m_q.data()) / static_cast<std::size_t>(m_window)];
+    }
 
 private:
     int index(const int* y) const;
@@ -58,6 +62,7 @@ private:
     std::size_t m_rows = 0;
     std::vector<std::int32_t> m_offset;  // dense (R+1)^(N−1) → row number, −1 outside the region
     std::vector<float> m_q;              // rows × window
+    std::vector<float> m_e;              // each row's exposure
     double m_bound = 0.0, m_weightBound = 0.0;
 };
 

@@ -102,6 +102,20 @@ void accumulate(float* acc, const float* src, const float* w, int count, int wSt
     }
 }
 
+/// acc (count·4 floats) += w[x >> shift] · frame row (count RGBA half pixels), two pixels per step.
+__attribute__((target("avx2,f16c"))) void accumulateHalf4(float* acc, const std::uint16_t* src, const float* w, int count,
+                                                          int shift) {
+    int x = 0;
+    for (; x + 2 <= count; x += 2) {
+        __m256 v = _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 4 * x)));
+        __m256 k = _mm256_set_m128(_mm_set1_ps(w[(x + 1) >> shift]), _mm_set1_ps(w[x >> shift]));
+        __m256 a = _mm256_loadu_ps(acc + 4 * x);
+        _mm256_storeu_ps(acc + 4 * x, _mm256_add_ps(a, _mm256_mul_ps(k, v)));
+    }
+    for (; x < count; ++x)
+        for (int c = 0; c < 4; ++c) acc[4 * x + c] += w[x >> shift] * _cvtsh_ss(src[4 * x + c]);
+}
+
 void accumulateAny(int C, float* acc, const float* src, const float* w, int count, int wStride, int shift) {
     switch (C) {
     case 1: accumulate<1>(acc, src, w, count, wStride, shift); break;
@@ -146,6 +160,9 @@ Status temporalSum(const ShutterSet& set, const CoefficientMap& coef, std::span<
         lut = ownLut.get();
     }
     const int shift = agg ? 1 : 0;
+    const bool useLut = p.method == InterpolationMethod::Lut && lut && !lut->empty() && set.count() <= ShutterLut::kMaxShutters;
+    bool fast4 = C == 4 && haveF16c() && __builtin_cpu_supports("avx2");
+    for (const auto& f : frames) fast4 &= f.type() == PixelType::Half;
     const int rowsPerTask = agg ? 2 : 1;
     parallelFor(coef.height, [&](int cy0, int cy1) {
         std::vector<float> q(static_cast<std::size_t>(kTile) * W), e(kTile), scale(kTile);
@@ -156,25 +173,51 @@ Status temporalSum(const ShutterSet& set, const CoefficientMap& coef, std::span<
             for (int x0 = 0; x0 < w; x0 += kTile) {
                 const int count = std::min(kTile, w - x0);
                 const int u0 = x0 >> shift, uN = ((x0 + count - 1) >> shift) - u0 + 1;
-                for (int u = 0; u < uN; ++u) {
-                    double eq = pixelShutter(set, lut, coef.at(u0 + u, cy), q.data() + static_cast<std::size_t>(u) * W, p);
-                    scale[static_cast<std::size_t>(u)] = p.normalize ? (eq > 0 ? static_cast<float>(1.0 / eq) : 0.f) : 1.f;
-                }
                 std::fill(any.begin(), any.end(), 0);
-                for (int u = 0; u < uN; ++u)
-                    for (int t = 0; t < W; ++t) {
-                        float v = q[static_cast<std::size_t>(u) * W + t] * scale[static_cast<std::size_t>(u)];
-                        qt[static_cast<std::size_t>(t) * kTile + u] = v;
-                        any[static_cast<std::size_t>(t)] |= v != 0.f;
+                if (useLut) {
+                    // The LUT cell's rows mixed straight into the transposed weights.
+                    for (int u = 0; u < uN; ++u) {
+                        const float* rows[ShutterLut::kMaxShutters];
+                        float lw[ShutterLut::kMaxShutters];
+                        const int nv = lut->cell(coef.at(u0 + u, cy), rows, lw);
+                        float e = 0.f;
+                        for (int k = 0; k < nv; ++k) e += lw[k] * lut->rowExposure(rows[k]);
+                        const float sc = p.normalize ? (e > 0.f ? 1.f / e : 0.f) : 1.f;
+                        for (int k = 0; k < nv; ++k) lw[k] *= sc;
+                        for (int t = 0; t < W; ++t) {
+                            float v = 0.f;
+                            for (int k = 0; k < nv; ++k) v += lw[k] * rows[k][t];
+                            qt[static_cast<std::size_t>(t) * kTile + u] = v;
+                            any[static_cast<std::size_t>(t)] |= v != 0.f;
+                        }
                     }
+                } else {
+                    for (int u = 0; u < uN; ++u) {
+                        double eq = pixelShutter(set, lut, coef.at(u0 + u, cy), q.data() + static_cast<std::size_t>(u) * W, p);
+                        scale[static_cast<std::size_t>(u)] = p.normalize ? (eq > 0 ? static_cast<float>(1.0 / eq) : 0.f) : 1.f;
+                    }
+                    for (int u = 0; u < uN; ++u)
+                        for (int t = 0; t < W; ++t) {
+                            float v = q[static_cast<std::size_t>(u) * W + t] * scale[static_cast<std::size_t>(u)];
+                            qt[static_cast<std::size_t>(t) * kTile + u] = v;
+                            any[static_cast<std::size_t>(t)] |= v != 0.f;
+                        }
+                }
                 for (int r = 0; r < rowsPerTask; ++r) {
                     const int y = cy * rowsPerTask + r;
                     if (y >= h) break;
                     std::fill(acc.begin(), acc.begin() + count * C, 0.f);
                     for (int t = 0; t < W; ++t) {
                         if (!any[static_cast<std::size_t>(t)]) continue;
-                        loadRow(frames[static_cast<std::size_t>(t)], y, x0, count, buf.data());
-                        accumulateAny(C, acc.data(), buf.data(), qt.data() + static_cast<std::size_t>(t) * kTile, count, 1, shift);
+                        const ConstImageView& f = frames[static_cast<std::size_t>(t)];
+                        const float* wt = qt.data() + static_cast<std::size_t>(t) * kTile;
+                        if (fast4) {
+                            accumulateHalf4(acc.data(), reinterpret_cast<const std::uint16_t*>(f.row<half>(y)) + 4 * x0, wt,
+                                            count, shift);
+                        } else {
+                            loadRow(f, y, x0, count, buf.data());
+                            accumulateAny(C, acc.data(), buf.data(), wt, count, 1, shift);
+                        }
                     }
                     storeRow(out, y, x0, count, acc.data());
                 }
@@ -202,7 +245,6 @@ bool isBoxShutter(const ShutterFunction& s, int* first, int* length) {
 }
 
 namespace {
-constexpr double kFixed = 16777216.0;  // 2^24: every half value is an integer multiple of 2^-24
 
 Status checkHalf(std::span<const ConstImageView> frames, const ImageSpec& spec) {
     for (const auto& f : frames)
@@ -211,19 +253,46 @@ Status checkHalf(std::span<const ConstImageView> frames, const ImageSpec& spec) 
     return {};
 }
 
-void addFrames(std::vector<std::int64_t>& acc, const ImageSpec& spec, std::span<const ConstImageView> add,
+/// tmp[i] ±= frame sample i, in double: exact (see the header), F16C/AVX when present.
+__attribute__((target("avx,f16c"))) void addChunkF16c(double* tmp, const std::uint16_t* s, int m, bool negate) {
+    int i = 0;
+    for (; i + 8 <= m; i += 8) {
+        __m256 v = _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(s + i)));
+        __m256d lo = _mm256_cvtps_pd(_mm256_castps256_ps128(v)), hi = _mm256_cvtps_pd(_mm256_extractf128_ps(v, 1));
+        __m256d a = _mm256_loadu_pd(tmp + i), b = _mm256_loadu_pd(tmp + i + 4);
+        _mm256_storeu_pd(tmp + i, negate ? _mm256_sub_pd(a, lo) : _mm256_add_pd(a, lo));
+        _mm256_storeu_pd(tmp + i + 4, negate ? _mm256_sub_pd(b, hi) : _mm256_add_pd(b, hi));
+    }
+    for (; i < m; ++i) tmp[i] += negate ? -double(_cvtsh_ss(s[i])) : double(_cvtsh_ss(s[i]));
+}
+
+void addChunk(double* tmp, const std::uint16_t* s, int m, bool negate) {
+    if (haveF16c()) return addChunkF16c(tmp, s, m, negate);
+    for (int i = 0; i < m; ++i) {
+        half h;
+        h.setBits(s[i]);
+        tmp[i] += negate ? -double(float(h)) : double(float(h));
+    }
+}
+
+void addFrames(std::vector<double>& acc, const ImageSpec& spec, std::span<const ConstImageView> add,
                std::span<const ConstImageView> sub) {
     const int n = spec.width * spec.channels;
     parallelFor(spec.height, [&](int y0, int y1) {
+        std::vector<const std::uint16_t*> plus(add.size()), minus(sub.size());
+        double tmp[512];
         for (int y = y0; y < y1; ++y) {
-            std::int64_t* a = acc.data() + static_cast<std::size_t>(y) * n;
-            for (const auto& f : add) {
-                const half* s = f.row<half>(y);
-                for (int i = 0; i < n; ++i) a[i] += static_cast<std::int64_t>(static_cast<double>(static_cast<float>(s[i])) * kFixed);
-            }
-            for (const auto& f : sub) {
-                const half* s = f.row<half>(y);
-                for (int i = 0; i < n; ++i) a[i] -= static_cast<std::int64_t>(static_cast<double>(static_cast<float>(s[i])) * kFixed);
+            double* a = acc.data() + static_cast<std::size_t>(y) * n;
+            for (std::size_t k = 0; k < add.size(); ++k) plus[k] = reinterpret_cast<const std::uint16_t*>(add[k].row<half>(y));
+            for (std::size_t k = 0; k < sub.size(); ++k) minus[k] = reinterpret_cast<const std::uint16_t*>(sub[k].row<half>(y));
+            // Chunks of a row summed over every frame in a cache-resident buffer, then added once:
+            // the 64-bit accumulator is read and written once per advance, not once per frame.
+            for (int i0 = 0; i0 < n; i0 += 512) {
+                const int m = std::min(512, n - i0);
+                std::fill(tmp, tmp + m, 0.0);
+                for (const auto* s : plus) addChunk(tmp, s + i0, m, false);
+                for (const auto* r : minus) addChunk(tmp, r + i0, m, true);
+                for (int i = 0; i < m; ++i) a[i0 + i] += tmp[i];
             }
         }
     });
@@ -235,7 +304,7 @@ Status BoxRunningSum::reset(int t, std::span<const ConstImageView> frames) {
         return Error::internal("BoxRunningSum: reset needs a full window of frames.");
     m_spec = frames[0].spec();
     if (Status s = checkHalf(frames, m_spec); !s) return s;
-    m_acc.assign(static_cast<std::size_t>(m_spec.width) * m_spec.height * m_spec.channels, 0);
+    m_acc.assign(static_cast<std::size_t>(m_spec.width) * m_spec.height * m_spec.channels, 0.0);
     addFrames(m_acc, m_spec, frames, {});
     m_start = t;
     return {};
@@ -256,16 +325,16 @@ Status BoxRunningSum::write(ImageView out, double scale) const {
         (out.type() != PixelType::Half && out.type() != PixelType::Float))
         return Error::internal("BoxRunningSum: the output does not fit.");
     const int n = m_spec.width * m_spec.channels;
-    const double k = scale / kFixed;
+    const double k = scale;
     parallelFor(m_spec.height, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
-            const std::int64_t* a = m_acc.data() + static_cast<std::size_t>(y) * n;
+            const double* a = m_acc.data() + static_cast<std::size_t>(y) * n;
             if (out.type() == PixelType::Float) {
                 float* d = out.row<float>(y);
-                for (int i = 0; i < n; ++i) d[i] = static_cast<float>(static_cast<double>(a[i]) * k);
+                for (int i = 0; i < n; ++i) d[i] = static_cast<float>(a[i] * k);
             } else {
                 half* d = out.row<half>(y);
-                for (int i = 0; i < n; ++i) d[i] = half(static_cast<float>(static_cast<double>(a[i]) * k));
+                for (int i = 0; i < n; ++i) d[i] = half(static_cast<float>(a[i] * k));
             }
         }
     });

@@ -53,9 +53,10 @@ Status temporalSum(const ShutterSet& set, const CoefficientMap& coefficients, st
                    ImageView out, const TemporalSumParams& p, const ShutterLut* lut = nullptr);
 
 /// A box shutter's running sum over time (its cost does not grow with the window): the sum of
-/// frames [t, t + width) kept exactly as 64-bit fixed point (half values are multiples of 2⁻²⁴),
+/// frames [t, t + width) kept exactly in double — every finite half is a multiple of 2⁻²⁴ below
+/// 2¹⁶, so any sum of up to 8192 of them and every difference of such sums is exact in 53 bits —
 /// so moving the window by k frames costs 2k frame reads and the result is bit-identical to the
-/// direct sum, whatever path led to it. Frames must be Half.
+/// direct sum, whatever path led to it. Frames must be Half; Inf and NaN propagate.
 class BoxRunningSum {
 public:
     explicit BoxRunningSum(int width) : m_width(width) {}
@@ -74,7 +75,7 @@ public:
 private:
     int m_width, m_start = -1;
     ImageSpec m_spec;
-    std::vector<std::int64_t> m_acc;
+    std::vector<double> m_acc;
 };
 
 /// True when the shutter is a box: one run of equal non-zero weights, zeros elsewhere.

@@ -125,3 +125,25 @@ TEST(BoxRunningSum, BitIdenticalToDirectWhateverThePath) {
 
 }  // namespace
 }  // namespace tl::temporal
+
+namespace tl::temporal {
+namespace {
+TEST(BoxRunningSum, ExactForEveryHalf) {
+    // Every finite half value, as a 1 × 1 frame pair: the running sum of (v) − (0) then + (v) gives
+    // v exactly (write() scales by 1).
+    Image a(1024, 64, 1, PixelType::Half), z(1024, 64, 1, PixelType::Half);
+    for (int b = 0; b < 65536; ++b) {
+        half h;
+        h.setBits(static_cast<unsigned short>(b));
+        a.at<half>(b % 1024, b / 1024) = std::isfinite(float(h)) ? h : half(0.f);
+    }
+    BoxRunningSum s(1);
+    ConstImageView av = a.view(), zv = z.view();
+    ASSERT_TRUE(s.reset(0, std::span(&zv, 1)));
+    ASSERT_TRUE(s.advance(std::span(&zv, 1), std::span(&av, 1)));
+    Image out(1024, 64, 1, PixelType::Float);
+    ASSERT_TRUE(s.write(out, 1.0));
+    for (int b = 0; b < 65536; ++b) ASSERT_EQ(out.at<float>(b % 1024, b / 1024), float(a.at<half>(b % 1024, b / 1024))) << b;
+}
+}  // namespace
+}  // namespace tl::temporal
