@@ -47,7 +47,7 @@ std::vector<PixelRect> objectBounds(const std::vector<std::uint16_t>& depth, int
 glm::vec2 directionAt(const LayerObject& o, int x, int y) {
     if (!o.field.empty()) {
         const float* f = o.field.row<float>(y) + 2 * x;
-        float l = std::hypot(f[0], f[1]);
+        float l = std::sqrt(f[0] * f[0] + f[1] * f[1]);
         return l >= 1e-3f ? glm::vec2(f[0] / l, f[1] / l) : glm::vec2(0.0f);
     }
     return o.direction;

@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <glm/geometric.hpp>
 
@@ -55,27 +60,76 @@ PixelRect clip(PixelRect r, int w, int h) {
 /// Bilinear sample of C channels at continuous position (x, y) (pixel centres at i + 0.5),
 /// edge-clamped, added to acc.
 template <int C>
-inline void addBilinear(ConstImageView src, float x, float y, float* acc) {
-    const int W = src.width(), H = src.height();
-    float fx = std::clamp(x - 0.5f, 0.0f, float(W - 1)), fy = std::clamp(y - 0.5f, 0.0f, float(H - 1));
+inline void addBilinear(const float* base, std::size_t strideF, int W, int H, float x, float y, float* acc) {
+    float fx = std::min(std::max(x - 0.5f, 0.0f), float(W - 1)), fy = std::min(std::max(y - 0.5f, 0.0f), float(H - 1));
     int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
-    int x1 = std::min(x0 + 1, W - 1), y1 = std::min(y0 + 1, H - 1);
+    int dx = x0 + 1 < W ? C : 0;
+    std::size_t dy = y0 + 1 < H ? strideF : 0;
     float ax = fx - x0, ay = fy - y0;
-    const float* r0 = src.row<float>(y0);
-    const float* r1 = src.row<float>(y1);
+    const float* p = base + y0 * strideF + static_cast<std::size_t>(x0) * C;
     float w00 = (1 - ax) * (1 - ay), w10 = ax * (1 - ay), w01 = (1 - ax) * ay, w11 = ax * ay;
-    for (int c = 0; c < C; ++c)
-        acc[c] += w00 * r0[x0 * C + c] + w10 * r0[x1 * C + c] + w01 * r1[x0 * C + c] + w11 * r1[x1 * C + c];
+    for (int c = 0; c < C; ++c) acc[c] += w00 * p[c] + w10 * p[dx + c] + w01 * p[dy + c] + w11 * p[dy + dx + c];
 }
 
-inline glm::vec2 fieldAt(ConstImageView f, float x, float y) {
-    float v[2] = {0, 0};
-    addBilinear<2>(f, x, y, v);
-    return {v[0], v[1]};
-}
+/// A 4-channel accumulator: one SSE register where the target has SSE2 (x86-64 always does).
+struct Acc4 {
+#if defined(__SSE2__)
+    __m128 v = _mm_setzero_ps();
+    void load(const float* p) { v = _mm_loadu_ps(p); }
+    void add(const float* base, std::size_t strideF, int W, int H, float x, float y) {
+        float fx = std::min(std::max(x - 0.5f, 0.0f), float(W - 1)), fy = std::min(std::max(y - 0.5f, 0.0f), float(H - 1));
+        int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+        int dx = x0 + 1 < W ? 4 : 0;
+        std::size_t dy = y0 + 1 < H ? strideF : 0;
+        float ax = fx - x0, ay = fy - y0;
+        const float* p = base + y0 * strideF + static_cast<std::size_t>(x0) * 4;
+        __m128 top = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1 - ax), _mm_loadu_ps(p)), _mm_mul_ps(_mm_set1_ps(ax), _mm_loadu_ps(p + dx)));
+        __m128 bot = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1 - ax), _mm_loadu_ps(p + dy)),
+                                _mm_mul_ps(_mm_set1_ps(ax), _mm_loadu_ps(p + dy + dx)));
+        v = _mm_add_ps(v, _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1 - ay), top), _mm_mul_ps(_mm_set1_ps(ay), bot)));
+    }
+    void store(float* d, float scale) { _mm_storeu_ps(d, _mm_mul_ps(v, _mm_set1_ps(scale))); }
+#else
+    float v[4] = {0, 0, 0, 0};
+    void load(const float* p) { std::copy(p, p + 4, v); }
+    void add(const float* base, std::size_t strideF, int W, int H, float x, float y) { addBilinear<4>(base, strideF, W, H, x, y, v); }
+    void store(float* d, float scale) { for (int c = 0; c < 4; ++c) d[c] = v[c] * scale; }
+#endif
+};
+
+/// The generic accumulator for 1–3 channels.
+template <int C>
+struct AccN {
+    float v[C] = {};
+    void load(const float* p) { std::copy(p, p + C, v); }
+    void add(const float* base, std::size_t strideF, int W, int H, float x, float y) { addBilinear<C>(base, strideF, W, H, x, y, v); }
+    void store(float* d, float scale) { for (int c = 0; c < C; ++c) d[c] = v[c] * scale; }
+};
 
 template <int C>
 void integrateT(ConstImageView src, ConstImageView field, const FieldBlurParams& p, ImageView dst, PixelRect r) {
+    const int W = src.width(), H = src.height();
+    const float* sbase = src.row<float>(0);
+    const std::size_t sstride = src.stride() / sizeof(float);
+    // Unit directions, read by the streamline walk at every step.
+    Image dirs;
+    if (p.streamline) {
+        dirs = Image::uninitialized({W, H, 2, PixelType::Float});
+        parallelFor(H, [&](int b, int e) {
+            for (int y = b; y < e; ++y) {
+                const float* m = field.row<float>(y);
+                float* d = dirs.row<float>(y);
+                for (int x = 0; x < W; ++x) {
+                    float l = std::sqrt(m[2 * x] * m[2 * x] + m[2 * x + 1] * m[2 * x + 1]);
+                    float inv = l > 1e-6f ? 1.0f / l : 0.0f;
+                    d[2 * x] = m[2 * x] * inv;
+                    d[2 * x + 1] = m[2 * x + 1] * inv;
+                }
+            }
+        });
+    }
+    const float* dbase = p.streamline ? dirs.row<float>(0) : nullptr;
+    const std::size_t dstride = p.streamline ? dirs.stride() / sizeof(float) : 0;
     parallelFor(r.height(), [&](int b, int e) {
         for (int y = r.y0 + b; y < r.y0 + e; ++y) {
             const float* mrow = field.row<float>(y);
@@ -83,7 +137,7 @@ void integrateT(ConstImageView src, ConstImageView field, const FieldBlurParams&
             float* drow = dst.row<float>(y);
             for (int x = r.x0; x < r.x1; ++x) {
                 glm::vec2 m(mrow[2 * x], mrow[2 * x + 1]);
-                float l = std::hypot(m.x, m.y);
+                float l = std::sqrt(m.x * m.x + m.y * m.y);
                 if (!(l >= 1.0f)) {
                     for (int c = 0; c < C; ++c) drow[x * C + c] = srow[x * C + c];
                     continue;
@@ -93,30 +147,41 @@ void integrateT(ConstImageView src, ConstImageView field, const FieldBlurParams&
                 // Samples gather from p − t·m: `back` steps along −d (t > 0), `fwd` along +d.
                 int back = p.anchor == Anchor::Start ? n : p.anchor == Anchor::End ? 0 : n - n / 2;
                 int fwd = n - back;
-                float acc[C] = {};
+                std::conditional_t<C == 4, Acc4, AccN<C>> acc;
                 glm::vec2 p0(x + 0.5f, y + 0.5f);
-                addBilinear<C>(src, p0.x, p0.y, acc);
+                acc.load(srow + x * C);
                 if (!p.streamline) {
-                    for (int i = 1; i <= back; ++i) addBilinear<C>(src, p0.x - i * d.x, p0.y - i * d.y, acc);
-                    for (int i = 1; i <= fwd; ++i) addBilinear<C>(src, p0.x + i * d.x, p0.y + i * d.y, acc);
+                    for (int i = 1; i <= back; ++i) acc.add(sbase, sstride, W, H, p0.x - i * d.x, p0.y - i * d.y);
+                    for (int i = 1; i <= fwd; ++i) acc.add(sbase, sstride, W, H, p0.x + i * d.x, p0.y + i * d.y);
                 } else {
-                    for (int dir = -1; dir <= 1; dir += 2) {
-                        int steps = dir < 0 ? back : fwd;
-                        glm::vec2 q = p0, prev = d;
-                        for (int i = 1; i <= steps; ++i) {
-                            glm::vec2 fv = i == 1 ? m : fieldAt(field, q.x, q.y);
-                            float fl = std::hypot(fv.x, fv.y);
-                            glm::vec2 dq = fl > 1e-6f ? fv / fl : prev;
-                            // Keep walking forward along the streamline when the field flips.
-                            if (glm::dot(dq, prev) < 0.0f) dq = -dq;
-                            prev = dq;
-                            q += float(dir) * dq;
-                            addBilinear<C>(src, q.x, q.y, acc);
+                    // The two halves of the streamline (behind and ahead of p) are independent
+                    // chains; stepping them in one loop overlaps their latencies.
+                    glm::vec2 qb = p0, qf = p0, pb = -d, pf = d;
+                    auto step = [&](glm::vec2& q, glm::vec2& prev, float sign, bool first) {
+                        glm::vec2 dq = prev;
+                        if (!first) {
+                            // The unit direction of the pixel the walk is in (the field is smooth:
+                            // its nearest sample is as good as an interpolated one, and cheaper).
+                            int ix = std::min(std::max(static_cast<int>(q.x), 0), W - 1);
+                            int iy = std::min(std::max(static_cast<int>(q.y), 0), H - 1);
+                            const float* v = dbase + iy * dstride + 2 * static_cast<std::size_t>(ix);
+                            if (v[0] != 0.0f || v[1] != 0.0f) {
+                                dq = glm::vec2(sign * v[0], sign * v[1]);
+                                // Keep walking the same way along the streamline when the field flips.
+                                if (dq.x * prev.x + dq.y * prev.y < 0.0f) dq = -dq;
+                            }
                         }
+                        prev = dq;
+                        q += dq;
+                        acc.add(sbase, sstride, W, H, q.x, q.y);
+                    };
+                    int longest = std::max(back, fwd);
+                    for (int i = 1; i <= longest; ++i) {
+                        if (i <= back) step(qb, pb, -1.0f, i == 1);
+                        if (i <= fwd) step(qf, pf, 1.0f, i == 1);
                     }
                 }
-                float inv = 1.0f / float(n + 1);
-                for (int c = 0; c < C; ++c) drow[x * C + c] = acc[c] * inv;
+                acc.store(drow + x * C, 1.0f / float(n + 1));
             }
         }
     });
@@ -141,9 +206,9 @@ float maxFieldLength(ConstImageView field, PixelRect region) {
     float best = 0;
     for (int y = r.y0; y < r.y1; ++y) {
         const float* f = field.row<float>(y);
-        for (int x = r.x0; x < r.x1; ++x) best = std::max(best, std::hypot(f[2 * x], f[2 * x + 1]));
+        for (int x = r.x0; x < r.x1; ++x) best = std::max(best, f[2 * x] * f[2 * x] + f[2 * x + 1] * f[2 * x + 1]);
     }
-    return best;
+    return std::sqrt(best);
 }
 
 }  // namespace tl::motionblur
