@@ -73,7 +73,7 @@ int mirrorInpaint(const CompositeInput& in, int k, ImageView premult) {
         nearMoving |= in.objects[j].moving();
         nearReach = std::max(nearReach, in.objects[j].reach());
     }
-    if (!kMoving && !nearMoving) return 0;
+    if (k == n - 1 || (!kMoving && !nearMoving)) return 0;  // nothing nearer, or nothing revealed
     const int R = static_cast<int>(std::ceil(ok.reach() + nearReach)) + 2;
 
     PixelRect box = objectBounds(depth, W, H, n)[k];

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "core/parallel.h"
 
@@ -18,13 +20,32 @@ Image linearizeWithHdr(ConstImageView encoded, const ColorSpace& cs, std::span<c
     std::vector<std::vector<HdrBox>> rowBoxes(H);
     for (const HdrBox& b : boxes)
         for (int y = std::max(b.rect.y0, 0); y < std::min(b.rect.y1, H); ++y) rowBoxes[y].push_back(b);
+    // Integer photos decode through a table (one pow per code value, not per sample).
+    std::vector<float> lut;
+    if (encoded.type() == PixelType::U8 || encoded.type() == PixelType::U16) {
+        int n = encoded.type() == PixelType::U8 ? 256 : 65536;
+        lut.resize(n);
+        for (int i = 0; i < n; ++i) lut[i] = toLinear(float(i) / float(n - 1), cs);
+    }
     parallelFor(H, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             float* d = out.row<float>(y);
+            const std::uint8_t* r8 = encoded.type() == PixelType::U8 ? encoded.row<std::uint8_t>(y) : nullptr;
+            const std::uint16_t* r16 = encoded.type() == PixelType::U16 ? encoded.row<std::uint16_t>(y) : nullptr;
             for (int x = 0; x < W; ++x)
                 for (int c = 0; c < 3; ++c) {
-                    float e = sampleAsFloat(encoded, x, y, C >= 3 ? c : 0);
-                    float l = toLinear(e, cs);
+                    int ch = x * C + (C >= 3 ? c : 0);
+                    float e, l;
+                    if (r8) {
+                        e = r8[ch] / 255.0f;
+                        l = lut[r8[ch]];
+                    } else if (r16) {
+                        e = r16[ch] / 65535.0f;
+                        l = lut[r16[ch]];
+                    } else {
+                        e = sampleAsFloat(encoded, x, y, C >= 3 ? c : 0);
+                        l = toLinear(e, cs);
+                    }
                     for (const HdrBox& b : rowBoxes[y])
                         if (x >= b.rect.x0 && x < b.rect.x1 && e > b.t) {
                             l *= hdrExpand(e, b.t, b.T) / e;

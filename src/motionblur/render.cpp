@@ -144,11 +144,8 @@ std::optional<Polyline> effectiveTrajectory(const MotionBlurDocument& d, int spe
     return anchorTrajectory(rel, anchorOf(d, spec, m));
 }
 
-Expected<Scene> buildScene(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
-                           const JsonLocation& at, Progress& progress) {
-    Scene s;
-    s.width = photo.width();
-    s.height = photo.height();
+Expected<Image> documentLabels(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
+                               const JsonLocation& at, Progress& progress) {
     LayerInput li;
     li.photo = photo;
     if (!d.rect.empty()) li.rect = rectOf(d.rect);
@@ -158,14 +155,36 @@ Expected<Scene> buildScene(const MotionBlurDocument& d, ConstImageView photo, st
     li.edgeGrowPx = d.edgeGrowPx;
     bool anyLayerInput = !d.rect.empty() || !d.scribbles.empty();
     for (const Image& m : li.importedMasks) anyLayerInput |= !m.empty();
-    if (anyLayerInput) {
-        auto labels = segmentLayers(li, progress);
-        if (!labels) return labels.error().kind == ErrorKind::Cancelled ? labels.error()
-                                                                       : Error::badInput(quoted(at.file) + ": " + labels.error().message);
-        s.labels = std::move(*labels);
-    } else {
-        s.labels = Image(s.width, s.height, 1, PixelType::U8);
-    }
+    if (!anyLayerInput) return Image(photo.width(), photo.height(), 1, PixelType::U8);
+    auto labels = segmentLayers(li, progress);
+    if (!labels)
+        return labels.error().kind == ErrorKind::Cancelled ? labels.error()
+                                                           : Error::badInput(quoted(at.file) + ": " + labels.error().message);
+    return labels;
+}
+
+Expected<Scene> buildScene(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
+                           const JsonLocation& at, Progress& progress) {
+    auto labels = documentLabels(d, photo, std::move(masks), at, progress);
+    if (!labels) return labels.error();
+    return sceneFromLabels(d, std::move(*labels), at);
+}
+
+CacheKey labelsCacheKey(const MotionBlurDocument& d, const LoadedDocument& doc) {
+    CacheKey key;
+    key.add(std::string_view("motionblur-layers 1"));
+    key.addMedia(doc.resolve(d.photo.path));
+    nlohmann::json j = writeFields(d);
+    for (const char* field : {"rect", "scribbles", "masks", "segmentation", "edge_grow_px"}) key.addJson(j[field]);
+    for (const MaskImport& m : d.masks) key.addMedia(doc.resolve(m.mask.path));
+    return key;
+}
+
+Expected<Scene> sceneFromLabels(const MotionBlurDocument& d, Image labels, const JsonLocation& at) {
+    Scene s;
+    s.width = labels.width();
+    s.height = labels.height();
+    s.labels = std::move(labels);
     Components comps = layerComponents(s.labels.view());
 
     // Claim components: first the objects picked by a point, then whole-layer objects.
@@ -353,7 +372,41 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
             for (int x = 0; x < m->width(); ++x) one.at<float>(x, y) = sampleAsFloat(m->view(), x, y, 0);
         masks[d.masks[i].layer - 1] = std::move(one);
     }
-    auto out = renderPhoto(d, pv, d.photo.effectiveColorSpace(), std::move(masks), job.document.at(), progress);
+    // The label image: from the project's cache when the segmentation's inputs are unchanged.
+    CacheKey key = labelsCacheKey(d, job.document);
+    fs::path cacheFolder = projectCacheFolder(job.document.path);
+    const std::string cacheKind = "motionblur-layers";
+    Image labels;
+    if (auto entry = findCacheEntry(cacheFolder, cacheKind, key)) {
+        auto cached = readImage((*entry / "labels.png").string());
+        if (cached && cached->width() == pv.width() && cached->height() == pv.height() && cached->channels() == 1 &&
+            cached->type() == PixelType::U8)
+            labels = std::move(*cached);
+    }
+    if (labels.empty()) {
+        bool segments = !d.rect.empty() || !d.scribbles.empty();
+        auto made = documentLabels(d, pv, std::move(masks), job.document.at(), progress);
+        if (!made) return made.error();
+        labels = std::move(*made);
+        if (segments) {  // imported masks alone are cheaper to read than a cache entry
+            if (auto writer = CacheEntryWriter::begin(cacheFolder, cacheKind, key)) {
+                if (writeImage((writer->dir() / "labels.png").string(), labels.view()).ok())
+                    (void)writer->commit({{"width", labels.width()}, {"height", labels.height()}});
+            }
+        }
+    }
+    auto scene = sceneFromLabels(d, std::move(labels), job.document.at());
+    if (!scene) return scene.error();
+    auto objects = buildLayerObjects(d, *scene, job.document.at(), progress);
+    if (!objects) return objects.error();
+    std::vector<HdrBox> boxes;
+    for (const HdrRegion& h : d.hdr) boxes.push_back({rectOf(h.rect), h.threshold, h.exponent});
+    Image linear = linearizeWithHdr(pv, d.photo.effectiveColorSpace(), boxes);
+    CompositeInput ci;
+    ci.photo = linear.view();
+    ci.depth = &scene->depth;
+    ci.objects = std::move(*objects);
+    auto out = compositeLayers(ci, progress);
     if (!out) return out.error();
     auto sink = FrameSink::open(job.output, out->width(), out->height(), 24.0);
     if (!sink) return sink.error();

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/cache/disk_cache.h"
 #include "core/document/mode_registry.h"
 #include "motionblur/composite.h"
 #include "motionblur/document.h"
@@ -42,6 +43,16 @@ struct Scene {
 Expected<Scene> buildScene(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
                            const JsonLocation& at, Progress& progress);
 
+/// The two halves of buildScene: the label image (segmentation or imported masks; all zero
+/// when the document defines no layers), and the objects made from it.
+Expected<Image> documentLabels(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
+                               const JsonLocation& at, Progress& progress);
+Expected<Scene> sceneFromLabels(const MotionBlurDocument& d, Image labels, const JsonLocation& at);
+
+/// The cache key of a document's label image: the photo's and the masks' identities and every
+/// field the segmentation reads (rect, scribbles, masks, segmentation, edge_grow_px).
+CacheKey labelsCacheKey(const MotionBlurDocument& d, const LoadedDocument& doc);
+
 /// The displacement trajectory of a motion relative to its start (before anchoring).
 Polyline relativeTrajectory(const Motion& m);
 
@@ -59,6 +70,9 @@ Expected<std::vector<LayerObject>> buildLayerObjects(const MotionBlurDocument& d
 Expected<Image> renderPhoto(const MotionBlurDocument& d, ConstImageView photo, const ColorSpace& cs,
                             std::array<Image, 4> masks, const JsonLocation& at, Progress& progress);
 
+/// Renders a document to job.output. The label image is kept in the project's cache folder
+/// ("<project>.cache/motionblur-layers/", keyed by labelsCacheKey), so a render that changes
+/// only motions or effects does not segment again; an entry that cannot be written is skipped.
 Status renderMotionBlur(const RenderJob& job, Progress& progress);
 
 /// Write the demo photo and projects into `folder`.

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/cache/disk_cache.h"
 #include "core/document/mode_registry.h"
 #include "core/io/image_io.h"
 #include "motionblur/document.h"
@@ -227,6 +228,41 @@ TEST(Hdr, AClippedLightKeepsItsBrightnessThroughTheBlur) {
     ASSERT_TRUE(plain.ok() && hdr.ok());
     EXPECT_NEAR(hdr->at<float>(25, 7, 0) / plain->at<float>(25, 7, 0), 3.92f, 1e-3f);
     EXPECT_NEAR(plain->at<float>(25, 7, 0), 3.0f / 30.0f, 1e-3f);
+}
+
+}  // namespace tl::motionblur
+
+namespace tl::motionblur {
+
+TEST(MotionBlurRender, KeepsTheLayersInTheProjectCacheUntilTheSegmentationChanges) {
+    test::ScratchDir dir;
+    writeSamplePhoto(dir.file("street.png"));
+    nlohmann::json doc = {{"photo", {{"path", "street.png"}}},
+                          {"rect", {130, 150, 420, 310}},
+                          {"objects", {{{"id", "car"}, {"layer", 1}, {"motion", {{"type", "vector"}, {"vector", {30, 0}}}}}}}};
+    std::string project = dir.file("shot.json");
+    ASSERT_TRUE(saveDocument(project, "motionblur", doc).ok());
+    ASSERT_TRUE(renderFile(project, dir.file("a.png")).ok());
+    fs::path entryFolder = dir.path() / "shot.cache" / "motionblur-layers";
+    ASSERT_TRUE(fs::exists(entryFolder)) << "no cache entry";
+    auto doc1 = loadDocument(project);
+    auto d1 = readMotionBlurDocument(*doc1);
+    auto entry = findCacheEntry(dir.path() / "shot.cache", "motionblur-layers", labelsCacheKey(*d1, *doc1));
+    ASSERT_TRUE(entry.has_value());
+    // A cached render is the same render.
+    ASSERT_TRUE(renderFile(project, dir.file("b.png")).ok());
+    auto a = readImage(dir.file("a.png")), b = readImage(dir.file("b.png"));
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_TRUE(identical(a->view(), b->view()));
+    // A motion change keeps the key; a scribble changes it.
+    doc["objects"][0]["motion"]["vector"] = {50, 0};
+    ASSERT_TRUE(saveDocument(project, "motionblur", doc).ok());
+    auto doc2 = loadDocument(project);
+    EXPECT_EQ(labelsCacheKey(*readMotionBlurDocument(*doc2), *doc2).hex(), labelsCacheKey(*d1, *doc1).hex());
+    doc["scribbles"] = {{{"label", "background"}, {"points", {{140, 160}, {410, 160}}}}};
+    ASSERT_TRUE(saveDocument(project, "motionblur", doc).ok());
+    auto doc3 = loadDocument(project);
+    EXPECT_NE(labelsCacheKey(*readMotionBlurDocument(*doc3), *doc3).hex(), labelsCacheKey(*d1, *doc1).hex());
 }
 
 }  // namespace tl::motionblur
