@@ -202,6 +202,21 @@ void visitFields(V& v, Self& f) {
     v.field("max_distance", f.maxDistance, Range{1, 100000}, "Temporal fill: farthest frame searched");
 }
 
+/// The Poisson blend's settings (solvers/poisson.h PoissonParams, with equality for the document).
+struct BlendSettings {
+    float epsilon = 1e-3f;
+    double tolerance = 1e-6;
+    int maxCycles = 50;
+    solvers::PoissonParams params() const { return {epsilon, tolerance, maxCycles}; }
+    bool operator==(const BlendSettings&) const = default;
+};
+template <class V, FieldsOf<BlendSettings> Self>
+void visitFields(V& v, Self& p) {
+    v.field("epsilon", p.epsilon, Range{0.0f, 1.0f}, "Pull towards R's values (0: Poisson, Perez 2003)");
+    v.field("tolerance", p.tolerance, Range{1e-9, 1.0}, "Relative residual to reach");
+    v.field("max_cycles", p.maxCycles, Range{1, 1000}, "Most multigrid cycles");
+}
+
 struct RetimeDocument {
     MediaRef input;
     std::vector<RetimeObject> objects;
@@ -211,7 +226,7 @@ struct RetimeDocument {
     int autoFillDistance = 60;
     bool staticCamera = false;       // the temporal fill does not align frames (skips the homography)
     PropagationParams propagation;
-    solvers::PoissonParams poisson;
+    BlendSettings poisson;
     vision::BackgroundMotionParams backgroundMotion;
     vision::InterpolateParams interpolation;
     int stillFrame = 0;

@@ -3,13 +3,32 @@
 #include <cmath>
 
 #include "retime/reconstruct/fill.h"
+#include "vision/flow.h"
 
 namespace tl::retime {
 
-Expected<glm::vec2> objectMotion(RetimeScene& scene, int object, int f, Progress& progress) {
-    auto m = scene.masks().mask(object, f);
-    if (!m) return m.error();
-    return meanFlow(scene, f, (*m)->view(), progress);
+Expected<glm::vec2> objectMotion(RetimeScene& scene, int object, int f, Progress&) {
+    // The motion of the mask's centroid from f to f + 1: the mean of the object's motion field.
+    // (DIS flow averaged over the mask was tried first: its motion-boundary smoothing pulls the
+    // object's mean towards the background's, 20 % short on the test scene.)
+    auto ma = scene.masks().mask(object, f), mb = scene.masks().mask(object, f + 1);
+    if (!ma) return ma.error();
+    if (!mb) return mb.error();
+    auto centroid = [](ConstImageView m, glm::vec2& c) {
+        double sx = 0, sy = 0, n = 0;
+        for (int y = 0; y < m.height(); ++y)
+            for (int x = 0; x < m.width(); ++x)
+                if (m.at<std::uint8_t>(x, y) >= 128) {
+                    sx += x;
+                    sy += y;
+                    ++n;
+                }
+        if (n > 0) c = {float(sx / n), float(sy / n)};
+        return n > 0;
+    };
+    glm::vec2 a, b;
+    if (!centroid((*ma)->view(), a) || !centroid((*mb)->view(), b)) return glm::vec2(0, 0);
+    return b - a;
 }
 
 Expected<DragResult> retimeFromDrag(RetimeScene& scene, int object, std::span<const DragSample> samples,

@@ -4,7 +4,9 @@
 // parameters ρ and δ"). The object's motion v at the grabbed moment is the mean forward optical
 // flow over its mask (input frame round(τ_o(t)) to the next, px per frame). A drag by offset d
 // moves the object k = (d·v)/|v|² frames along its own path — the part of the drag across the
-// path is ignored, and a drag mostly across it (|cos| < minAlignment) is refused. One sample at
+// path is ignored, and a drag mostly across it (|cos| < minAlignment) is refused. v is measured
+// as the displacement of the mask's centroid (the mean of the object's motion field; a DIS mean
+// over the mask came out 20 % short, its boundary smoothing mixing in the background). One sample at
 // output frame t0 gives the shift: the new key at t0 has δ = τ_old(t0) − t0 + k, ρ unchanged.
 // Samples at several output frames (the user drags while the clip plays) give k(t) fitted by a
 // line a + b (t − t0) in least squares: δ = τ_old(t0) − t0 + a, ρ = ρ_old + b.
@@ -27,7 +29,7 @@ struct DragResult {
     double alignment = 0;    // cos of the angle between drag and motion (mean over samples)
 };
 
-/// The object's mean forward flow over its mask at input frame f (px per frame).
+/// The object's mean motion from input frame f to f + 1: its mask centroid's displacement (px).
 Expected<glm::vec2> objectMotion(RetimeScene& scene, int object, int f, Progress& progress);
 
 /// δ, ρ from a drag (see the header comment); an error when the object does not move at the

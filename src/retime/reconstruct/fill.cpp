@@ -86,24 +86,45 @@ Image polygonRegion(int w, int h, const std::vector<glm::vec2>& poly) {
 
 Expected<cv::Matx33d> BackgroundAligner::homography(int from, int to, Progress& progress) {
     if (m_static || from == to) return cv::Matx33d::eye();
+    if (from > to) {
+        auto h = homography(to, from, progress);
+        if (!h) return h.error();
+        if ((*h)(2, 2) == 0) return *h;
+        cv::Matx33d inv = h->inv();
+        return cv::Matx33d(inv * (1.0 / inv(2, 2)));
+    }
     auto it = m_cache.find({from, to});
     if (it != m_cache.end()) return it->second;
-    auto a = m_scene.clip().frame(from), b = m_scene.clip().frame(to);
-    if (!a) return a.error();
-    if (!b) return b.error();
-    auto ma = m_scene.objectUnion(from), mb = m_scene.objectUnion(to);
-    if (!ma) return ma.error();
-    if (!mb) return mb.error();
-    auto bm = vision::estimateBackgroundMotion((*a)->view(), (*b)->view(), ma->view(), mb->view(),
-                                               m_scene.document().backgroundMotion, progress);
-    if (!bm) {
-        if (bm.error().kind == ErrorKind::Cancelled) return bm.error();
-        // No reliable background match between the two: the frame is not used (a zero matrix).
-        m_cache[{from, to}] = cv::Matx33d::zeros();
-        return cv::Matx33d::zeros();
+    // Consecutive frames are matched and the steps chained: N − 1 estimates serve every pair.
+    cv::Matx33d H = cv::Matx33d::eye();
+    for (int k = from; k < to; ++k) {
+        auto st = m_cache.find({k, k + 1});
+        cv::Matx33d step;
+        if (st != m_cache.end()) {
+            step = st->second;
+        } else {
+            auto a = m_scene.clip().frame(k), b = m_scene.clip().frame(k + 1);
+            if (!a) return a.error();
+            if (!b) return b.error();
+            auto ma = m_scene.objectUnion(k), mb = m_scene.objectUnion(k + 1);
+            if (!ma) return ma.error();
+            if (!mb) return mb.error();
+            auto bm = vision::estimateBackgroundMotion((*a)->view(), (*b)->view(), ma->view(), mb->view(),
+                                                       m_scene.document().backgroundMotion, progress);
+            if (!bm && bm.error().kind == ErrorKind::Cancelled) return bm.error();
+            // No reliable background match between the two: paths through them are unusable (zero).
+            step = bm ? bm->homography : cv::Matx33d::zeros();
+            m_cache[{k, k + 1}] = step;
+        }
+        if (step(2, 2) == 0) {
+            m_cache[{from, to}] = cv::Matx33d::zeros();
+            return cv::Matx33d::zeros();
+        }
+        H = step * H;
+        H = H * (1.0 / H(2, 2));
     }
-    m_cache[{from, to}] = bm->homography;
-    return bm->homography;
+    m_cache[{from, to}] = H;
+    return H;
 }
 
 Expected<Image> BackgroundAligner::align(ConstImageView image, int from, int to, Image* coverage, Progress& progress) {
@@ -178,16 +199,32 @@ Expected<FillResult> patchFill(RetimeScene& scene, ConstImageView region, int sr
 Expected<Image> anchorOffsets(int width, int height, int t, const std::vector<AnchorPoint>& anchors, Progress& progress) {
     Image mask(width, height, 1, PixelType::U8);
     Image values(width, height, 3, PixelType::Float);
+    // The mean offset is taken out and added back: diffusion reproduces constants, and this way
+    // exactly (zeros stay zeros), so one translation everywhere is exactly a patch copy.
+    double mean[3] = {0, 0, 0};
+    for (const AnchorPoint& a : anchors) {
+        mean[0] += a.src.x - a.dst.x;
+        mean[1] += a.src.y - a.dst.y;
+        mean[2] += a.srcFrame - t;
+    }
+    for (double& m : mean) m /= std::max<std::size_t>(1, anchors.size());
     for (const AnchorPoint& a : anchors) {
         const int x = std::clamp(int(std::floor(a.dst.x)), 0, width - 1), y = std::clamp(int(std::floor(a.dst.y)), 0, height - 1);
         mask.at<std::uint8_t>(x, y) = 255;
-        values.at<float>(x, y, 0) = a.src.x - a.dst.x;
-        values.at<float>(x, y, 1) = a.src.y - a.dst.y;
-        values.at<float>(x, y, 2) = float(a.srcFrame - t);
+        values.at<float>(x, y, 0) = float(a.src.x - a.dst.x - mean[0]);
+        values.at<float>(x, y, 1) = float(a.src.y - a.dst.y - mean[1]);
+        values.at<float>(x, y, 2) = float(a.srcFrame - t - mean[2]);
     }
     solvers::DiffusionParams p;
-    p.converged = true;
-    return solvers::diffuse(mask.view(), values.view(), p, progress);
+    p.converged = true;  // an offset map must be smooth, not the pass's approximation
+    auto D = solvers::diffuse(mask.view(), values.view(), p, progress);
+    if (!D) return D.error();
+    for (int y = 0; y < height; ++y) {
+        float* d = D->row<float>(y);
+        for (int x = 0; x < width; ++x)
+            for (int c = 0; c < 3; ++c) d[3 * x + c] += float(mean[c]);
+    }
+    return D;
 }
 
 Expected<FillResult> anchorFill(RetimeScene& scene, ConstImageView region, int t, const std::vector<AnchorPoint>& anchors,
@@ -328,7 +365,7 @@ Expected<Image> renderFrame(RetimeScene& scene, BackgroundAligner& aligner, int 
     }
     Image out;
     if (holes) {
-        auto filled = solvers::poissonFill(comp->preview.view(), comp->mismatch.view(), content.view(), d.poisson, progress);
+        auto filled = solvers::poissonFill(comp->preview.view(), comp->mismatch.view(), content.view(), d.poisson.params(), progress);
         if (!filled) return filled.error();
         out = std::move(*filled);
     } else {

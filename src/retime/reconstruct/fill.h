@@ -27,7 +27,9 @@
 
 namespace tl::retime {
 
-/// Background homographies between frames, estimated once per pair (identity for a static camera).
+/// Background homographies between frames (identity for a static camera): consecutive frames are
+/// matched once each (vision/background_motion.h, the objects' masks excluded) and the steps are
+/// chained, H(a→b) = H(b−1→b) ⋯ H(a→a+1), inverted for b < a.
 class BackgroundAligner {
 public:
     BackgroundAligner(RetimeScene& scene, bool staticCamera) : m_scene(scene), m_static(staticCamera) {}

@@ -1,0 +1,361 @@
+// The document, the mask cache, the order of objects, the fills' agreement and the render's
+// contracts (chunks, errors), on the synthetic scene.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "core/cache/disk_cache.h"
+#include "retime/composite.h"
+#include "retime/document.h"
+#include "retime/drag.h"
+#include "retime/masks/mask_store.h"
+#include "retime/reconstruct/fill.h"
+#include "scene_support.h"
+
+namespace tl::retime {
+namespace {
+
+using namespace test_scene;
+
+SampleSceneParams tinyScene() {
+    SampleSceneParams p;
+    p.width = 240;
+    p.height = 136;
+    p.frames = 20;
+    return p;
+}
+
+std::string writeProject(const test::ScratchDir& dir, nlohmann::json fields, const char* name = "shot.json") {
+    const std::string path = dir.file(name);
+    EXPECT_TRUE(saveDocument(path, "retime", fields).ok());
+    return path;
+}
+
+Expected<RetimeDocument> parse(const std::string& text) {
+    auto doc = parseDocument(text, "shot.json");
+    if (!doc) return doc.error();
+    return readRetimeDocument(*doc);
+}
+
+/// The engine's objects for a project (masks must exist).
+struct Opened {
+    LoadedDocument doc;
+    RetimeDocument d;
+    std::unique_ptr<RetimeClip> clip;
+    std::optional<MaskSet> masks;
+    std::unique_ptr<RetimeScene> scene;
+};
+std::unique_ptr<Opened> open(const std::string& project) {
+    auto o = std::make_unique<Opened>();
+    auto doc = loadDocument(project);
+    EXPECT_TRUE(doc.ok());
+    o->doc = *doc;
+    auto d = readRetimeDocument(o->doc);
+    EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
+    o->d = *d;
+    auto clip = RetimeClip::open(o->doc, o->d);
+    EXPECT_TRUE(clip.ok());
+    o->clip = std::move(*clip);
+    SilentProgress progress;
+    auto masks = MaskSet::open(o->doc, o->d, *o->clip, false, progress);
+    EXPECT_TRUE(masks.ok()) << (masks.ok() ? "" : masks.error().message);
+    o->masks.emplace(std::move(*masks));
+    o->scene = std::make_unique<RetimeScene>(o->d, *o->clip, *o->masks);
+    return o;
+}
+
+TEST(RetimeDocument, MalformedFieldsNameTheFileAndPointer) {
+    auto bad = [](const std::string& objects, const std::string& rest = "") {
+        auto r = parse(R"({"timelight": 1, "mode": "retime", "input": {"path": "clip.mp4"}, "objects": )" + objects + rest + "}");
+        EXPECT_FALSE(r.ok());
+        return r.ok() ? std::string() : r.error().message;
+    };
+    EXPECT_EQ(bad(R"([{"id": "a", "rect": [1, 2, 3]}])"), "\"shot.json\": /objects/0/rect must be [x, y, w, h]; found 3 values.");
+    EXPECT_EQ(bad(R"([{"id": "a", "rect": [1, 2, 3, 4]}, {"id": "a", "rect": [1, 2, 3, 4]}])"),
+              "\"shot.json\": /objects/1/id is \"a\", which another object already uses.");
+    EXPECT_EQ(bad(R"([{"id": "a", "rect": [0, 0, 4, 4], "time_map": [{"t": 5}, {"t": 5}]}])"),
+              "\"shot.json\": /objects/0/time_map/1/t is not after the previous key's; key times must increase.");
+    EXPECT_EQ(bad(R"([{"id": "a", "source": "b"}])"), "\"shot.json\": /objects/0/source is \"b\"; no object has that id.");
+    EXPECT_EQ(bad(R"([{"id": "a", "rect": [0, 0, 4, 4], "sampling": "cubic"}])"),
+              "\"shot.json\": /objects/0/sampling is \"cubic\"; expected one of \"nearest\", \"interpolated\".");
+    EXPECT_EQ(bad(R"([{"id": "a", "rect": [0, 0, 4, 4]}])", R"(, "order": ["x"])"),
+              "\"shot.json\": /order/0 is \"x\"; no object has that id.");
+    EXPECT_EQ(bad(R"([])", R"(, "fills": [{"kind": "anchors"}])"),
+              "\"shot.json\": /fills/0/anchors is empty; an anchor fill needs at least one anchor.");
+    EXPECT_EQ(bad(R"([{"id": "a", "rect": [0, 0, 4, 4], "shutter": {"weights": [1.5]}}])"),
+              "\"shot.json\": /objects/0/shutter/weights/0 is 1.5; expected 0 to 1.");
+}
+
+TEST(RetimeDocument, RoundTripsThroughJson) {
+    auto d = parse(R"({"timelight": 1, "mode": "retime", "input": {"path": "clip.mp4"},
+        "objects": [{"id": "a", "rect": [1, 2, 30, 40], "scribbles": [{"points": [[3, 4], [5, 6]], "erase": true}],
+                     "time_map": [{"t": 0, "shift": -3, "speed": 0.5}], "shift": [{"t": 2, "x": 4, "y": -1}],
+                     "lassos": [{"keys": [{"frame": 1, "points": [[0, 0], [9, 0], [9, 9]]}]}]},
+                    {"id": "b", "source": "a", "sampling": "interpolated"}],
+        "order": ["b", "a"], "fills": [{"kind": "patch", "offset": [3, 0], "src_frame": 2}]})");
+    ASSERT_TRUE(d.ok()) << d.error().message;
+    auto again = parseDocument(nlohmann::json{{"timelight", 1}, {"mode", "retime"}}.dump(), "x.json");
+    ASSERT_TRUE(again.ok());
+    nlohmann::json j = writeFields(*d);
+    j["timelight"] = 1;
+    j["mode"] = "retime";
+    auto d2 = parse(j.dump());
+    ASSERT_TRUE(d2.ok()) << d2.error().message;
+    EXPECT_EQ(*d, *d2);
+    EXPECT_EQ(compositingOrder(*d), (std::vector<int>{1, 0}));
+}
+
+TEST(RetimeCompositing, OrderDecidesWhoIsInFront) {
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    writeScene(dir, p);
+    // Frame 2: A (disc) is at the left, B (square) at the right; B is shifted (whole pixels) onto A.
+    const glm::vec2 a = sampleObjectA(p, 2), b = sampleObjectB(p, 2);
+    const int sx = int(std::lround(a.x - b.x)), sy = int(std::lround(a.y - b.y));
+    nlohmann::json fields = projectWithTrueMasks({}, {{"shift", {{{"t", 0}, {"x", sx}, {"y", sy}}}}});
+    fields["static_camera"] = true;
+    const int cx = int(a.x), cy = int(a.y);
+    SilentProgress progress;
+    const SampleFrame truth = renderSampleScene(p, 2, 2, 2);
+    for (const char* front : {"a", "b"}) {
+        fields["order"] = {front};
+        auto o = open(writeProject(dir, fields));
+        auto c = o->scene->composite(2, progress);
+        ASSERT_TRUE(c.ok());
+        // The centre of the disc shows the disc when A is in front, the square's (moved) pixel when B is.
+        const bool aFront = std::string(front) == "a";
+        for (int ch = 0; ch < 3; ++ch) {
+            const float want = aFront ? truth.colour.at<float>(cx, cy, ch) : truth.colour.at<float>(cx - sx, cy - sy, ch);
+            EXPECT_NEAR(c->preview.at<float>(cx, cy, ch), want, 1e-3f) << "front " << front;
+        }
+    }
+}
+
+TEST(RetimeCompositing, RemovedObjectLeavesAHoleThatIsFilledFromOtherFrames) {
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    writeScene(dir, p);
+    nlohmann::json fields = projectWithTrueMasks({{"removed", true}}, {});
+    fields["static_camera"] = true;
+    auto o = open(writeProject(dir, fields));
+    SilentProgress progress;
+    BackgroundAligner aligner(*o->scene, true);
+    Image holes;
+    auto f = renderFrame(*o->scene, aligner, 3, progress, &holes);
+    ASSERT_TRUE(f.ok());
+    const Image plate = truthFrame(p, 3, 3, 3, false, true);
+    long n = 0;
+    EXPECT_GE(maskedPsnr(f->view(), plate.view(), holes.view(), false, &n), 30.0);
+    EXPECT_GT(n, 1000);
+    // The data of the mismatch volume: the removed object's place is a mismatch, B is an object.
+    auto slice = o->scene->mismatchSlice(3, 1, progress);
+    ASSERT_TRUE(slice.ok());
+    EXPECT_TRUE(identical(slice->mismatch.view(), holes.view()));
+    const glm::vec2 b = sampleObjectB(p, 3);
+    EXPECT_EQ(slice->selected.at<std::uint8_t>(int(b.x), int(b.y)), 255);
+    EXPECT_EQ(slice->objects.at<std::uint8_t>(int(b.x), int(b.y)), 255);
+}
+
+TEST(RetimeFills, AnchorsWithOneTranslationEqualAPatchCopy) {
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    writeScene(dir, p);
+    auto o = open(writeProject(dir, projectWithTrueMasks({}, {})));
+    SilentProgress progress;
+    Image region(p.width, p.height, 1, PixelType::U8);
+    for (int y = 90; y < 120; ++y)
+        for (int x = 60; x < 120; ++x) region.at<std::uint8_t>(x, y) = 255;
+    const glm::vec2 offset(-30, 10);
+    auto patch = patchFill(*o->scene, region.view(), 4, offset, ValidPixels::Background, -1, progress);
+    ASSERT_TRUE(patch.ok());
+    std::vector<AnchorPoint> anchors;
+    for (glm::vec2 dst : {glm::vec2(62, 91), glm::vec2(118, 94), glm::vec2(90, 118), glm::vec2(70, 110)})
+        anchors.push_back({dst, dst + offset, 4});
+    auto D = anchorOffsets(p.width, p.height, 10, anchors, progress);
+    ASSERT_TRUE(D.ok());
+    EXPECT_NEAR(D->at<float>(100, 100, 0), -30.0f, 1e-5f);
+    EXPECT_NEAR(D->at<float>(100, 100, 1), 10.0f, 1e-5f);
+    EXPECT_NEAR(D->at<float>(100, 100, 2), -6.0f, 1e-5f);
+    auto anchored = anchorFill(*o->scene, region.view(), 10, anchors, ValidPixels::Background, -1, progress);
+    ASSERT_TRUE(anchored.ok());
+    EXPECT_TRUE(identical(patch->filled.view(), anchored->filled.view()));
+    EXPECT_IMAGES_NEAR(patch->content.view(), anchored->content.view(), 1e-5f);
+    long filled = 0;
+    for (int y = 0; y < p.height; ++y)
+        for (int x = 0; x < p.width; ++x) filled += patch->filled.at<std::uint8_t>(x, y) != 0;
+    EXPECT_GT(filled, 1500);  // most of the region: its source is background
+}
+
+TEST(RetimeFills, FlowPropagationMovesThePatchRegionWithTheContent) {
+    test::ScratchDir dir;
+    SampleSceneParams p = tinyScene();
+    p.panPxPerFrame = 3.0f;  // the background moves 3 px left per frame
+    writeScene(dir, p);
+    auto o = open(writeProject(dir, projectWithTrueMasks({}, {})));
+    SilentProgress progress;
+    Fill f;
+    f.kind = FillKind::Patch;
+    f.frame = 2;
+    f.last = 6;
+    f.offset = {0, 0};
+    f.region = {{100, 90}, {130, 90}, {130, 120}, {100, 120}};
+    f.propagate = Propagation::Flow;
+    auto placed = placeFill(*o->scene, f, 6, progress);
+    ASSERT_TRUE(placed.ok() && placed->has_value());
+    const PixelRect b = maskBounds((*placed)->region.view());
+    EXPECT_NEAR(b.x0, 100 - 12, 1.5);
+    EXPECT_NEAR(b.y0, 90, 1.5);
+    f.propagate = Propagation::AsIs;
+    auto same = placeFill(*o->scene, f, 6, progress);
+    EXPECT_EQ(maskBounds((*same)->region.view()).x0, 100);
+    auto none = placeFill(*o->scene, f, 7, progress);
+    ASSERT_TRUE(none.ok());
+    EXPECT_FALSE(none->has_value());
+}
+
+TEST(RetimeDrag, ADragAlongTheMotionGivesTheShiftAndSpeed) {
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    writeScene(dir, p);
+    auto o = open(writeProject(dir, projectWithTrueMasks({}, {})));
+    SilentProgress progress;
+    const glm::vec2 v = sampleObjectB(p, 5) - sampleObjectB(p, 4);  // B: constant velocity
+    const DragSample one[] = {{3, 3.0f * v}};
+    auto r = retimeFromDrag(*o->scene, 1, one, progress);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    // The mask moves by whole pixels (8 or 9 for a true 8.8): k is exact within ~1/8.
+    EXPECT_NEAR(r->key.shift, 3.0, 0.4);
+    EXPECT_NEAR(r->key.speed, 1.0, 1e-9);
+    const DragSample two[] = {{2, 0.0f * v}, {6, 2.0f * v}};  // 2 frames ahead after 4: ρ = 1.5
+    auto r2 = retimeFromDrag(*o->scene, 1, two, progress);
+    ASSERT_TRUE(r2.ok());
+    EXPECT_NEAR(r2->key.shift, 0.0, 0.1);
+    EXPECT_NEAR(r2->key.speed, 1.5, 0.07);
+    const DragSample across[] = {{3, glm::vec2(-v.y, v.x) * 3.0f}};
+    EXPECT_FALSE(retimeFromDrag(*o->scene, 1, across, progress).ok());
+}
+
+TEST(RetimeRender, FrameChunksAreBitIdenticalToTheFullRender) {
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    writeScene(dir, p);
+    nlohmann::json fields = projectWithTrueMasks({{"time_map", {{{"t", 0}, {"shift", -5}}}}}, {{"time_map", {{{"t", 0}, {"speed", 0.5}}}}});
+    fields["static_camera"] = true;
+    const std::string project = writeProject(dir, fields);
+    ASSERT_TRUE(renderProject(project, dir.file("full_%04d.exr")).ok());
+    RenderOptions o;
+    o.frames = FrameRange{7, 11};
+    ASSERT_TRUE(renderProject(project, dir.file("part_%04d.exr"), o).ok());
+    auto full = readOutput(dir, 7, 11, "full"), part = readOutput(dir, 7, 11, "part");
+    for (int i = 0; i < 5; ++i) EXPECT_TRUE(identical(full[i].view(), part[i].view())) << "frame " << 7 + i;
+    EXPECT_FALSE(test::fs::exists(dir.file("part_0006.exr")));
+    EXPECT_FALSE(test::fs::exists(dir.file("part_0012.exr")));
+}
+
+TEST(RetimeMasks, SegmentFillsTheCacheAndRenderUsesIt) {
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    writeScene(dir, p);
+    const glm::vec2 a = sampleObjectA(p, 0);
+    const int r = int(kSampleDiscRadius) + 6;
+    nlohmann::json fields = {{"input", {{"path", "clip.####.exr"}, {"color_space", "linear"}}},
+                             {"static_camera", true},
+                             {"objects", {{{"id", "disc"}, {"rect", {int(a.x) - r, int(a.y) - r, 2 * r, 2 * r}},
+                                           {"end_frame", 8}}}}};
+    const std::string project = writeProject(dir, fields);
+    // Render with --no-prepare fails naming the command to run, and writes nothing.
+    RenderOptions farm;
+    farm.noPrepare = true;
+    Status s = renderProject(project, dir.file("out_%04d.exr"), farm);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("timelight retime segment"), std::string::npos) << s.error().message;
+    EXPECT_FALSE(test::fs::exists(dir.file("out_0000.exr")));
+
+    ASSERT_TRUE(findMode("retime"));
+    const ModeCommand& segment = findMode("retime")->commands.at(0);
+    EXPECT_EQ(segment.name, "segment");
+    SilentProgress progress;
+    EXPECT_EQ(segment.run({}, progress).error().kind, ErrorKind::Usage);
+    ASSERT_TRUE(segment.run({project, "--quiet"}, progress).ok());
+    // Every propagated mask covers the disc: IoU with the truth ≥ 0.9 on every frame.
+    auto o = open(project);
+    for (int f = 0; f <= 8; ++f) {
+        auto m = o->masks->mask(0, f);
+        ASSERT_TRUE(m.ok());
+        const SampleFrame truth = renderSampleScene(p, f, f, f);
+        double inter = 0, uni = 0;
+        for (int y = 0; y < p.height; ++y)
+            for (int x = 0; x < p.width; ++x) {
+                const bool g = (*m)->at<std::uint8_t>(x, y) > 127, t = truth.maskA.at<std::uint8_t>(x, y) > 127;
+                inter += g && t;
+                uni += g || t;
+            }
+        EXPECT_GE(inter / uni, 0.9) << "frame " << f;
+    }
+    auto after = o->masks->mask(0, 9);  // past end_frame: empty
+    ASSERT_TRUE(after.ok());
+    EXPECT_EQ(maskBounds((*after)->view()), PixelRect{});
+    EXPECT_TRUE(renderProject(project, dir.file("out_%04d.exr"), farm).ok());
+}
+
+TEST(RetimeMasks, ACacheMadeForAnotherClipIsNeverUsed) {
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    writeScene(dir, p, "clip");
+    SampleSceneParams q = p;
+    q.panPxPerFrame = 4;
+    writeScene(dir, q, "other");
+    const glm::vec2 a = sampleObjectA(p, 0);
+    const int r = int(kSampleDiscRadius) + 6;
+    auto fields = [&](const char* stem) {
+        return nlohmann::json{{"input", {{"path", std::string(stem) + ".####.exr"}, {"color_space", "linear"}}},
+                              {"static_camera", true},
+                              {"objects", {{{"id", "disc"}, {"rect", {int(a.x) - r, int(a.y) - r, 2 * r, 2 * r}}, {"end_frame", 3}}}}};
+    };
+    const std::string first = writeProject(dir, fields("clip"), "one.json");
+    SilentProgress progress;
+    ASSERT_TRUE(findMode("retime")->commands.at(0).run({first, "--quiet"}, progress).ok());
+    // Another project on another clip, handed the first project's cache.
+    const std::string second = writeProject(dir, fields("other"), "two.json");
+    test::fs::copy(projectCacheFolder(first), projectCacheFolder(second), test::fs::copy_options::recursive);
+    RenderOptions farm;
+    farm.noPrepare = true;
+    Status s = renderProject(second, dir.file("two_%04d.exr"), farm);
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("made for another clip"), std::string::npos) << s.error().message;
+    // Other settings also miss the cache.
+    nlohmann::json changed = fields("clip");
+    changed["propagation"] = {{"band_px", 9}};
+    const std::string third = writeProject(dir, changed, "one.json");
+    EXPECT_FALSE(renderProject(third, dir.file("three_%04d.exr"), farm).ok());
+}
+
+TEST(RetimeDocs, TheExampleProjectInTheFormatDocRenders) {
+    std::ifstream in(std::string(TL_TEST_DATA_DIR) + "/../../docs/project-format.md");
+    ASSERT_TRUE(in) << "docs/project-format.md is missing";
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    const auto section = text.find("## mode \"retime\"");
+    ASSERT_NE(section, std::string::npos);
+    const auto open = text.find("```json", section), close = text.find("```", open + 7);
+    ASSERT_NE(open, std::string::npos);
+    const std::string example = text.substr(open + 7, close - open - 7);
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    test::fs::create_directories(dir.path() / "media");
+    writeScene(dir, p, "media/crossing");
+    std::ofstream(dir.file("shot.retime.json")) << example;
+    auto doc = loadDocument(dir.file("shot.retime.json"));
+    ASSERT_TRUE(doc.ok()) << doc.error().message;
+    auto d = readRetimeDocument(*doc);
+    ASSERT_TRUE(d.ok()) << d.error().message;
+    SilentProgress progress;
+    ASSERT_TRUE(renderRetime(RenderJob{*doc, dir.file("out_%04d.exr"), {}}, progress).ok());
+    EXPECT_TRUE(test::fs::exists(dir.file("out_0019.exr")));
+}
+
+}  // namespace
+}  // namespace tl::retime
