@@ -333,7 +333,7 @@ TEST(RetimeMasks, ACacheMadeForAnotherClipIsNeverUsed) {
 }
 
 TEST(RetimeDocs, TheExampleProjectInTheFormatDocRenders) {
-    std::ifstream in(std::string(TL_TEST_DATA_DIR) + "/../../docs/project-format.md");
+    std::ifstream in(test::fs::path(TL_TEST_DATA_DIR).parent_path().parent_path() / "docs" / "project-format.md");
     ASSERT_TRUE(in) << "docs/project-format.md is missing";
     std::stringstream ss;
     ss << in.rdbuf();
