@@ -60,7 +60,18 @@ PixelRect boundsOf(const cv::Mat& mask) {
 
 }  // namespace
 
-Expected<Image> segmentLayers(const LayerInput& in, Progress& progress) {
+namespace {
+
+/// segmentLayers with layer 1's GrabCut mask given (from a session) when `layer1` is set.
+Expected<Image> segmentLayersWith(const LayerInput& in, const cv::Mat* layer1, Progress& progress);
+
+}  // namespace
+
+Expected<Image> segmentLayers(const LayerInput& in, Progress& progress) { return segmentLayersWith(in, nullptr, progress); }
+
+namespace {
+
+Expected<Image> segmentLayersWith(const LayerInput& in, const cv::Mat* layer1, Progress& progress) {
     const int W = in.photo.width(), H = in.photo.height();
     Image labels(W, H, 1, PixelType::U8);
     cv::Mat lab = toMat(labels.view());
@@ -89,12 +100,16 @@ Expected<Image> segmentLayers(const LayerInput& in, Progress& progress) {
                 PixelRect b = boundsOf(previous);
                 si.rect = {std::max(b.x0 - 1, 0), std::max(b.y0 - 1, 0), std::min(b.x1 + 1, W), std::min(b.y1 + 1, H)};
             }
-            auto r = vision::segment(si, in.params, progress);
-            if (!r) {
-                if (r.error().kind == ErrorKind::Cancelled) return r.error();
-                return Error::badInput("segmenting layer " + std::to_string(k) + ": " + r.error().message);
+            if (k == 1 && layer1) {
+                layer = layer1->clone();
+            } else {
+                auto r = vision::segment(si, in.params, progress);
+                if (!r) {
+                    if (r.error().kind == ErrorKind::Cancelled) return r.error();
+                    return Error::badInput("segmenting layer " + std::to_string(k) + ": " + r.error().message);
+                }
+                layer = toMat(r->mask.view()).clone();
             }
-            layer = toMat(r->mask.view()).clone();
             if (k > 1) {
                 cv::bitwise_and(layer, previous, layer);
                 keepScribbledComponents(layer, in, k);
@@ -115,6 +130,68 @@ Expected<Image> segmentLayers(const LayerInput& in, Progress& progress) {
         if (!progress.step("layers", k, 4)) return Error::cancelled();
     }
     return labels;
+}
+
+vision::SegmentationInput layer1Input(const LayerInput& in) {
+    vision::SegmentationInput si;
+    si.image = in.photo;
+    si.scribbles = scribblesFor(in, 1);
+    si.rect = in.rect.value_or(PixelRect{0, 0, in.photo.width(), in.photo.height()});
+    return si;
+}
+
+bool layer1Segmented(const LayerInput& in) {
+    return in.importedMasks[0].empty() && (in.rect.has_value() || !in.scribbles.empty());
+}
+
+}  // namespace
+
+Expected<LayeredSegmentation> LayeredSegmentation::start(const LayerInput& in, Progress& progress) {
+    LayeredSegmentation s;
+    s.m_photo = Image::copyOf(in.photo);
+    s.m_in.rect = in.rect;
+    s.m_in.scribbles = in.scribbles;
+    for (int k = 0; k < 4; ++k)
+        if (!in.importedMasks[k].empty()) s.m_in.importedMasks[k] = in.importedMasks[k].clone();
+    s.m_in.params = in.params;
+    s.m_in.edgeGrowPx = in.edgeGrowPx;
+    s.m_in.photo = s.m_photo.view();
+    if (layer1Segmented(s.m_in)) {
+        auto session = vision::InteractiveSegmentation::start(layer1Input(s.m_in), s.m_in.params, progress);
+        if (!session)
+            return session.error().kind == ErrorKind::Cancelled ? session.error()
+                                                                : Error::badInput("segmenting layer 1: " + session.error().message);
+        s.m_layer1Iterations = session->result().stats.coarseIterations;
+        s.m_layer1.emplace(std::move(*session));
+    }
+    if (Status st = s.update(progress); !st) return st.error();
+    return s;
+}
+
+Status LayeredSegmentation::update(Progress& progress) {
+    cv::Mat l1;
+    if (m_layer1) l1 = toMat(m_layer1->result().mask.view());
+    auto labels = segmentLayersWith(m_in, m_layer1 ? &l1 : nullptr, progress);
+    if (!labels) return labels.error();
+    m_labels = std::move(*labels);
+    return {};
+}
+
+Status LayeredSegmentation::addScribble(const LayerScribble& s, Progress& progress) {
+    if (s.points.size() < 2 || !(s.widthPx > 0.0f))
+        return Error::badInput("a scribble needs two points or more and a positive width.");
+    m_in.scribbles.push_back(s);
+    if (m_layer1) {
+        vision::Scribble v{s.points, s.widthPx, s.label >= 1 ? vision::ScribbleLabel::Foreground : vision::ScribbleLabel::Background};
+        auto r = m_layer1->addScribble(v, progress);
+        if (!r) {
+            m_in.scribbles.pop_back();
+            return r.error();
+        }
+        m_layer1Iterations = r->stats.coarseIterations;
+    }
+    // A deeper layer that fails keeps the scribble (layer 1's session has it) and the old labels.
+    return update(progress);
 }
 
 Components layerComponents(ConstImageView labels) {

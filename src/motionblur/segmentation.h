@@ -58,6 +58,33 @@ struct LayerInput {
 /// Errors name the layer (e.g. GrabCut found nothing left as background for layer 2).
 Expected<Image> segmentLayers(const LayerInput& in, Progress& progress);
 
+/// The studio's session on one photo: segmentLayers, then scribbles added one at a time. Layer 1
+/// keeps its vision::InteractiveSegmentation session, so a scribble re-runs it incrementally
+/// (from its models, a few iterations); the deeper layers, whose rectangles follow layer 1's
+/// result, are segmented again. labels() always equals segmentLayers of the scribbles so far
+/// up to GrabCut's dependence on its starting point. Move-only.
+class LayeredSegmentation {
+public:
+    static Expected<LayeredSegmentation> start(const LayerInput& in, Progress& progress);
+    /// Adds a scribble (label 0–4) and updates the labels. A scribble layer 1 refuses (or a
+    /// cancel during it) leaves the session as it was; when a deeper layer then fails, the
+    /// scribble is kept, the labels stay the previous ones and the error is returned.
+    Status addScribble(const LayerScribble& s, Progress& progress);
+    const Image& labels() const { return m_labels; }
+    /// Coarse GrabCut iterations the last update of layer 1 ran (incremental: at most
+    /// params.incrementalIterations).
+    int lastLayer1Iterations() const { return m_layer1Iterations; }
+
+private:
+    LayeredSegmentation() = default;
+    Status update(Progress& progress);
+    Image m_photo;
+    LayerInput m_in;  // photo views m_photo
+    std::optional<vision::InteractiveSegmentation> m_layer1;
+    Image m_labels;
+    int m_layer1Iterations = 0;
+};
+
 struct Component {
     int layer = 0;
     int area = 0;

@@ -130,3 +130,44 @@ TEST(Layers, ConnectedComponentsAreObjects) {
 }
 
 }  // namespace tl::motionblur
+
+namespace tl::motionblur {
+
+TEST(Layers, AScribbleReSegmentsIncrementally) {
+    // Start with the layer-1 scribbles only, then add the ball's layer-2 scribble: layer 1 is
+    // re-run from its session (few iterations), layer 2 appears, and the labels match a one-shot
+    // segmentation of all the scribbles.
+    Overlap o;
+    Image photo = convert(o.photo().view(), PixelType::U8);
+    MotionBlurDocument d = overlapDocument();
+    LayerInput in;
+    in.photo = photo.view();
+    in.rect = PixelRect{20, 20, 200, 140};
+    for (const LabelledScribble& s : d.scribbles)
+        if (s.label != 2) in.scribbles.push_back({s.label, toPoints(s.points), s.widthPx});
+    SilentProgress progress;
+    auto session = LayeredSegmentation::start(in, progress);
+    ASSERT_TRUE(session.ok()) << session.error().message;
+    long layer2 = 0;
+    for (int y = 0; y < o.H; ++y)
+        for (int x = 0; x < o.W; ++x) layer2 += session->labels().at<std::uint8_t>(x, y) == 2;
+    EXPECT_EQ(layer2, 0);
+    const LabelledScribble& ball = d.scribbles.back();
+    ASSERT_EQ(ball.label, 2);
+    ASSERT_TRUE(session->addScribble({2, toPoints(ball.points), ball.widthPx}, progress).ok());
+    EXPECT_LE(session->lastLayer1Iterations(), in.params.incrementalIterations);
+    in.scribbles.push_back({2, toPoints(ball.points), ball.widthPx});
+    auto once = segmentLayers(in, progress);
+    ASSERT_TRUE(once.ok());
+    long differ = 0, disc = 0;
+    for (int y = 0; y < o.H; ++y)
+        for (int x = 0; x < o.W; ++x) {
+            differ += session->labels().at<std::uint8_t>(x, y) != once->at<std::uint8_t>(x, y);
+            disc += session->labels().at<std::uint8_t>(x, y) == 2 && o.inDisc(x, y);
+        }
+    EXPECT_LT(differ, 20);
+    EXPECT_GT(disc, 0.95 * 3.14159 * 25 * 25);
+    EXPECT_FALSE(session->addScribble({1, {{1, 1}}, 4.0f}, progress).ok());
+}
+
+}  // namespace tl::motionblur
