@@ -76,7 +76,7 @@ std::vector<ConstImageView> window(int r, int W, int band) {
     return v;
 }
 
-enum Method { Naive = 0, Shrink = 1, Aggregate = 2, Lut = 3 };
+enum Method { Naive = 0, Shrink = 1, Aggregate = 2, Lut = 3, Static = 4 };  // Static: LUT weights precomputed once
 
 // Args: resolution (0 full HD, 1 4K), N, Τ, method.
 void BM_ShutterInterpolation(benchmark::State& state) {
@@ -85,25 +85,28 @@ void BM_ShutterInterpolation(benchmark::State& state) {
     const auto m = static_cast<Method>(state.range(3));
     const int W = T + 1;
     Res s = resolution(r);
-    const int band = m == Lut ? 0 : (m == Aggregate ? 128 : 32);  // rows timed for the exact methods
+    const int band = m >= Lut ? 0 : (m == Aggregate ? 128 : 32);  // rows timed for the exact methods
     const int h = band > 0 ? band : s.h;
     ShutterSet set(shutters(n, W));
     std::unique_ptr<ShutterLut> lut;
-    if (m == Lut) lut = std::make_unique<ShutterLut>(set);
+    if (m >= Lut) lut = std::make_unique<ShutterLut>(set);
     CoefficientMap c = smoothMap(m == Aggregate ? (s.w + 1) / 2 : s.w, m == Aggregate ? (h + 1) / 2 : h, n);
     auto frames = window(r, W, band);
     Image out = Image::uninitialized({s.w, h, 4, PixelType::Half});
-    TemporalSumParams p{m == Naive ? InterpolationMethod::Naive : m == Lut ? InterpolationMethod::Lut : InterpolationMethod::Exact};
+    TemporalSumParams p{m == Naive ? InterpolationMethod::Naive : m >= Lut ? InterpolationMethod::Lut : InterpolationMethod::Exact};
+    std::unique_ptr<PixelWeights> pw;
+    if (m == Static) pw = std::make_unique<PixelWeights>(std::move(*precomputeWeights(set, c, s.w, h, p, lut.get())));
     double total = 0;
     for (auto _ : state) {
         auto t0 = std::chrono::steady_clock::now();
-        if (!temporalSum(set, c, frames, out, p, lut.get())) state.SkipWithError("temporalSum failed");
+        if (!(pw ? temporalSum(*pw, frames, out) : temporalSum(set, c, frames, out, p, lut.get()))) state.SkipWithError("temporalSum failed");
         total += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     }
     const double scale = double(s.h) / h;
     state.counters["frame_ms"] = total / state.iterations() * scale;
-    if (m == Lut) {
+    if (m >= Lut) {
         double bytes = double(W) * s.w * s.h * 8 + double(s.w) * s.h * 8;  // frames read + output written
+        if (pw) bytes += double(pw->bytes());                               // + the weights
         state.counters["GBps"] = bytes / (total / state.iterations() * 1e-3) * 1e-9;
         state.counters["bound_ms"] = bytes / 27e9 * 1e3;  // at ~27 GB/s
     }
@@ -113,7 +116,8 @@ void gridArgs(benchmark::internal::Benchmark* b) {
     for (int r : {0, 1})
         for (int n : {2, 3, 4})
             for (int T : {8, 16, 32, 64})
-                for (int m : {Naive, Shrink, Aggregate, Lut}) b->Args({r, n, T, m});
+                for (int m : {Naive, Shrink, Aggregate, Lut, Static})
+                    if (m != Static || r == 0) b->Args({r, n, T, m});
 }
 BENCHMARK(BM_ShutterInterpolation)->Apply(gridArgs)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -210,16 +214,18 @@ void BM_ShutterBox(benchmark::State& state) {
 }
 BENCHMARK(BM_ShutterBox)->ArgsProduct({{8, 64}, {0, 1}})->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Playback: 960×540 with static annotations (coefficients cached), LUT path; frames per second.
+// Playback: 960×540 with static annotations: coefficients diffused once and the per-pixel weights
+// precomputed once (as the render does from the second frame on); frames per second of the sum.
 void BM_ShutterPlayback960(benchmark::State& state) {
     const int n = static_cast<int>(state.range(0)), W = static_cast<int>(state.range(1)) + 1;
     ShutterSet set(shutters(n, W));
     ShutterLut lut(set);
     CoefficientMap c = smoothMap(960, 540, n);
+    auto pw = precomputeWeights(set, c, 960, 540, {}, &lut);
     auto frames = window(2, W, 0);
     Image out = Image::uninitialized({960, 540, 4, PixelType::Half});
     for (auto _ : state)
-        if (!temporalSum(set, c, frames, out, {}, &lut)) state.SkipWithError("temporalSum failed");
+        if (!temporalSum(*pw, frames, out)) state.SkipWithError("temporalSum failed");
     state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ShutterPlayback960)->ArgsProduct({{2, 3, 4}, {8, 16, 32}})->Iterations(10)->Unit(benchmark::kMillisecond)->UseRealTime();

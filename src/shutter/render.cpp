@@ -103,6 +103,11 @@ Status renderShutter(const RenderJob& job, Progress& progress) {
     std::unique_ptr<temporal::ShutterSet> set;
     std::unique_ptr<temporal::ShutterLut> lut;
     std::unique_ptr<temporal::BoxRunningSum> box;
+    // Static annotations and shutters (the map and the set as the frame before): the per-pixel
+    // weights are computed once and reused, leaving each frame only the sum.
+    std::unique_ptr<temporal::PixelWeights> weights;
+    int lastSolve = -1, lastSetVersion = -1, setVersion = 0;
+    constexpr std::size_t kWeightBudget = std::size_t(512) << 20;
     Image out(info.width, info.height, info.channels, PixelType::Float);
     const int total = range.last - range.first + 1;
     SilentProgress solverProgress;
@@ -177,6 +182,8 @@ Status renderShutter(const RenderJob& job, Progress& progress) {
                 if (d.interpolation.method == temporal::InterpolationMethod::Lut && N <= temporal::ShutterLut::kMaxShutters)
                     lut = std::make_unique<temporal::ShutterLut>(*set, d.interpolation.lutResolution, ip);
                 current = shutters;
+                ++setVersion;
+                weights.reset();
             }
             auto map = coefficients.get(shapes, info.width, info.height, d.interpolation.aggregate2x2, d.diffusion, solverProgress);
             if (!map) return map.error();
@@ -188,10 +195,24 @@ Status renderShutter(const RenderJob& job, Progress& progress) {
                 frames.push_back(*f);
                 views.push_back((*f)->view());
             }
+            const bool same = coefficients.solves() == lastSolve && setVersion == lastSetVersion;
+            if (!same) weights.reset();
+            lastSolve = coefficients.solves();
+            lastSetVersion = setVersion;
             if (gpuSum) {
                 if (Status st = gpuSum->run(*set, **map, views, t, out.view(), sp); !st) return st;
-            } else if (Status st = temporal::temporalSum(*set, **map, views, out.view(), sp, lut.get()); !st) {
-                return st;
+            } else {
+                const std::size_t need = static_cast<std::size_t>((*map)->width) * (*map)->height * W * sizeof(float) * 2;
+                if (same && !weights && need <= kWeightBudget) {
+                    auto pw = temporal::precomputeWeights(*set, **map, info.width, info.height, sp, lut.get());
+                    if (!pw) return pw.error();
+                    weights = std::make_unique<temporal::PixelWeights>(std::move(*pw));
+                }
+                if (weights) {
+                    if (Status st = temporal::temporalSum(*weights, views, out.view()); !st) return st;
+                } else if (Status st = temporal::temporalSum(*set, **map, views, out.view(), sp, lut.get()); !st) {
+                    return st;
+                }
             }
         }
         if (Status st = (*sink)->write(i, out.view()); !st) return st;

@@ -125,10 +125,19 @@ void accumulateAny(int C, float* acc, const float* src, const float* w, int coun
     }
 }
 
+__attribute__((target("avx,f16c"))) void floatToHalfF16c(const float* src, std::uint16_t* dst, int n) {
+    int i = 0;
+    for (; i + 8 <= n; i += 8)
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + i), _mm256_cvtps_ph(_mm256_loadu_ps(src + i), _MM_FROUND_TO_NEAREST_INT));
+    for (; i < n; ++i) dst[i] = _cvtss_sh(src[i], _MM_FROUND_TO_NEAREST_INT);
+}
+
 void storeRow(ImageView out, int y, int x0, int count, const float* acc) {
     const int n = count * out.channels();
     if (out.type() == PixelType::Float) {
         std::memcpy(out.row<float>(y) + static_cast<std::size_t>(x0) * out.channels(), acc, sizeof(float) * n);
+    } else if (haveF16c()) {
+        floatToHalfF16c(acc, reinterpret_cast<std::uint16_t*>(out.row<half>(y) + static_cast<std::size_t>(x0) * out.channels()), n);
     } else {
         half* d = out.row<half>(y) + static_cast<std::size_t>(x0) * out.channels();
         for (int i = 0; i < n; ++i) d[i] = half(acc[i]);
@@ -137,9 +146,84 @@ void storeRow(ImageView out, int y, int x0, int count, const float* acc) {
 
 }  // namespace
 
-Status temporalSum(const ShutterSet& set, const CoefficientMap& coef, std::span<const ConstImageView> frames,
-                   ImageView out, const TemporalSumParams& p, const ShutterLut* lutIn) {
-    const int W = set.window();
+namespace {
+
+/// Geometry shared by the paths: whether the map is aggregated, the tiles of a row.
+struct Layout {
+    int w = 0, h = 0, C = 0, W = 0, shift = 0, rowsPerTask = 1, coefH = 0, tilesX = 0;
+};
+
+Status checkShapes(const ShutterSet& set, const CoefficientMap& coef, int w, int h, Layout& L) {
+    const bool full = coef.width == w && coef.height == h;
+    const bool agg = !full && coef.width == (w + 1) / 2 && coef.height == (h + 1) / 2;
+    if ((!full && !agg) || coef.count != set.count() ||
+        coef.values.size() != static_cast<std::size_t>(coef.width) * coef.height * coef.count)
+        return Error::internal("temporalSum: the coefficient map does not fit the frames.");
+    L.w = w;
+    L.h = h;
+    L.W = set.window();
+    L.shift = agg ? 1 : 0;
+    L.rowsPerTask = agg ? 2 : 1;
+    L.coefH = coef.height;
+    L.tilesX = (w + kTile - 1) / kTile;
+    return {};
+}
+
+/// The weights q/e of one tile, transposed ([τ][u], kTile apart), and which τ are non-zero.
+void tileWeights(const ShutterSet& set, const ShutterLut* lut, bool useLut, const CoefficientMap& coef, const Layout& L,
+                 const TemporalSumParams& p, int cy, int x0, float* qt, std::uint8_t* any, float* q) {
+    const int W = L.W;
+    const int count = std::min(kTile, L.w - x0);
+    const int u0 = x0 >> L.shift, uN = ((x0 + count - 1) >> L.shift) - u0 + 1;
+    std::fill(any, any + W, 0);
+    for (int u = 0; u < uN; ++u) {
+        const float* c = coef.at(u0 + u, cy);
+        if (useLut) {  // the LUT cell's rows mixed straight into the transposed weights
+            const float* rows[ShutterLut::kMaxShutters];
+            float lw[ShutterLut::kMaxShutters];
+            const int nv = lut->cell(c, rows, lw);
+            float e = 0.f;
+            for (int k = 0; k < nv; ++k) e += lw[k] * lut->rowExposure(rows[k]);
+            const float sc = p.normalize ? (e > 0.f ? 1.f / e : 0.f) : 1.f;
+            for (int k = 0; k < nv; ++k) lw[k] *= sc;
+            for (int t = 0; t < W; ++t) {
+                float v = 0.f;
+                for (int k = 0; k < nv; ++k) v += lw[k] * rows[k][t];
+                qt[static_cast<std::size_t>(t) * kTile + u] = v;
+                any[t] |= v != 0.f;
+            }
+        } else {
+            double eq = pixelShutter(set, lut, c, q, p);
+            const float sc = p.normalize ? (eq > 0 ? static_cast<float>(1.0 / eq) : 0.f) : 1.f;
+            for (int t = 0; t < W; ++t) {
+                float v = q[t] * sc;
+                qt[static_cast<std::size_t>(t) * kTile + u] = v;
+                any[t] |= v != 0.f;
+            }
+        }
+    }
+}
+
+/// Sum the frames of one tile row with its weights.
+void tileSum(std::span<const ConstImageView> frames, ImageView out, const Layout& L, bool fast4, int y, int x0,
+             const float* qt, const std::uint8_t* any, float* acc, float* buf) {
+    const int count = std::min(kTile, L.w - x0);
+    std::fill(acc, acc + count * L.C, 0.f);
+    for (int t = 0; t < L.W; ++t) {
+        if (!any[t]) continue;
+        const ConstImageView& f = frames[static_cast<std::size_t>(t)];
+        const float* wt = qt + static_cast<std::size_t>(t) * kTile;
+        if (fast4) {
+            accumulateHalf4(acc, reinterpret_cast<const std::uint16_t*>(f.row<half>(y)) + 4 * x0, wt, count, L.shift);
+        } else {
+            loadRow(f, y, x0, count, buf);
+            accumulateAny(L.C, acc, buf, wt, count, 1, L.shift);
+        }
+    }
+    storeRow(out, y, x0, count, acc);
+}
+
+Status checkFrames(std::span<const ConstImageView> frames, ImageView out, int W, bool& fast4) {
     if (static_cast<int>(frames.size()) != W || W == 0)
         return Error::internal("temporalSum: " + std::to_string(frames.size()) + " frames for a window of " + std::to_string(W) + ".");
     if (out.type() != PixelType::Half && out.type() != PixelType::Float)
@@ -147,84 +231,101 @@ Status temporalSum(const ShutterSet& set, const CoefficientMap& coef, std::span<
     for (const auto& f : frames)
         if (f.width() != out.width() || f.height() != out.height() || f.channels() != out.channels())
             return Error::internal("temporalSum: frames and output differ in size or channels.");
-    const int w = out.width(), h = out.height(), C = out.channels();
-    const bool full = coef.width == w && coef.height == h;
-    const bool agg = !full && coef.width == (w + 1) / 2 && coef.height == (h + 1) / 2;
-    if ((!full && !agg) || coef.count != set.count() || coef.values.size() != static_cast<std::size_t>(coef.width) * coef.height * coef.count)
-        return Error::internal("temporalSum: the coefficient map does not fit the frames.");
+    fast4 = out.channels() == 4 && haveF16c() && __builtin_cpu_supports("avx2");
+    for (const auto& f : frames) fast4 &= f.type() == PixelType::Half;
+    return {};
+}
 
+}  // namespace
+
+Status temporalSum(const ShutterSet& set, const CoefficientMap& coef, std::span<const ConstImageView> frames,
+                   ImageView out, const TemporalSumParams& p, const ShutterLut* lutIn) {
+    bool fast4 = false;
+    if (Status s = checkFrames(frames, out, set.window(), fast4); !s) return s;
+    Layout L;
+    if (Status s = checkShapes(set, coef, out.width(), out.height(), L); !s) return s;
+    L.C = out.channels();
     std::unique_ptr<ShutterLut> ownLut;
     const ShutterLut* lut = lutIn;
     if (p.method == InterpolationMethod::Lut && set.count() <= ShutterLut::kMaxShutters && !lut) {
         ownLut = std::make_unique<ShutterLut>(set, 0, p.interpolation);
         lut = ownLut.get();
     }
-    const int shift = agg ? 1 : 0;
     const bool useLut = p.method == InterpolationMethod::Lut && lut && !lut->empty() && set.count() <= ShutterLut::kMaxShutters;
-    bool fast4 = C == 4 && haveF16c() && __builtin_cpu_supports("avx2");
-    for (const auto& f : frames) fast4 &= f.type() == PixelType::Half;
-    const int rowsPerTask = agg ? 2 : 1;
-    parallelFor(coef.height, [&](int cy0, int cy1) {
-        std::vector<float> q(static_cast<std::size_t>(kTile) * W), e(kTile), scale(kTile);
-        std::vector<float> acc(static_cast<std::size_t>(kTile) * C), buf(static_cast<std::size_t>(kTile) * C);
-        std::vector<float> qt(static_cast<std::size_t>(kTile) * W);  // transposed: [τ][u]
-        std::vector<char> any(static_cast<std::size_t>(W));
-        for (int cy = cy0; cy < cy1; ++cy) {
-            for (int x0 = 0; x0 < w; x0 += kTile) {
-                const int count = std::min(kTile, w - x0);
-                const int u0 = x0 >> shift, uN = ((x0 + count - 1) >> shift) - u0 + 1;
-                std::fill(any.begin(), any.end(), 0);
-                if (useLut) {
-                    // The LUT cell's rows mixed straight into the transposed weights.
-                    for (int u = 0; u < uN; ++u) {
-                        const float* rows[ShutterLut::kMaxShutters];
-                        float lw[ShutterLut::kMaxShutters];
-                        const int nv = lut->cell(coef.at(u0 + u, cy), rows, lw);
-                        float e = 0.f;
-                        for (int k = 0; k < nv; ++k) e += lw[k] * lut->rowExposure(rows[k]);
-                        const float sc = p.normalize ? (e > 0.f ? 1.f / e : 0.f) : 1.f;
-                        for (int k = 0; k < nv; ++k) lw[k] *= sc;
-                        for (int t = 0; t < W; ++t) {
-                            float v = 0.f;
-                            for (int k = 0; k < nv; ++k) v += lw[k] * rows[k][t];
-                            qt[static_cast<std::size_t>(t) * kTile + u] = v;
-                            any[static_cast<std::size_t>(t)] |= v != 0.f;
-                        }
-                    }
-                } else {
-                    for (int u = 0; u < uN; ++u) {
-                        double eq = pixelShutter(set, lut, coef.at(u0 + u, cy), q.data() + static_cast<std::size_t>(u) * W, p);
-                        scale[static_cast<std::size_t>(u)] = p.normalize ? (eq > 0 ? static_cast<float>(1.0 / eq) : 0.f) : 1.f;
-                    }
-                    for (int u = 0; u < uN; ++u)
-                        for (int t = 0; t < W; ++t) {
-                            float v = q[static_cast<std::size_t>(u) * W + t] * scale[static_cast<std::size_t>(u)];
-                            qt[static_cast<std::size_t>(t) * kTile + u] = v;
-                            any[static_cast<std::size_t>(t)] |= v != 0.f;
-                        }
-                }
-                for (int r = 0; r < rowsPerTask; ++r) {
-                    const int y = cy * rowsPerTask + r;
-                    if (y >= h) break;
-                    std::fill(acc.begin(), acc.begin() + count * C, 0.f);
-                    for (int t = 0; t < W; ++t) {
-                        if (!any[static_cast<std::size_t>(t)]) continue;
-                        const ConstImageView& f = frames[static_cast<std::size_t>(t)];
-                        const float* wt = qt.data() + static_cast<std::size_t>(t) * kTile;
-                        if (fast4) {
-                            accumulateHalf4(acc.data(), reinterpret_cast<const std::uint16_t*>(f.row<half>(y)) + 4 * x0, wt,
-                                            count, shift);
-                        } else {
-                            loadRow(f, y, x0, count, buf.data());
-                            accumulateAny(C, acc.data(), buf.data(), wt, count, 1, shift);
-                        }
-                    }
-                    storeRow(out, y, x0, count, acc.data());
+    const int W = L.W;
+    parallelFor(L.coefH, [&](int cy0, int cy1) {
+        std::vector<float> q(static_cast<std::size_t>(W)), qt(static_cast<std::size_t>(kTile) * W);
+        std::vector<float> acc(static_cast<std::size_t>(kTile) * L.C), buf(static_cast<std::size_t>(kTile) * L.C);
+        std::vector<std::uint8_t> any(static_cast<std::size_t>(W));
+        for (int cy = cy0; cy < cy1; ++cy)
+            for (int x0 = 0; x0 < L.w; x0 += kTile) {
+                tileWeights(set, lut, useLut, coef, L, p, cy, x0, qt.data(), any.data(), q.data());
+                for (int r = 0; r < L.rowsPerTask; ++r) {
+                    const int y = cy * L.rowsPerTask + r;
+                    if (y < L.h) tileSum(frames, out, L, fast4, y, x0, qt.data(), any.data(), acc.data(), buf.data());
                 }
             }
-        }
     });
-    (void)rowsPerTask;
+    return {};
+}
+
+Expected<PixelWeights> precomputeWeights(const ShutterSet& set, const CoefficientMap& coef, int width, int height,
+                                         const TemporalSumParams& p, const ShutterLut* lut) {
+    Layout L;
+    if (Status s = checkShapes(set, coef, width, height, L); !s) return s.error();
+    std::unique_ptr<ShutterLut> ownLut;
+    if (p.method == InterpolationMethod::Lut && set.count() <= ShutterLut::kMaxShutters && !lut) {
+        ownLut = std::make_unique<ShutterLut>(set, 0, p.interpolation);
+        lut = ownLut.get();
+    }
+    const bool useLut = p.method == InterpolationMethod::Lut && lut && !lut->empty() && set.count() <= ShutterLut::kMaxShutters;
+    PixelWeights pw;
+    pw.width = width;
+    pw.height = height;
+    pw.window = L.W;
+    pw.aggregate = L.shift == 1;
+    const std::size_t tiles = static_cast<std::size_t>(L.coefH) * L.tilesX;
+    pw.qt.assign(tiles * static_cast<std::size_t>(L.W) * kTile, 0.f);
+    pw.any.assign(tiles * static_cast<std::size_t>(L.W), 0);
+    parallelFor(L.coefH, [&](int cy0, int cy1) {
+        std::vector<float> q(static_cast<std::size_t>(L.W));
+        for (int cy = cy0; cy < cy1; ++cy)
+            for (int tx = 0; tx < L.tilesX; ++tx) {
+                const std::size_t id = static_cast<std::size_t>(cy) * L.tilesX + tx;
+                tileWeights(set, lut, useLut, coef, L, p, cy, tx * kTile, pw.qt.data() + id * L.W * kTile,
+                            pw.any.data() + id * L.W, q.data());
+            }
+    });
+    return pw;
+}
+
+Status temporalSum(const PixelWeights& pw, std::span<const ConstImageView> frames, ImageView out) {
+    bool fast4 = false;
+    if (Status s = checkFrames(frames, out, pw.window, fast4); !s) return s;
+    if (out.width() != pw.width || out.height() != pw.height)
+        return Error::internal("temporalSum: the weights were made for another frame size.");
+    Layout L;
+    L.w = pw.width;
+    L.h = pw.height;
+    L.C = out.channels();
+    L.W = pw.window;
+    L.shift = pw.aggregate ? 1 : 0;
+    L.rowsPerTask = pw.aggregate ? 2 : 1;
+    L.coefH = pw.aggregate ? (pw.height + 1) / 2 : pw.height;
+    L.tilesX = (pw.width + kTile - 1) / kTile;
+    parallelFor(L.coefH, [&](int cy0, int cy1) {
+        std::vector<float> acc(static_cast<std::size_t>(kTile) * L.C), buf(static_cast<std::size_t>(kTile) * L.C);
+        for (int cy = cy0; cy < cy1; ++cy)
+            for (int tx = 0; tx < L.tilesX; ++tx) {
+                const std::size_t id = static_cast<std::size_t>(cy) * L.tilesX + tx;
+                for (int r = 0; r < L.rowsPerTask; ++r) {
+                    const int y = cy * L.rowsPerTask + r;
+                    if (y < L.h)
+                        tileSum(frames, out, L, fast4, y, tx * kTile, pw.qt.data() + id * L.W * kTile, pw.any.data() + id * L.W,
+                                acc.data(), buf.data());
+                }
+            }
+    });
     return {};
 }
 

@@ -10,6 +10,7 @@
 // coefficients are given at half resolution and one q serves each 2×2 block (Tables 4.1/4.2).
 // With more than four shutters, each pixel is evaluated exactly on its four largest coefficients
 // (renormalized). twin: shaders/temporal/temporal_sum.comp (temporal/gpu_temporal_sum.h).
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -51,6 +52,22 @@ double pixelShutter(const ShutterSet& set, const ShutterLut* lut, const float* c
 /// when null). Errors on shape mismatch.
 Status temporalSum(const ShutterSet& set, const CoefficientMap& coefficients, std::span<const ConstImageView> frames,
                    ImageView out, const TemporalSumParams& p, const ShutterLut* lut = nullptr);
+
+/// Every pixel's weights q/e(q) for one coefficient map and shutter set, laid out by tile (the
+/// order the sum reads them). With static annotations and shutters (playback), computing them once
+/// leaves each frame only the sum itself: W floats per pixel more to read, no interpolation.
+struct PixelWeights {
+    int width = 0, height = 0, window = 0;
+    bool aggregate = false;
+    std::vector<float> qt;           // per tile: window × 64 weights
+    std::vector<std::uint8_t> any;   // per tile: window flags, 0 where every weight is 0
+    std::size_t bytes() const { return qt.size() * sizeof(float) + any.size(); }
+};
+Expected<PixelWeights> precomputeWeights(const ShutterSet& set, const CoefficientMap& coefficients, int width, int height,
+                                         const TemporalSumParams& p, const ShutterLut* lut = nullptr);
+/// The sum with precomputed weights; the same result, bit for bit, as temporalSum with the
+/// coefficients and parameters the weights were made from.
+Status temporalSum(const PixelWeights& weights, std::span<const ConstImageView> frames, ImageView out);
 
 /// A box shutter's running sum over time (its cost does not grow with the window): the sum of
 /// frames [t, t + width) kept exactly in double — every finite half is a multiple of 2⁻²⁴ below

@@ -147,3 +147,37 @@ TEST(BoxRunningSum, ExactForEveryHalf) {
 }
 }  // namespace
 }  // namespace tl::temporal
+
+namespace tl::temporal {
+namespace {
+TEST(TemporalSum, PrecomputedWeightsGiveTheSameBits) {
+    const int w = 150, h = 21;
+    std::vector<Image> f;
+    for (int i = 0; i < 9; ++i) f.push_back(test::noiseImage(500 + i, w, h, 4, PixelType::Half, 0.f, 1.f));
+    std::vector<ConstImageView> v;
+    for (auto& i : f) v.push_back(i.view());
+    ShutterSet set(std::vector<ShutterFunction>{deltaShutter(0, 9), boxShutter(9), deltaShutter(8, 9)});
+    for (bool agg : {false, true}) {
+        const int cw = agg ? (w + 1) / 2 : w, ch = agg ? (h + 1) / 2 : h;
+        CoefficientMap c{cw, ch, 3, {}};
+        for (int y = 0; y < ch; ++y)
+            for (int x = 0; x < cw; ++x) {
+                float a = x / float(cw), b = y / float(ch);
+                c.values.insert(c.values.end(), {(1 - a) * (1 - b), a, (1 - a) * b});
+            }
+        for (auto m : {InterpolationMethod::Lut, InterpolationMethod::Exact}) {
+            ShutterLut lut(set);
+            TemporalSumParams p{m};
+            auto pw = precomputeWeights(set, c, w, h, p, &lut);
+            ASSERT_TRUE(pw);
+            for (PixelType t : {PixelType::Half, PixelType::Float}) {
+                Image a(w, h, 4, t), b(w, h, 4, t);
+                ASSERT_TRUE(temporalSum(set, c, v, a, p, &lut));
+                ASSERT_TRUE(temporalSum(*pw, v, b));
+                EXPECT_TRUE(identical(a.view(), b.view())) << agg << " " << int(m);
+            }
+        }
+    }
+}
+}  // namespace
+}  // namespace tl::temporal
