@@ -12,9 +12,9 @@
 namespace tl::retime {
 
 struct SampleSceneParams {
-    int width = 384;
-    int height = 216;
-    int frames = 40;
+    int width = 320;
+    int height = 180;
+    int frames = 32;
     float panPxPerFrame = 0.0f;  // camera moves right: the world moves left in the image
 };
 
