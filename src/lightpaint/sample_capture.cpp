@@ -8,6 +8,7 @@
 
 #include "core/io/image_io.h"
 #include "core/io/video.h"
+#include "core/parallel.h"
 
 namespace tl::lightpaint {
 
@@ -99,7 +100,8 @@ Image renderSampleCaptureFrame(const SampleCaptureParams& p, int f) {
     auto person = samplePerson(p, f);
     const float h = p.heightPx, I = p.peak * h * h, zp = 0.5f;
     const float inv = 1.0f / p.gamma;
-    for (int y = 0; y < p.height; ++y) {
+    parallelFor(p.height, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y) {
         std::uint8_t* o = out.row<std::uint8_t>(y);
         for (int x = 0; x < p.width; ++x) {
             const glm::vec2 q{x + 0.5f, y + 0.5f};
@@ -122,6 +124,7 @@ Image renderSampleCaptureFrame(const SampleCaptureParams& p, int f) {
             }
         }
     }
+    });
     return out;
 }
 

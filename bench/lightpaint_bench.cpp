@@ -1,0 +1,212 @@
+// Light painting (docs/lightpaint.md): capture preparation per frame at 960x540 and 1920x1080
+// (the dissertation's Matlab: 5 s and 20 s per frame; targets here ≤ 0.5 s and ≤ 2 s), adding a
+// 200-sample stroke and redisplaying at 960x540 (target ≤ 30 ms on the CPU), a full re-render of
+// a 5000-sample painting, and the peak resident memory of preparing 10 s and 30 s 1080p captures
+// (each in a child process, getrusage RUSAGE_CHILDREN maxrss; it must not grow with the length).
+//
+//   build-X/bench/lightpaint_bench [--benchmark_filter=...]
+//   TL_LIGHTPAINT_PEAK_SECONDS="10,30" (default) sets the capture lengths of the memory runs.
+#include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "lightpaint/render.h"
+#include "lightpaint/sample_capture.h"
+#include "lightpaint/strokes.h"
+
+namespace {
+
+using namespace tl;
+using namespace tl::lightpaint;
+namespace fs = std::filesystem;
+
+const fs::path& benchDir() {
+    static const fs::path d = [] {
+        fs::path p = fs::temp_directory_path() / ("timelight-lightpaint-bench-" + std::to_string(::getpid()));
+        fs::create_directories(p);
+        return p;
+    }();
+    return d;
+}
+
+SampleCaptureParams captureParams(int w, int h, int passFrames) {
+    SampleCaptureParams p;
+    p.width = w;
+    p.height = h;
+    p.passFrames = passFrames;
+    p.ambientFrames = 6;
+    p.heightPx = 0.35f * w;
+    p.lightRadius = 0.015f * w;
+    p.wavePeriod = 40.0f;
+    return p;
+}
+
+/// A capture video (made once per size).
+std::string captureVideo(int w, int h, int passFrames) {
+    static std::map<std::string, std::string> made;
+    const std::string key = std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(passFrames);
+    auto it = made.find(key);
+    if (it != made.end()) return it->second;
+    const std::string path = (benchDir() / ("capture-" + key + ".mkv")).string();
+    Status s = writeSampleCapture(captureParams(w, h, passFrames), path);
+    if (!s) std::fprintf(stderr, "%s\n", s.error().message.c_str());
+    return made[key] = path;
+}
+
+PrepareParams prepareParams() {
+    PrepareParams p;
+    p.colorSpace = ColorSpace::power(2.2f);
+    return p;
+}
+
+void BM_PreparePerFrame(benchmark::State& state) {
+    const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
+    const int passFrames = 60;  // 2 s per pass at 30 fps: 15 px/frame at 960, 30 at 1080p
+    const std::string video = captureVideo(w, h, passFrames);
+    const int frames = sampleFrameCount(captureParams(w, h, passFrames));
+    for (auto _ : state) {
+        const fs::path out = benchDir() / "prepared";
+        SilentProgress progress;
+        Status s = exportCapture({video}, prepareParams(), out, progress);
+        if (!s) {
+            std::fprintf(stderr, "prepare: %s\n", s.error().message.c_str());
+            state.SkipWithError("prepare failed");
+            break;
+        }
+        state.PauseTiming();
+        fs::remove_all(out);
+        state.ResumeTiming();
+    }
+    state.counters["frames"] = frames;
+    state.counters["s_per_frame"] = benchmark::Counter(static_cast<double>(frames) * state.iterations(),
+                                                        benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PreparePerFrame)->Args({960, 540})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// A prepared 960x540 capture (60 frames per pass), opened.
+std::shared_ptr<Relighter> relighter960(bool personAware) {
+    static std::shared_ptr<CaptureBundle> bundle = [] {
+        const std::string video = captureVideo(960, 540, 60);
+        const fs::path out = benchDir() / "bundle960";
+        SilentProgress progress;
+        if (!fs::exists(out)) {
+            Status s = exportCapture({video}, prepareParams(), out, progress);
+            if (!s) std::fprintf(stderr, "%s\n", s.error().message.c_str());
+        }
+        auto b = CaptureBundle::open(out);
+        return b ? *b : nullptr;
+    }();
+    if (!bundle) return nullptr;
+    RelightParams rp;
+    rp.personAware = personAware;
+    auto r = Relighter::create(bundle, rp);
+    return r ? *r : nullptr;
+}
+
+Stroke strokeOf(int samples, float y0, float seed) {
+    Stroke s;
+    s.spacingPx = 2.0f;
+    for (int k = 0; k <= 4; ++k) {
+        ControlPoint p;
+        p.x = 100.0f + k * (2.0f * samples / 4.0f) * 0.97f;
+        p.y = y0 + 40.0f * std::sin(seed + k);
+        p.intensity = 0.01f;
+        s.points.push_back(p);
+    }
+    s.kind = StrokeKind::Spline;
+    return s;
+}
+
+void BM_AddStrokeAndRedisplay960(benchmark::State& state) {
+    auto r = relighter960(state.range(0) != 0);
+    if (!r) { state.SkipWithError("no bundle"); return; }
+    Painting painting(r);
+    std::vector<LightSample> samples = sampleStroke(strokeOf(200, 270.0f, 0.3f));
+    samples.resize(std::min<std::size_t>(samples.size(), 200));
+    for (auto _ : state) {
+        if (!painting.add(samples).ok()) state.SkipWithError("add failed");
+        Image shown = painting.compose(1.0f, 1.0f, Starburst{});
+        benchmark::DoNotOptimize(shown.view().data());
+    }
+    state.counters["samples"] = static_cast<double>(samples.size());
+    state.counters["images_touched"] = static_cast<double>(painting.coefficients(samples).terms().size());
+}
+BENCHMARK(BM_AddStrokeAndRedisplay960)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_FullRerender5000Samples960(benchmark::State& state) {
+    auto r = relighter960(true);
+    if (!r) { state.SkipWithError("no bundle"); return; }
+    std::vector<std::vector<LightSample>> strokes;
+    std::size_t n = 0;
+    for (int k = 0; n < 5000; ++k) {
+        auto v = sampleStroke(strokeOf(200, 120.0f + (k % 12) * 25.0f, 0.7f * k));
+        v.resize(std::min<std::size_t>(v.size(), 5000 - n));
+        n += v.size();
+        strokes.push_back(std::move(v));
+    }
+    for (auto _ : state) {
+        Painting painting(r);
+        if (!painting.add(strokes).ok()) state.SkipWithError("add failed");
+        Image shown = painting.compose(1.0f, 1.0f, Starburst{});
+        benchmark::DoNotOptimize(shown.view().data());
+    }
+    state.counters["samples"] = static_cast<double>(n);
+}
+BENCHMARK(BM_FullRerender5000Samples960)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+/// Peak RSS (MiB) of preparing a 1080p capture of `seconds` at 30 fps, in a child process.
+double peakPrepareMiB(int seconds) {
+    const int passFrames = (seconds * 30 - 6) / 2;
+    const std::string video = captureVideo(1920, 1080, passFrames);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const fs::path out = benchDir() / ("peak-" + std::to_string(seconds));
+        SilentProgress progress;
+        Status s = exportCapture({video}, prepareParams(), out, progress);
+        std::error_code ec;
+        fs::remove_all(out, ec);
+        std::_Exit(s ? 0 : 1);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    struct rusage ru {};
+    ::getrusage(RUSAGE_CHILDREN, &ru);  // the largest child so far: run shorter captures first
+    return ru.ru_maxrss / 1024.0;
+}
+
+void BM_PeakMemoryPrepare1080(benchmark::State& state) {
+    const int seconds = static_cast<int>(state.range(0));
+    double mib = 0;
+    for (auto _ : state) mib = peakPrepareMiB(seconds);
+    state.counters["capture_s"] = seconds;
+    state.counters["peak_MiB"] = mib;
+}
+
+void registerPeak() {
+    const char* env = std::getenv("TL_LIGHTPAINT_PEAK_SECONDS");
+    std::stringstream ss(env ? env : "10,30");
+    std::string item;
+    auto* b = benchmark::RegisterBenchmark("BM_PeakMemoryPrepare1080", BM_PeakMemoryPrepare1080);
+    while (std::getline(ss, item, ',')) b->Arg(std::stoi(item));
+    b->Unit(benchmark::kSecond)->Iterations(1);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    registerPeak();
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    std::error_code ec;
+    fs::remove_all(benchDir(), ec);
+    return 0;
+}
