@@ -111,6 +111,24 @@ std::vector<FieldAnnotation> annotationsOf(const Motion& m) {
     return out;
 }
 
+/// A float or half photo with its non-finite samples (NaN, ±Inf from a broken EXR) set to 0, or
+/// an empty image when it has none (or is an integer photo): they would spread over every
+/// kernel's footprint and poison GrabCut's colour models.
+Image finiteCopy(ConstImageView photo) {
+    if (photo.type() != PixelType::Float && photo.type() != PixelType::Half) return {};
+    Image f = convert(photo, PixelType::Float);
+    bool any = false;
+    for (int y = 0; y < f.height(); ++y) {
+        float* r = f.row<float>(y);
+        for (int i = 0; i < f.width() * f.channels(); ++i)
+            if (!std::isfinite(r[i])) {
+                r[i] = 0.0f;
+                any = true;
+            }
+    }
+    return any ? std::move(f) : Image();
+}
+
 }  // namespace
 
 Polyline relativeTrajectory(const Motion& m) {
@@ -322,6 +340,8 @@ Expected<std::vector<LayerObject>> buildLayerObjects(const MotionBlurDocument& d
 
 Expected<Image> renderPhoto(const MotionBlurDocument& d, ConstImageView photo, const ColorSpace& cs,
                             std::array<Image, 4> masks, const JsonLocation& at, Progress& progress) {
+    Image finite = finiteCopy(photo);
+    if (!finite.empty()) photo = finite.view();
     auto scene = buildScene(d, photo, std::move(masks), at, progress);
     if (!scene) return scene.error();
     auto objects = buildLayerObjects(d, *scene, at, progress);
@@ -359,6 +379,8 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
         if (photo->type() == PixelType::U8 || photo->type() == PixelType::U16) rgb = convert(rgb.view(), photo->type());
     }
     ConstImageView pv = rgb.empty() ? photo->view() : rgb.view();
+    Image finite = finiteCopy(pv);
+    if (!finite.empty()) pv = finite.view();
     std::array<Image, 4> masks;
     for (std::size_t i = 0; i < d.masks.size(); ++i) {
         auto m = readImage(job.document.resolve(d.masks[i].mask.path));

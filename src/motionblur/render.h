@@ -66,7 +66,7 @@ Expected<std::vector<LayerObject>> buildLayerObjects(const MotionBlurDocument& d
                                                      const JsonLocation& at, Progress& progress);
 
 /// The whole engine on a photo already in memory (encoded as stored, tagged `cs`): linear Float
-/// 3-channel result.
+/// 3-channel result. Non-finite samples of a float photo are taken as 0 (as renderMotionBlur does).
 Expected<Image> renderPhoto(const MotionBlurDocument& d, ConstImageView photo, const ColorSpace& cs,
                             std::array<Image, 4> masks, const JsonLocation& at, Progress& progress);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "core/cache/disk_cache.h"
@@ -263,6 +264,30 @@ TEST(MotionBlurRender, KeepsTheLayersInTheProjectCacheUntilTheSegmentationChange
     ASSERT_TRUE(saveDocument(project, "motionblur", doc).ok());
     auto doc3 = loadDocument(project);
     EXPECT_NE(labelsCacheKey(*readMotionBlurDocument(*doc3), *doc3).hex(), labelsCacheKey(*d1, *doc1).hex());
+}
+
+}  // namespace tl::motionblur
+
+namespace tl::motionblur {
+
+TEST(MotionBlurRender, NonFinitePhotoSamplesDoNotSpread) {
+    // One NaN and one +Inf pixel in a float photo: they count as 0 and the blur stays finite.
+    Image photo = test::noiseImage(2, 64, 32, 3, PixelType::Float, 0.0f, 1.0f);
+    photo.at<float>(20, 10, 0) = std::nanf("");
+    photo.at<float>(40, 20, 2) = std::numeric_limits<float>::infinity();
+    MotionBlurDocument d;
+    d.background.motion.type = MotionType::Vector;
+    d.background.motion.vector = {12, 0};
+    SilentProgress progress;
+    auto out = renderPhoto(d, photo.view(), ColorSpace::linear(), {}, JsonLocation{"t.json", ""}, progress);
+    ASSERT_TRUE(out.ok());
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(out->at<float>(x, y, c))) << x << "," << y;
+    photo.at<float>(20, 10, 0) = 0.0f;
+    photo.at<float>(40, 20, 2) = 0.0f;
+    auto clean = renderPhoto(d, photo.view(), ColorSpace::linear(), {}, JsonLocation{"t.json", ""}, progress);
+    EXPECT_TRUE(identical(out->view(), clean->view()));
 }
 
 }  // namespace tl::motionblur
