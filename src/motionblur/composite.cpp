@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/parallel.h"
+#include "motionblur/gpu_convolve.h"
 
 namespace tl::motionblur {
 
@@ -199,8 +200,13 @@ Expected<Image> compositeLayers(const CompositeInput& in, Progress& progress) {
         int passes = perChannel ? 3 : 1;
         for (int c = 0; c < passes; ++c) {
             if (Q[c].empty()) Q[c] = Image::uninitialized({W, H, 4, PixelType::Float});
-            if (!o.field.empty()) integrateField(P.view(), o.field.view(), o.fieldParams, Q[c].view(), region);
-            else convolve(P.view(), o.kernels[c], Q[c].view(), region);
+            if (!o.field.empty()) {
+                integrateField(P.view(), o.field.view(), o.fieldParams, Q[c].view(), region);
+            } else if (in.gpu) {
+                if (Status s = convolveGpu(*in.gpu, P.view(), o.kernels[c], Q[c].view()); !s) return s.error();
+            } else {
+                convolve(P.view(), o.kernels[c], Q[c].view(), region);
+            }
         }
         parallelFor(region.height(), [&](int b, int e) {
             for (int y = region.y0 + b; y < region.y0 + e; ++y) {

@@ -31,6 +31,7 @@
 #include "core/error.h"
 #include "core/image/image.h"
 #include "core/progress.h"
+#include "gpu/context.h"
 #include "motionblur/fields.h"
 #include "motionblur/kernels.h"
 
@@ -58,9 +59,12 @@ struct CompositeInput {
     const std::vector<std::uint16_t>* depth = nullptr;  // per pixel, the object's index
     std::vector<LayerObject> objects;     // back to front; [0] is the background
     bool inpaint = true;                  // false: the text's "assume disoccluded pixels are black" ablation
+    /// When set, kernel blurs run on the GPU twin (gpu_convolve.h) over the whole image; the
+    /// field walk, inpainting and compositing stay on the CPU.
+    gpu::Context* gpu = nullptr;
 };
 
-/// The composite (Float, 3 channels, linear). Errors: cancellation.
+/// The composite (Float, 3 channels, linear). Errors: cancellation, a GL failure of the GPU path.
 Expected<Image> compositeLayers(const CompositeInput& in, Progress& progress);
 
 /// The inpainting step alone (2 above) for object k: `premult` (Float 4 channels, photo size,

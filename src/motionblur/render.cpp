@@ -9,6 +9,7 @@
 #include "core/geometry/spline.h"
 #include "core/io/frame_sink.h"
 #include "core/io/image_io.h"
+#include "gpu/select.h"
 #include "motionblur/effects.h"
 #include "motionblur/fields.h"
 #include "motionblur/sample_photo.h"
@@ -428,6 +429,11 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
     ci.photo = linear.view();
     ci.depth = &scene->depth;
     ci.objects = std::move(*objects);
+    auto choice = gpu::parseGpuChoice(job.options.gpu);
+    if (!choice) return choice.error();
+    auto context = gpu::acquire(*choice, !job.options.quiet);  // null: the CPU path
+    if (!context) return context.error();
+    ci.gpu = *context;
     auto out = compositeLayers(ci, progress);
     if (!out) return out.error();
     auto sink = FrameSink::open(job.output, out->width(), out->height(), 24.0);
