@@ -305,3 +305,58 @@ TEST(Reflection, TheMirrorAxisReflectsTheMotion) {
 }
 
 }  // namespace tl::motionblur
+
+namespace tl::motionblur {
+
+TEST(Reflection, AReflectedObjectBlursAsTheMirrorImage) {
+    // A disc above a water line and its reflection below, on a vertically symmetric photo: with
+    // the reflection's motion mirrored from the disc's, the render is symmetric too.
+    const int W = 160, H = 120;
+    Image photo(W, H, 3, PixelType::Float), mask(W, H, 1, PixelType::Float);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            float my = y < H / 2 ? y : H - 1 - y;  // symmetric about y = 59.5
+            float* p = &photo.at<float>(x, y, 0);
+            p[0] = 0.3f + 0.2f * std::sin(0.3f * x + 0.1f * my);
+            p[1] = 0.5f;
+            p[2] = 0.4f + 0.1f * std::cos(0.2f * my);
+            if (std::hypot(x + 0.5f - 70.0f, my + 0.5f - 30.0f) < 15.0f) {
+                p[0] = 0.9f;
+                p[1] = 0.2f + 0.01f * x;
+                p[2] = 0.1f;
+                mask.at<float>(x, y) = 1.0f;
+            }
+        }
+    MotionBlurDocument d = oneObjectDocument({20.0f, -10.0f}, Anchor::Middle);
+    d.objects[0].at = {70, 30};
+    ObjectSpec r;
+    r.id = "reflection";
+    r.layer = 1;
+    r.at = {70, 89};
+    r.mirrorOf = "disc";
+    r.motion.type = MotionType::Vector;  // ignored: the mirror gives the motion
+    r.motion.vector = {-50, 0};
+    d.objects.push_back(r);
+    d.mirror = MirrorAxis{{0.0f, 60.0f}, {10.0f, 60.0f}};
+    auto asymmetry = [&](const Image& out) {
+        double sum = 0;
+        for (int y = 0; y < H / 2; ++y)
+            for (int x = 0; x < W; ++x)
+                for (int c = 0; c < 3; ++c) sum += std::abs(out.at<float>(x, y, c) - out.at<float>(x, H - 1 - y, c));
+        return sum / (W * H / 2 * 3);
+    };
+    Image mirrored = render(d, photo, mask);
+    // The same motion copied without the mirror: the reflection would streak the wrong way.
+    d.objects[1].mirrorOf.clear();
+    d.objects[1].motion.vector = {20.0f, -10.0f};
+    Image copied = render(d, photo, mask);
+    ASSERT_FALSE(mirrored.empty() || copied.empty());
+    double a = asymmetry(mirrored), b = asymmetry(copied);
+    std::printf("reflection asymmetry: mirrored %.5f, copied %.5f\n", a, b);
+    // Only the inpainting's pixel walk (floor of the mirrored positions) breaks the symmetry.
+    EXPECT_LT(a, 0.002);
+    EXPECT_LT(a, 0.2 * b);
+    EXPECT_GT(std::abs(mirrored.at<float>(88, 30, 0) - photo.at<float>(88, 30, 0)), 0.05f);  // it did blur
+}
+
+}  // namespace tl::motionblur
