@@ -155,6 +155,7 @@ public:
             if (!b) return b.error();
             bin = *b;
         } else {
+            if (m_p.localBackground) learnLocalBackground(c1, fgBin, s);
             bin = refineBand(c1, W, fgBin, E, s);
         }
 
@@ -230,6 +231,25 @@ private:
             m_fgHist[i] = (1 - rate) * m_fgHist[i] + rate * float(hf[i] / nf);
             m_bgHist[i] = (1 - rate) * m_bgHist[i] + rate * float(hb[i] / nb);
         }
+    }
+
+    /// The background histogram from this frame's ring around the warped mask (between 2 and 5
+    /// band widths out): the clay beside the legs, the wall beside the shorts.
+    void learnLocalBackground(const cv::Mat& colour, const cv::Mat& fgBin, double s) {
+        const int band = std::max(1, int(std::lround(m_p.bandPx * s)));
+        cv::Mat inner, outer;
+        cv::dilate(fgBin, inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(4 * band + 1, 4 * band + 1)));
+        cv::dilate(fgBin, outer, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(10 * band + 1, 10 * band + 1)));
+        std::vector<float> hb(4096, 0.f);
+        double nb = 0;
+        for (int y = 0; y < colour.rows; ++y)
+            for (int x = 0; x < colour.cols; ++x)
+                if (outer.at<std::uint8_t>(y, x) && !inner.at<std::uint8_t>(y, x)) {
+                    hb[colourBin(colour.ptr<std::uint8_t>(y) + 3 * x)] += 1;
+                    ++nb;
+                }
+        if (nb < 100 || m_bgHist.empty()) return;
+        for (int i = 0; i < 4096; ++i) m_bgHist[i] = 0.5f * m_bgHist[i] + 0.5f * float(hb[i] / nb);
     }
 
     /// A graph cut in the band around the warped boundary of the reduced crop: data term the
@@ -380,7 +400,6 @@ private:
         const int fg = cv::countNonZero((labels == cv::GC_FGD) | (labels == cv::GC_PR_FGD));
         const int bg = int(labels.total()) - fg;
         if (fg < 10 || bg < 10) return;
-        if (std::getenv("TL_EXP_NOGC")) return;
         cv::Mat bgdModel, fgdModel;
         cv::setRNGSeed(1);
         try {

@@ -45,12 +45,13 @@ struct PropagationParams {
     float smoothness = 50.0f;   // γ of the band's graph cut (GrabCut's)
     float priorWeight = 3.0f;   // weight of the warped mask's −log prior against the colour term
     bool boxGrabCut = false;     // refine by GrabCut in the warped box seeded by its interior (else the band cut)
+    bool localBackground = true;  // the background colours also from this frame's ring around the warped mask
     bool dropRevealed = false;   // the warped mask is 0 where the forward-backward check fails
     float growPx = 0.0f;        // the warped mask grows by this before the refinement (px)
-    float foregroundBias = 1.0f; // subtracted from the foreground's data term (nats): > 0 keeps thin parts
+    float foregroundBias = 3.0f; // subtracted from the foreground's data term (nats): > 0 keeps thin parts
     float colourRate = 0.0f;    // how fast the colour histograms follow the latest frames (0: the first frame's)
     float flowCheckPx = 2.0f; // forward–backward error above which the flow is not trusted (px)
-    bool tracker = true;      // re-anchor with CSRT
+    bool tracker = false;     // re-anchor with CSRT (off by default: on tennis one re-anchor lost more than it saved)
     float driftIou = 0.2f;    // IoU of mask box and tracker box below which the flow has drifted
     vision::SegmentationParams segmentation;  // the first frame's
     bool operator==(const PropagationParams&) const = default;
@@ -69,6 +70,7 @@ void visitFields(V& v, Self& p) {
     v.field("smoothness", p.smoothness, Range{0.f, 1000.f}, "Contrast-sensitive smoothness of the band's graph cut");
     v.field("prior_weight", p.priorWeight, Range{0.f, 100.f}, "Weight of the warped mask against the colour models");
     v.field("box_grabcut", p.boxGrabCut, "Refine by GrabCut in the warped mask's box, seeded by its interior (else a band graph cut)");
+    v.field("local_background", p.localBackground, "Learn the background colours from each frame's ring around the object too");
     v.field("drop_revealed", p.dropRevealed, "Clear the warped mask where the flow check fails (uncovered background)");
     v.field("grow_px", p.growPx, Range{0.f, 20.f}, "Growth of the warped mask before the refinement (px)");
     v.field("foreground_bias", p.foregroundBias, Range{-10.f, 10.f}, "Bias of the band's data term towards the object (nats)");
