@@ -12,7 +12,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
+#include <map>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -72,7 +74,9 @@ void BM_PreparePerFrame(benchmark::State& state) {
     const int passFrames = 60;  // 2 s per pass at 30 fps: 15 px/frame at 960, 30 at 1080p
     const std::string video = captureVideo(w, h, passFrames);
     const int frames = sampleFrameCount(captureParams(w, h, passFrames));
+    double wall = 0;
     for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
         const fs::path out = benchDir() / "prepared";
         SilentProgress progress;
         Status s = exportCapture({video}, prepareParams(), out, progress);
@@ -81,11 +85,13 @@ void BM_PreparePerFrame(benchmark::State& state) {
             state.SkipWithError("prepare failed");
             break;
         }
+        wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         state.PauseTiming();
         fs::remove_all(out);
         state.ResumeTiming();
     }
     state.counters["frames"] = frames;
+    state.counters["wall_s_per_frame"] = wall / (static_cast<double>(frames) * state.iterations());
     state.counters["s_per_frame"] = benchmark::Counter(static_cast<double>(frames) * state.iterations(),
                                                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
@@ -166,20 +172,31 @@ BENCHMARK(BM_FullRerender5000Samples960)->Unit(benchmark::kMillisecond)->Iterati
 double peakPrepareMiB(int seconds) {
     const int passFrames = (seconds * 30 - 6) / 2;
     const std::string video = captureVideo(1920, 1080, passFrames);
+    int fds[2];
+    if (::pipe(fds) != 0) return -1;
     const pid_t pid = ::fork();
     if (pid == 0) {
+        // The child's own peak (RUSAGE_SELF), reported through the pipe: each length measured alone.
+        ::close(fds[0]);
         const fs::path out = benchDir() / ("peak-" + std::to_string(seconds));
         SilentProgress progress;
         Status s = exportCapture({video}, prepareParams(), out, progress);
+        if (!s) std::fprintf(stderr, "prepare: %s\n", s.error().message.c_str());
+        struct rusage ru {};
+        ::getrusage(RUSAGE_SELF, &ru);
+        const long kb = s ? ru.ru_maxrss : -1;
+        [[maybe_unused]] auto n = ::write(fds[1], &kb, sizeof kb);
         std::error_code ec;
         fs::remove_all(out, ec);
         std::_Exit(s ? 0 : 1);
     }
+    ::close(fds[1]);
+    long kb = -1;
+    [[maybe_unused]] auto n = ::read(fds[0], &kb, sizeof kb);
+    ::close(fds[0]);
     int status = 0;
     ::waitpid(pid, &status, 0);
-    struct rusage ru {};
-    ::getrusage(RUSAGE_CHILDREN, &ru);  // the largest child so far: run shorter captures first
-    return ru.ru_maxrss / 1024.0;
+    return kb / 1024.0;
 }
 
 void BM_PeakMemoryPrepare1080(benchmark::State& state) {

@@ -115,6 +115,18 @@ Status Painting::add(std::span<const LightSample> samples, bool withTrail) {
     return {};
 }
 
+Status Painting::remove(std::span<const LightSample> samples) {
+    Coefficients c(m_relighter->width());
+    for (const LightSample& s : samples) m_relighter->addLight(s.position, s.depth, -s.emission, c);
+    if (m_context) {
+        if (Status s = accumulateGpu(*m_context, m_relighter->bundle(), c, m_acc.view()); !s) return s;
+    } else {
+        accumulate(m_relighter->bundle(), c, m_acc.view());
+    }
+    m_total.add(c);
+    return {};  // the trail image is redrawn by whoever keeps the strokes (it is a max, not a sum)
+}
+
 Status Painting::add(const std::vector<std::vector<LightSample>>& strokes) {
     Coefficients c(m_relighter->width());
     for (const auto& g : strokes)

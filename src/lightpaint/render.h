@@ -33,6 +33,8 @@ public:
     Painting clone() const;
     /// Add point lights (a stroke's samples, a drawing's pixels); trail drawn when `drawTrail`.
     Status add(std::span<const LightSample> samples, bool withTrail = true);
+    /// Take samples away again (a deleted or edited stroke): its images' contributions subtracted.
+    Status remove(std::span<const LightSample> samples);
     /// Several strokes at once: one accumulation pass, each stroke's trail drawn on its own.
     Status add(const std::vector<std::vector<LightSample>>& strokes);
     /// The coefficients the samples would add (no accumulation).

@@ -183,3 +183,29 @@ TEST(LightFill, TheGuidedFillRecoversASmoothlyLitPatch) {
 }
 
 }  // namespace tl::lightpaint
+
+namespace tl::lightpaint {
+
+TEST(Specularities, HighlightsBesidesTheLightAreFoundAndFilled) {
+    // Encoded frame: the light (saturated disc) and a saturated highlight elsewhere.
+    Image enc = disc(80, 40, {20.5f, 20.5f}, 4.0f, 1.0f, 0.3f);
+    addDisc(enc, {60.5f, 20.5f}, 2.5f, 0.97f);
+    Detection d = detectLights(enc.view(), LightDetectParams{});
+    ASSERT_EQ(d.regions.size(), 1u);  // 0.97 has no seed: not a light
+    Image lightMask(80, 40, 1, PixelType::Float);
+    for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 80; ++x) lightMask.at<float>(x, y) = d.labels.at<float>(x, y) > 0 ? 1.0f : 0.0f;
+    Image spec = saturatedMask(enc.view(), 0.95f, lightMask.view());
+    EXPECT_FLOAT_EQ(spec.at<float>(60, 20), 1.0f);
+    EXPECT_FLOAT_EQ(spec.at<float>(20, 20), 0.0f);  // the light itself is excluded
+    // Filled from a flat guide, the highlight takes the surroundings' level.
+    Image lin = disc(80, 40, {60.5f, 20.5f}, 2.5f, 5.0f, 0.25f), guide(80, 40, 3, PixelType::Float);
+    for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 80 * 3; ++x) guide.row<float>(y)[x] = 0.1f;
+    Image grown = growMask(spec.view(), 2);
+    SilentProgress progress;
+    ASSERT_TRUE(fillRegion(lin.view(), grown.view(), guide.view(), 1.0f, solvers::PoissonParams{}, progress).ok());
+    EXPECT_NEAR(lin.at<float>(60, 20, 0), 0.25f, 0.01f);
+}
+
+}  // namespace tl::lightpaint

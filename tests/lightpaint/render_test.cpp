@@ -195,6 +195,11 @@ TEST(Painting, AddingStrokesOneByOneEqualsAddingThemTogether) {
     both.insert(both.end(), sb.begin(), sb.end());
     ASSERT_TRUE(two.add(both).ok());
     EXPECT_IMAGES_NEAR(one.lighting().view(), two.lighting().view(), 1e-5f);
+    // Removing a stroke takes exactly its light away again.
+    Painting onlyA(*r);
+    ASSERT_TRUE(onlyA.add(sa).ok());
+    ASSERT_TRUE(one.remove(sb).ok());
+    EXPECT_IMAGES_NEAR(one.lighting().view(), onlyA.lighting().view(), 1e-5f);
     // Only the stroke's own images are touched.
     Coefficients ca = one.coefficients(sa);
     EXPECT_LT(ca.terms().size(), s.bundle->lights().size() / 2);

@@ -10,19 +10,23 @@
 
 namespace tl::lightpaint {
 
-Image trimmedMean(std::span<const ConstImageView> frames, float trim) {
+Image trimmedMean(std::span<const ConstImageView> frames, float trim, std::span<const float> lut) {
     if (frames.empty()) return {};
     const ImageSpec s = frames[0].spec();
     Image out(s.width, s.height, s.channels, PixelType::Float);
     const int k = static_cast<int>(frames.size());
     const int cut = std::min((k - 1) / 2, static_cast<int>(std::floor(trim * k)));
+    const bool useLut = lut.size() == 256 && s.type == PixelType::U8;
     parallelFor(s.height, [&](int y0, int y1) {
         std::vector<float> v(k);
         for (int y = y0; y < y1; ++y) {
             float* d = out.row<float>(y);
             for (int x = 0; x < s.width; ++x)
                 for (int c = 0; c < s.channels; ++c) {
-                    for (int i = 0; i < k; ++i) v[i] = sampleAsFloat(frames[i], x, y, c);
+                    if (useLut)
+                        for (int i = 0; i < k; ++i) v[i] = lut[frames[i].row<std::uint8_t>(y)[x * s.channels + c]];
+                    else
+                        for (int i = 0; i < k; ++i) v[i] = sampleAsFloat(frames[i], x, y, c);
                     std::sort(v.begin(), v.end());
                     double sum = 0;
                     for (int i = cut; i < k - cut; ++i) sum += v[i];

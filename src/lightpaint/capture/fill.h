@@ -54,8 +54,9 @@ void visitFields(V& v, Self& p) {
 }
 
 /// Per pixel and channel: sort the K samples, drop floor(trim·K) at each end, average the rest.
-/// frames: same spec, any type, 1–4 channels. Returns Float of that channel count.
-Image trimmedMean(std::span<const ConstImageView> frames, float trim);
+/// frames: same spec, any type, 1–4 channels. Returns Float of that channel count. With a
+/// 256-entry `lut`, U8 samples are mapped through it first (8-bit frames linearized on the fly).
+Image trimmedMean(std::span<const ConstImageView> frames, float trim, std::span<const float> lut = {});
 
 /// Mean of the largest `fraction` of the gradient magnitudes (forward differences of the channel
 /// mean) of `img` inside `box`; 0 for an empty box.

@@ -210,15 +210,25 @@ Expected<LayerResult> prepareLayer(const std::string& video, int layerIndex, con
             for (int x = 0; x < w * 3; ++x) A.row<float>(y)[x] += l.row<float>(y)[x] / ambient;
         if (!progress.step("prepare: ambient light", f + 1, ambient)) return Error::cancelled();
     }
-    std::vector<Image> guideLin;
+    // The guide frames stay 8-bit (memory: 6 MB each at 1080p); T linearizes them through a table.
+    std::vector<float> lut(256);
+    for (int i = 0; i < 256; ++i) lut[i] = lin.apply(i / 255.0f);
     std::vector<ConstImageView> guideViews;
-    for (const Image& g : guide) guideLin.push_back(linearizeFrame(g.view(), lin));
-    for (const Image& g : guideLin) guideViews.push_back(g.view());
-    Image T = trimmedMean(guideViews, P.fill.trim);
+    for (const Image& g : guide) guideViews.push_back(g.view());
+    Image T = trimmedMean(guideViews, P.fill.trim, lut);
     Image G = T.clone();
     subtractInPlace(G.view(), A.view());
-    for (Image& g : guideLin) subtractInPlace(g.view(), A.view());  // lighting-domain guide frames
-    guide.clear();
+    // A guide frame's lighting image (linear − A) over a box, for the gradient statistic.
+    auto lightingCrop = [&](int i, const PixelRect& b) {
+        Image c(b.width(), b.height(), 3, PixelType::Float);
+        for (int y = 0; y < b.height(); ++y) {
+            const std::uint8_t* s8 = guide[i].row<std::uint8_t>(b.y0 + y) + 3 * b.x0;
+            const float* a = A.row<float>(b.y0 + y) + 3 * b.x0;
+            float* d = c.row<float>(y);
+            for (int x = 0; x < 3 * b.width(); ++x) d[x] = lut[s8[x]] - a[x];
+        }
+        return c;
+    };
 
     const std::string ambientName = "ambient_" + std::to_string(layerIndex) + ".exr";
     if (Status s = writeImage((folder / ambientName).string(), A.view()); !s) return s.error();
@@ -252,18 +262,20 @@ Expected<LayerResult> prepareLayer(const std::string& video, int layerIndex, con
             mask = growMask(mask.view(), P.fill.growPx);
             // k: the top-1 % gradient rule over the guide frames whose light is away from the region.
             PixelRect box = maskBounds(mask.view(), 2);
-            std::vector<ConstImageView> uncovered;
+            std::vector<Image> crops;
             for (int i = 0; i < k; ++i) {
                 const TrackSample& gt = track[guideIndex[i]];
                 if (gt.state == TrackState::Seen &&
                     glm::length(gt.position - t.position) < 0.5f * (gt.size + t.size) + 2.0f * P.fill.growPx +
                                                                  0.5f * std::max(box.width(), box.height()))
                     continue;
-                uncovered.push_back(guideViews[i]);
+                crops.push_back(lightingCrop(i, box));
             }
+            std::vector<ConstImageView> uncovered;
+            for (const Image& c : crops) uncovered.push_back(c.view());
             float scale = 1.0f;
             const float gGuide = topGradientMean(G.view(), box, P.fill.topFraction);
-            const float gFrames = topGradientMeanPooled(uncovered, box, P.fill.topFraction);
+            const float gFrames = topGradientMeanPooled(uncovered, {0, 0, box.width(), box.height()}, P.fill.topFraction);
             if (gGuide > 1e-6f && gFrames > 0.0f) scale = std::clamp(gFrames / gGuide, 0.125f, 8.0f);
             if (Status s = fillRegion(L.view(), mask.view(), G.view(), scale, P.fill.poisson, quiet); !s) return s.error();
             if (P.fill.removeSpecular) {
