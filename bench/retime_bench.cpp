@@ -1,0 +1,156 @@
+// Retime benchmarks: mask propagation frames/s (tennis footage when ../shared/data is present,
+// 960x512 and upscaled 2x to 1920x1024; else the synthetic scene at 960x540 and 1920x1080), the
+// preview composite of 3 objects with masks and frames already cached (960x540, 1920x1080), and
+// one frame's temporal fill + Poisson blend.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/color/transfer.h"
+#include "core/document/document.h"
+#include "core/io/image_io.h"
+#include "retime/composite.h"
+#include "retime/masks/mask_store.h"
+#include "retime/masks/propagator.h"
+#include "retime/reconstruct/fill.h"
+#include "retime/sample_scene.h"
+
+namespace fs = std::filesystem;
+using namespace tl;
+using namespace tl::retime;
+
+namespace {
+
+fs::path tennisDir() { return fs::path(__FILE__).parent_path().parent_path().parent_path() / "shared" / "data" / "tennis"; }
+
+std::vector<Image> tennisFrames(int scale, int count) {
+    std::vector<Image> out;
+    for (int i = 0; i < count; ++i) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%05d.jpg", i);
+        auto im = readImage((tennisDir() / "frames" / b).string());
+        if (!im) return {};
+        Image lin = toLinearFloat(im->view(), ColorSpace::srgb());
+        if (scale != 1) {
+            cv::Mat up;
+            cv::resize(toMat(lin.view()), up, cv::Size(), scale, scale, cv::INTER_LINEAR);
+            lin = Image::copyOf(viewOf(static_cast<const cv::Mat&>(up)));
+        }
+        out.push_back(std::move(lin));
+    }
+    return out;
+}
+
+void BM_Propagation(benchmark::State& state) {
+    const int scale = int(state.range(0));
+    const int count = 24;
+    std::vector<Image> frames = fs::exists(tennisDir()) ? tennisFrames(scale, count) : std::vector<Image>{};
+    Image mask0;
+    if (!frames.empty()) {
+        SilentProgress p;
+        const PixelRect r{337 * scale, 101 * scale, (337 + 196) * scale, (101 + 270) * scale};
+        auto m = segmentFirstFrame(frames[0].view(), r, {}, {}, p);
+        if (!m) { state.SkipWithError(m.error().message.c_str()); return; }
+        mask0 = std::move(*m);
+        state.SetLabel("tennis " + std::to_string(frames[0].width()) + "x" + std::to_string(frames[0].height()));
+    } else {
+        SampleSceneParams sp;
+        sp.width = 960 * scale;
+        sp.height = 540 * scale;
+        sp.frames = count;
+        for (int i = 0; i < count; ++i) {
+            SampleFrame f = renderSampleScene(sp, i, i, i);
+            if (i == 0) mask0 = std::move(f.maskA);
+            frames.push_back(std::move(f.colour));
+        }
+        state.SetLabel("synthetic " + std::to_string(sp.width) + "x" + std::to_string(sp.height));
+    }
+    SilentProgress progress;
+    int frameCount = 0;
+    for (auto _ : state) {
+        auto prop = makeFlowPropagator({});
+        (void)prop->start(frames[0].view(), mask0.view());
+        for (int i = 1; i < count; ++i) {
+            auto m = prop->next(frames[i].view(), progress);
+            benchmark::DoNotOptimize(m);
+        }
+        frameCount += count - 1;
+    }
+    state.counters["fps"] = benchmark::Counter(frameCount, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Propagation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+struct Project {
+    fs::path dir;
+    LoadedDocument doc;
+    RetimeDocument d;
+    std::unique_ptr<RetimeClip> clip;
+    std::optional<MaskSet> masks;
+    std::unique_ptr<RetimeScene> scene;
+};
+
+std::unique_ptr<Project> makeProject(int w, int h, bool threeObjects) {
+    auto p = std::make_unique<Project>();
+    p->dir = fs::temp_directory_path() / ("tl_retime_bench_" + std::to_string(w));
+    fs::create_directories(p->dir);
+    SampleSceneParams sp;
+    sp.width = w;
+    sp.height = h;
+    sp.frames = 24;
+    for (int f = 0; f < sp.frames; ++f) {
+        SampleFrame s = renderSampleScene(sp, f, f, f);
+        char b[64];
+        std::snprintf(b, sizeof b, "clip.%04d.exr", 1001 + f);
+        (void)writeImage((p->dir / b).string(), convert(s.colour.view(), PixelType::Half));
+        std::snprintf(b, sizeof b, "a.%04d.png", 1001 + f);
+        (void)writeImage((p->dir / b).string(), s.maskA);
+        std::snprintf(b, sizeof b, "b.%04d.png", 1001 + f);
+        (void)writeImage((p->dir / b).string(), s.maskB);
+    }
+    nlohmann::json objects = {
+        {{"id", "a"}, {"masks", {{"path", "a.####.png"}}}, {"time_map", {{{"t", 0}, {"shift", -6}}}}},
+        {{"id", "b"}, {"masks", {{"path", "b.####.png"}}}, {"time_map", {{{"t", 0}, {"speed", 0.5}}}}}};
+    if (threeObjects) objects.push_back({{"id", "a2"}, {"source", "a"}, {"shift", {{{"t", 0}, {"x", 0}, {"y", 60}}}}});
+    nlohmann::json fields = {{"input", {{"path", "clip.####.exr"}, {"color_space", "linear"}}},
+                             {"static_camera", true},
+                             {"objects", objects}};
+    const std::string path = (p->dir / "bench.json").string();
+    (void)saveDocument(path, "retime", fields);
+    p->doc = *loadDocument(path);
+    p->d = *readRetimeDocument(p->doc);
+    p->clip = RetimeClip::open(p->doc, p->d).value();
+    SilentProgress progress;
+    p->masks.emplace(MaskSet::open(p->doc, p->d, *p->clip, true, progress).value());
+    p->scene = std::make_unique<RetimeScene>(p->d, *p->clip, *p->masks);
+    return p;
+}
+
+void BM_PreviewComposite3Objects(benchmark::State& state) {
+    auto p = makeProject(int(state.range(0)), int(state.range(1)), true);
+    SilentProgress progress;
+    for (int t = 0; t < 24; ++t) (void)p->scene->composite(t, progress);  // frames and masks into the cache
+    int t = 12;
+    for (auto _ : state) {
+        auto c = p->scene->composite(t, progress);
+        benchmark::DoNotOptimize(c);
+    }
+}
+BENCHMARK(BM_PreviewComposite3Objects)->Args({960, 540})->Args({1920, 1080})->Unit(benchmark::kMillisecond);
+
+void BM_TemporalFillAndPoisson(benchmark::State& state) {
+    auto p = makeProject(int(state.range(0)), int(state.range(1)), false);
+    SilentProgress progress;
+    BackgroundAligner aligner(*p->scene, true);
+    for (int t = 0; t < 24; ++t) (void)p->scene->composite(t, progress);
+    for (auto _ : state) {
+        auto f = renderFrame(*p->scene, aligner, 12, progress);
+        benchmark::DoNotOptimize(f);
+    }
+}
+BENCHMARK(BM_TemporalFillAndPoisson)->Args({960, 540})->Args({1920, 1080})->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
