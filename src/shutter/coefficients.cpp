@@ -42,19 +42,24 @@ Constraints rasterizeConstraints(const ShapeSet& shapes, int w, int h, float sca
     Image best(w, h, 1, PixelType::Float);  // the winning coverage
     std::vector<std::uint8_t> owner(static_cast<std::size_t>(w) * h, 0);
     Image reach(w, h, 1, PixelType::Float);
+    Image cov(w, h, 1, PixelType::Float);  // one shape at a time; only its bounds are touched
     bool infinite = false;
     for (int i = 1; i < n; ++i) {
         for (const auto& a : shapes[static_cast<std::size_t>(i)]) {
             out.any = true;
-            Image cov(w, h, 1, PixelType::Float);
+            std::vector<glm::vec2> p = a.points;
+            for (auto& q : p) q *= scale;
+            if (p.size() == 1) p.push_back(p[0] + glm::vec2(1e-3f, 0.f));
+            PixelRect r = a.kind == AnnotationKind::Scribble ? strokeBounds(p, a.width * scale + 2.f, w, h) : lassoBounds(p, w, h);
             drawShape(cov, a, scale, 0.f);
-            for (int y = 0; y < h; ++y)
-                for (int x = 0; x < w; ++x) {
-                    float c = cov.at<float>(x, y);
+            for (int y = r.y0; y < r.y1; ++y)
+                for (int x = r.x0; x < r.x1; ++x) {
+                    float& c = cov.at<float>(x, y);
                     if (c >= 0.5f && c > best.at<float>(x, y)) {
                         best.at<float>(x, y) = c;
                         owner[static_cast<std::size_t>(y) * w + x] = static_cast<std::uint8_t>(std::min(i, 255));
                     }
+                    c = 0.f;
                 }
             if (a.radiusPx < 0) infinite = true;
             else drawShape(reach, a, scale, static_cast<float>(a.radiusPx) * scale);
@@ -62,7 +67,8 @@ Constraints rasterizeConstraints(const ShapeSet& shapes, int w, int h, float sca
     }
     const int groups = (n + 3) / 4;
     for (int g = 0; g < groups; ++g) out.values.emplace_back(w, h, std::min(4, n - 4 * g), PixelType::Float);
-    for (int y = 0; y < h; ++y)
+    parallelFor(h, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
         for (int x = 0; x < w; ++x) {
             int o = owner[static_cast<std::size_t>(y) * w + x];
             bool constrained = o > 0;
@@ -71,6 +77,7 @@ Constraints rasterizeConstraints(const ShapeSet& shapes, int w, int h, float sca
             out.mask.at<std::uint8_t>(x, y) = 255;
             out.values[static_cast<std::size_t>(o / 4)].at<float>(x, y, o % 4) = 1.f;
         }
+    });
     return out;
 }
 
