@@ -1,6 +1,7 @@
 #include "retime/composite.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "core/parallel.h"
 #include "retime/reconstruct/fill.h"
@@ -66,12 +67,27 @@ void unpremultiply(ConstImageView rgba, int channels, Image& colour, Image& alph
 
 }  // namespace
 
+Image ObjectLayer::alphaImage() const { return mask ? maskToAlpha(mask->view()) : Image::copyOf(alpha.view()); }
+
 Image shiftImage(ConstImageView image, glm::vec2 shift) {
     const int w = image.width(), h = image.height(), ch = image.channels();
     Image out(w, h, ch, PixelType::Float);
     const float fx = std::floor(shift.x), fy = std::floor(shift.y);
     const float ux = shift.x - fx, uy = shift.y - fy;  // out(p) = image(p − shift)
     const int ix = int(fx), iy = int(fy);
+    if (ux == 0 && uy == 0) {  // whole pixels: row copies
+        const std::size_t px = image.spec().pixelBytes();
+        parallelFor(h, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                const int sy = y - iy;
+                if (sy < 0 || sy >= h) continue;
+                const int x0 = std::max(0, ix), x1 = std::min(w, w + ix);
+                if (x1 <= x0) continue;
+                std::memcpy(out.view().rowBytes(y) + x0 * px, image.rowBytes(sy) + (x0 - ix) * px, (x1 - x0) * px);
+            }
+        });
+        return out;
+    }
     // p − shift = p − ix − ux − iy − uy: between source pixels (x − ix − 1, x − ix) with weight ux on the first.
     parallelFor(h, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
@@ -121,7 +137,7 @@ Expected<ObjectLayer> RetimeScene::sampled(int o, int t, double tau, glm::vec2 s
         auto m = m_masks.mask(o, k);
         if (!m) return m.error();
         L.frame = *f;
-        L.alpha = maskToAlpha((*m)->view());
+        L.mask = *m;
     } else {
         const int a = int(k0), b = a + 1;
         auto fa = m_clip.frame(a), fb = m_clip.frame(b);
@@ -143,6 +159,12 @@ Expected<ObjectLayer> RetimeScene::sampled(int o, int t, double tau, glm::vec2 s
         unpremultiply(mid->view(), (*fa)->channels(), L.owned, L.alpha);
     }
     const int k = nearestFrame(tau, n);
+    if ((m_aligner && k != t) || shift.x != 0 || shift.y != 0) {
+        if (L.mask) {
+            L.alpha = maskToAlpha(L.mask->view());
+            L.mask.reset();
+        }
+    }
     if (m_aligner && k != t) {
         auto c = m_aligner->align(L.colour(), k, t, nullptr, progress);
         if (!c) return c.error();
@@ -263,8 +285,12 @@ Expected<CompositeFrame> RetimeScene::composite(int t, Progress& progress) {
     std::vector<ConstImageView> colours, alphas;
     for (const ObjectLayer& L : layers) {
         colours.push_back(L.colour());
-        alphas.push_back(L.alpha.view());
+        alphas.push_back(L.mask ? L.mask->view() : L.alpha.view());  // U8 ≥ 128 or float ≥ ½
     }
+    auto covers = [&](std::size_t k, int x, int y) {
+        return alphas[k].type() == PixelType::U8 ? alphas[k].row<std::uint8_t>(y)[x] >= 128
+                                                 : alphas[k].row<float>(y)[x] >= 0.5f;
+    };
     parallelFor(h, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             const float* vb = V.row<float>(y);
@@ -274,7 +300,7 @@ Expected<CompositeFrame> RetimeScene::composite(int t, Progress& progress) {
             for (int x = 0; x < w; ++x) {
                 const float* src = nullptr;
                 for (std::size_t k = 0; k < colours.size(); ++k)
-                    if (alphas[k].row<float>(y)[x] >= 0.5f) {
+                    if (covers(k, x, y)) {
                         src = colours[k].row<float>(y) + x * ch;
                         break;
                     }
@@ -321,10 +347,11 @@ Expected<MismatchSlice> RetimeScene::mismatchSlice(int t, int selected, Progress
     for (int o = 0; o < int(m_d.objects.size()); ++o) {
         auto L = layer(o, t, progress);
         if (!L) return L.error();
+        const Image alpha = L->alphaImage();
         if (o == selected) s.selected = Image(w, h, 1, PixelType::U8);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
-                if (L->alpha.at<float>(x, y) >= 0.5f) {
+                if (alpha.at<float>(x, y) >= 0.5f) {
                     s.objects.at<std::uint8_t>(x, y) = 255;
                     if (o == selected) s.selected.at<std::uint8_t>(x, y) = 255;
                 }

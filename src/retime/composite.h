@@ -29,10 +29,13 @@ namespace tl::retime {
 struct ObjectLayer {
     FramePtr frame;       // the clip's frame itself when the layer is a plain nearest sample
     Image owned;          // else the layer's own colour
-    Image alpha;          // 1 channel float 0…1
+    FramePtr mask;        // the U8 mask itself for a plain nearest sample (alpha is then empty)
+    Image alpha;          // else 1 channel float 0…1
     double tau = 0;
     /// Straight colour, the clip's channel count, float.
     ConstImageView colour() const { return frame ? frame->view() : owned.view(); }
+    /// The alpha as float (made from the mask when the layer holds one).
+    Image alphaImage() const;
 };
 
 struct CompositeFrame {
