@@ -6,8 +6,10 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <regex>
 
 #include "core/document/document.h"
+#include "core/document/mode_registry.h"
 #include "core/io/image_io.h"
 #include "support/test_support.h"
 
@@ -143,7 +145,12 @@ TEST(Cli, DemoBatchRendersEveryDemoProject) {
     ASSERT_TRUE(still.ok()) << still.error().message;
     EXPECT_EQ(still->width(), 320);
     EXPECT_TRUE(std::filesystem::file_size(dir.file("demo/mix-trail.mp4")) > 1000);
-    EXPECT_NE(r.err.find("rendered 2 projects"), std::string::npos) << r.err;
+    // Every registered mode contributes at least one demo project, and each is rendered.
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.err, m, std::regex("rendered ([0-9]+) projects"))) << r.err;
+    EXPECT_GE(std::stoul(m[1].str()), registeredModes().size()) << r.err;
+    for (const ModeInfo* mode : registeredModes())
+        EXPECT_NE(r.err.find(mode->name + " demo:"), std::string::npos) << "no demo of mode " << mode->name << " in:\n" << r.err;
 }
 
 }  // namespace tl
