@@ -72,11 +72,12 @@ ShutterLut::ShutterLut(const ShutterSet& set, int resolution, const Interpolatio
     m_weightBound = 2.0 * emax * m_bound;
 }
 
-int ShutterLut::cell(const float* c, const float** rows, float* weights) const {
+int ShutterLut::cell(const float* c, const float** rows, float* weights, float* exposures) const {
     const int d = m_count - 1;
     if (d == 0) {
         rows[0] = m_q.data();
         weights[0] = 1.f;
+        if (exposures) exposures[0] = m_e[0];
         return 1;
     }
     // Cumulative coordinates, clamped to the ordered region.
@@ -108,16 +109,20 @@ int ShutterLut::cell(const float* c, const float** rows, float* weights) const {
         float f = s < d ? frac[order[s]] : 0.f;
         float w = prevF - f;
         if (w > 0.f) {
-            rows[n] = m_q.data() + static_cast<std::size_t>(index(v)) * static_cast<std::size_t>(m_window);
+            const int r = index(v);
+            rows[n] = m_q.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(m_window);
             weights[n] = w;
+            if (exposures) exposures[n] = m_e[static_cast<std::size_t>(r)];
             ++n;
         }
         if (s < d) v[order[s]] += 1;
         prevF = f;
     }
     if (n == 0) {  // all fractions 1 cannot happen (frac < 1), but stay safe
-        rows[0] = m_q.data() + static_cast<std::size_t>(index(v)) * static_cast<std::size_t>(m_window);
+        const int r = index(v);
+        rows[0] = m_q.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(m_window);
         weights[0] = 1.f;
+        if (exposures) exposures[0] = m_e[static_cast<std::size_t>(r)];
         n = 1;
     }
     return n;

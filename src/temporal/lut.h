@@ -47,8 +47,9 @@ public:
     /// 2·e_max·B: the bound on each weight.
     double weightBound() const { return m_weightBound; }
 
-    /// The cell around c: up to N vertex rows and their weights (sum 1). Returns the vertex count.
-    int cell(const float* c, const float** rows, float* weights) const;
+    /// The cell around c: up to N vertex rows and their weights (sum 1), and when `exposures` is
+    /// given each row's e(q). Returns the vertex count.
+    int cell(const float* c, const float** rows, float* weights, float* exposures = nullptr) const;
     /// q at c (window() values).
     void lookup(const float* c, float* q) const;
     /// e(q) of a row cell() returned (Σ of its weights).

@@ -180,17 +180,19 @@ void tileWeights(const ShutterSet& set, const ShutterLut* lut, bool useLut, cons
         const float* c = coef.at(u0 + u, cy);
         if (useLut) {  // the LUT cell's rows mixed straight into the transposed weights
             const float* rows[ShutterLut::kMaxShutters];
-            float lw[ShutterLut::kMaxShutters];
-            const int nv = lut->cell(c, rows, lw);
+            float lw[ShutterLut::kMaxShutters], le[ShutterLut::kMaxShutters];
+            const int nv = lut->cell(c, rows, lw, le);
             float e = 0.f;
-            for (int k = 0; k < nv; ++k) e += lw[k] * lut->rowExposure(rows[k]);
+            for (int k = 0; k < nv; ++k) e += lw[k] * le[k];
             const float sc = p.normalize ? (e > 0.f ? 1.f / e : 0.f) : 1.f;
             for (int k = 0; k < nv; ++k) lw[k] *= sc;
+            // Row by row (contiguous, vectorized), in the vertex order, then transposed.
+            for (int t = 0; t < W; ++t) q[t] = lw[0] * rows[0][t];
+            for (int k = 1; k < nv; ++k)
+                for (int t = 0; t < W; ++t) q[t] = q[t] + lw[k] * rows[k][t];
             for (int t = 0; t < W; ++t) {
-                float v = 0.f;
-                for (int k = 0; k < nv; ++k) v += lw[k] * rows[k][t];
-                qt[static_cast<std::size_t>(t) * kTile + u] = v;
-                any[t] |= v != 0.f;
+                qt[static_cast<std::size_t>(t) * kTile + u] = q[t];
+                any[t] |= q[t] != 0.f;
             }
         } else {
             double eq = pixelShutter(set, lut, c, q, p);
