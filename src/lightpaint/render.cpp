@@ -6,6 +6,7 @@
 #include "core/cache/disk_cache.h"
 #include "core/io/frame_sink.h"
 #include "core/io/frame_source.h"
+#include "core/parallel.h"
 #include "gpu/select.h"
 #include "lightpaint/sample_capture.h"
 #include "lightpaint/starburst.h"
@@ -30,7 +31,7 @@ const ModeRegistrar kRegistrar(ModeInfo{
     "light painting: strokes drawn with the light of a captured video (a long exposure or an animation)",
     renderLightpaint,
     makeLightpaintDemo,
-    {ModeCommand{"prepare", "VIDEO... -o CAPTURE_DIR [--ambient-frames N] [--quiet]", kPrepareHelp, prepareCommand}}});
+    {ModeCommand{"prepare", "VIDEO... -o CAPTURE_DIR [--ambient-frames N] [--color-space CS] [--quiet]", kPrepareHelp, prepareCommand}}});
 
 std::vector<std::string> videoPaths(const LoadedDocument& doc, const LightpaintDocument& d) {
     std::vector<std::string> v;
@@ -143,18 +144,24 @@ Status Painting::add(const std::vector<std::vector<LightSample>>& strokes) {
 
 Image Painting::compose(float exposure, float ambient, const Starburst& flare) const {
     const Image& A = m_relighter->bundle().ambient();
-    Image out(m_acc.width(), m_acc.height(), 3, PixelType::Float);
-    for (int y = 0; y < out.height(); ++y) {
-        const float* a = A.row<float>(y);
-        const float* l = m_acc.row<float>(y);
-        const float* t = m_trail.row<float>(y);
-        float* o = out.row<float>(y);
-        for (int x = 0; x < out.width() * 3; ++x) o[x] = ambient * a[x] + l[x] + t[x];
+    Image out = Image::uninitialized({m_acc.width(), m_acc.height(), 3, PixelType::Float});
+    const bool flared = flare.enabled && flare.strength > 0;
+    const float k = flared ? 1.0f : exposure;  // with a flare, the exposure comes after it
+    parallelFor(out.height(), [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            const float* a = A.row<float>(y);
+            const float* l = m_acc.row<float>(y);
+            const float* t = m_trail.row<float>(y);
+            float* o = out.row<float>(y);
+            for (int x = 0; x < out.width() * 3; ++x) o[x] = k * (ambient * a[x] + l[x] + t[x]);
+        }
+    });
+    if (flared) {
+        addStarburst(m_trail.view(), flare, out.view());
+        if (exposure != 1.0f)
+            for (int y = 0; y < out.height(); ++y)
+                for (int x = 0; x < out.width() * 3; ++x) out.row<float>(y)[x] *= exposure;
     }
-    addStarburst(m_trail.view(), flare, out.view());
-    if (exposure != 1.0f)
-        for (int y = 0; y < out.height(); ++y)
-            for (int x = 0; x < out.width() * 3; ++x) out.row<float>(y)[x] *= exposure;
     return out;
 }
 
@@ -273,33 +280,33 @@ Status prepareCommand(const std::vector<std::string>& args, Progress& progress) 
     for (std::size_t i = 0; i < args.size(); ++i) {
         const std::string& a = args[i];
         if (a == "-o" || a == "--output") {
-            if (i + 1 >= args.size()) return Error::usage("lightpaint prepare: -o needs a folder.");
+            if (i + 1 >= args.size()) return Error::usage("-o needs a folder.");
             out = args[++i];
         } else if (a == "--ambient-frames") {
-            if (i + 1 >= args.size()) return Error::usage("lightpaint prepare: --ambient-frames needs a number.");
+            if (i + 1 >= args.size()) return Error::usage("--ambient-frames needs a number.");
             try {
                 std::size_t used = 0;
                 const int n = std::stoi(args[++i], &used);
                 if (used != args[i].size() || n < 1) throw std::invalid_argument("");
                 p.ambientFrames = n;
             } catch (...) {
-                return Error::usage("lightpaint prepare: --ambient-frames needs a whole number ≥ 1, not '" + args[i] + "'.");
+                return Error::usage("--ambient-frames needs a whole number ≥ 1, not '" + args[i] + "'.");
             }
         } else if (a == "--color-space") {
-            if (i + 1 >= args.size()) return Error::usage("lightpaint prepare: --color-space needs a name.");
+            if (i + 1 >= args.size()) return Error::usage("--color-space needs a name.");
             auto cs = parseColorSpace(args[++i]);
-            if (!cs) return Error::usage("lightpaint prepare: unknown colour space '" + args[i] + "'.");
+            if (!cs) return Error::usage("unknown colour space '" + args[i] + "'.");
             p.colorSpace = *cs;
         } else if (a == "--quiet") {
             // The command line's progress bar is chosen by the caller; nothing to do here.
         } else if (!a.empty() && a[0] == '-') {
-            return Error::usage("lightpaint prepare: unknown option '" + a + "'.");
+            return Error::usage("unknown option '" + a + "'.");
         } else {
             videos.push_back(a);
         }
     }
-    if (videos.empty()) return Error::usage("lightpaint prepare: give at least one capture video.");
-    if (out.empty()) return Error::usage("lightpaint prepare: -o CAPTURE_DIR is required.");
+    if (videos.empty()) return Error::usage("give at least one capture video.");
+    if (out.empty()) return Error::usage("-o CAPTURE_DIR is required.");
     for (const std::string& v : videos)
         if (!fs::exists(v)) return Error::badInput(quoted(v) + " does not exist.");
     return exportCapture(videos, p, out, progress);

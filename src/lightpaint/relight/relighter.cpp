@@ -81,25 +81,38 @@ void Relighter::addLight(glm::vec2 p, float depth, glm::vec3 E, Coefficients& ou
     m_right.weightsAt(p, wr);
     const auto& L = m_bundle->lights();
     constexpr float kDelta = 0.05f;
-    const float r = m_p.rampPx;
-    // D(x) first, then each image's column coefficients.
-    std::vector<float> D(w, 0.0f);
+    const float invR = 1.0f / m_p.rampPx;
+    // χ of an image at column c: person on the left, smoothstep((c + ½ − x_i)/r); on the right,
+    // smoothstep((x_i − c − ½)/r). Branch-free so the column loops vectorize.
+    auto chi = [invR](float u) {
+        u = std::min(1.0f, std::max(0.0f, u * invR));
+        return u * u * (3.0f - 2.0f * u);
+    };
+    // D(x) first; then 1/max(D, δ) and the fallback's share max(0, 1 − D/δ), once per column.
+    thread_local std::vector<float> D, invD, fb;
+    D.assign(w, 0.0f);
+    invD.resize(w);
+    fb.resize(w);
     for (const Weight& x : wl) {
-        const float xi = L[m_leftIds[x.light]].position.x;
-        for (int c = 0; c < w; ++c) D[c] += x.w * ramp01((c + 0.5f - xi) / r);
+        const float xi = L[m_leftIds[x.light]].position.x - 0.5f;
+        for (int c = 0; c < w; ++c) D[c] += x.w * chi(c - xi);
     }
     for (const Weight& x : wr) {
-        const float xi = L[m_rightIds[x.light]].position.x;
-        for (int c = 0; c < w; ++c) D[c] += x.w * ramp01((xi - c - 0.5f) / r);
+        const float xi = L[m_rightIds[x.light]].position.x - 0.5f;
+        for (int c = 0; c < w; ++c) D[c] += x.w * chi(xi - c);
+    }
+    for (int c = 0; c < w; ++c) {
+        invD[c] = 1.0f / std::max(D[c], kDelta);
+        fb[c] = std::max(0.0f, 1.0f - D[c] / kDelta) * 0.5f;
     }
     auto addSet = [&](const Weights& set, const std::vector<int>& ids, bool personLeft) {
         for (const Weight& x : set) {
-            const float xi = L[ids[x.light]].position.x;
+            const float xi = L[ids[x.light]].position.x - 0.5f;
             float* col = out.column(ids[x.light]);
+            const float wi = x.w;
             for (int c = 0; c < w; ++c) {
-                const float chi = ramp01(personLeft ? (c + 0.5f - xi) / r : (xi - c - 0.5f) / r);
-                const float d = D[c];
-                const float k = x.w * chi / std::max(d, kDelta) + std::max(0.0f, 1.0f - d / kDelta) * 0.5f * x.w;
+                const float ch = personLeft ? chi(c - xi) : chi(xi - c);
+                const float k = wi * (ch * invD[c] + fb[c]);
                 col[3 * c] += E.x * k;
                 col[3 * c + 1] += E.y * k;
                 col[3 * c + 2] += E.z * k;
