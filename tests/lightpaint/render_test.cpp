@@ -159,6 +159,26 @@ TEST(Drawings, PixelsBecomeLightsEveryStep) {
     EXPECT_FLOAT_EQ(trail.at<float>(40, 15, 0), 0.0f);
 }
 
+TEST(Drawings, ABitmapsPixelsAreLightsToo) {
+    tl::test::ScratchDir dir;
+    Image png(20, 10, 3, PixelType::U8);
+    for (int y = 2; y < 6; ++y)
+        for (int x = 4; x < 8; ++x) png.at<std::uint8_t>(x, y, 1) = 255;  // a green 4x4 block
+    ASSERT_TRUE(writeImage(dir.file("b.png"), png).ok());
+    Drawing d;
+    d.path = "b.png";
+    d.rect = {0, 0, 20, 10};
+    d.stepPx = 1;
+    d.intensity = 0.5f;
+    Image trail(40, 20, 3, PixelType::Float);
+    auto lights = sampleDrawing(d, dir.file("b.png"), 40, 20, trail.view());
+    ASSERT_TRUE(lights.ok()) << lights.error().message;
+    ASSERT_EQ(lights->size(), 16u);
+    EXPECT_FLOAT_EQ((*lights)[0].emission.y, 0.5f);
+    EXPECT_FLOAT_EQ((*lights)[0].emission.x, 0.0f);
+    EXPECT_FLOAT_EQ((*lights)[0].position.x, 4.5f);
+}
+
 TEST(Starburst, TheKernelSumsToOneAndHasTheAperturesSymmetry) {
     Starburst s;
     s.enabled = true;
