@@ -359,3 +359,104 @@ TEST(RetimeDocs, TheExampleProjectInTheFormatDocRenders) {
 
 }  // namespace
 }  // namespace tl::retime
+
+namespace tl::retime {
+namespace {
+
+using namespace test_scene;
+
+TEST(RetimeShutter, ABoxShutterAveragesTheObjectOverItsWindowAndNaturalBlurFollowsTheSpeed) {
+    test::ScratchDir dir;
+    SampleSceneParams p;
+    p.width = 240;
+    p.height = 136;
+    p.frames = 20;
+    writeScene(dir, p);
+    nlohmann::json fields = projectWithTrueMasks({}, {{"shutter", {{"weights", {1, 1, 1}}}}});
+    fields["objects"].push_back({{"id", "fast"}, {"source", "b"}, {"time_map", {{{"t", 0}, {"speed", 2}}}},
+                                 {"shutter", {{"natural_blur", true}}}});
+    fields["static_camera"] = true;
+    const std::string path = dir.file("shutter.json");
+    ASSERT_TRUE(saveDocument(path, "retime", fields).ok());
+    auto doc = loadDocument(path);
+    ASSERT_TRUE(doc.ok());
+    auto d = readRetimeDocument(*doc);
+    ASSERT_TRUE(d.ok()) << d.error().message;
+    auto clip = RetimeClip::open(*doc, *d);
+    ASSERT_TRUE(clip.ok());
+    SilentProgress progress;
+    auto masks = MaskSet::open(*doc, *d, **clip, true, progress);
+    ASSERT_TRUE(masks.ok());
+    RetimeScene scene(*d, **clip, *masks);
+    auto box = scene.layer(1, 4, progress);
+    ASSERT_TRUE(box.ok()) << box.error().message;
+    auto fast = scene.layer(2, 3, progress);  // τ = 6, ρ = 2: samples at τ ± 0.5 → frames 6 and 7
+    ASSERT_TRUE(fast.ok()) << fast.error().message;
+    const Image a = box->alphaImage(), b = fast->alphaImage();
+    std::vector<FramePtr> m;
+    for (int f = 3; f <= 7; ++f) m.push_back(*masks->mask(1, f));
+    double worstBox = 0, worstFast = 0, sumBox = 0;
+    for (int y = 0; y < p.height; ++y)
+        for (int x = 0; x < p.width; ++x) {
+            auto at = [&](int f) { return m[f - 3]->at<std::uint8_t>(x, y) / 255.0; };
+            const double wantBox = (at(3) + at(4) + at(5)) / 3.0, wantFast = (at(6) + at(7)) / 2.0;
+            worstBox = std::max(worstBox, std::abs(a.at<float>(x, y) - wantBox));
+            worstFast = std::max(worstFast, std::abs(b.at<float>(x, y) - wantFast));
+            sumBox += a.at<float>(x, y);
+        }
+    EXPECT_LT(worstBox, 1e-5);
+    EXPECT_LT(worstFast, 1e-5);
+    EXPECT_GT(sumBox, 1000.0);  // the object is there
+}
+
+}  // namespace
+}  // namespace tl::retime
+
+namespace tl::retime {
+namespace {
+
+using namespace test_scene;
+
+TEST(RetimeCorrections, StrokesAndKeyframedLassosEditTheMasksOfTheirFrames) {
+    test::ScratchDir dir;
+    SampleSceneParams p;
+    p.width = 240;
+    p.height = 136;
+    p.frames = 8;
+    writeScene(dir, p);
+    const glm::vec2 a = sampleObjectA(p, 0);
+    const int r = int(kSampleDiscRadius) + 6;
+    nlohmann::json fields = {
+        {"input", {{"path", "clip.####.exr"}, {"color_space", "linear"}}},
+        {"static_camera", true},
+        {"objects",
+         {{{"id", "disc"},
+           {"rect", {int(a.x) - r, int(a.y) - r, 2 * r, 2 * r}},
+           {"end_frame", 5},
+           // Frame 2: erase a horizontal band through the disc, not fed back.
+           {"corrections", {{{"frame", 2}, {"feed_back", false},
+                             {"stroke", {{"points", {{0, 70}, {239, 70}}}, {"width", 6}, {"erase", true}}}}}},
+           // Frames 1–3: a square at the top left, moving right by 10 px per frame.
+           {"lassos", {{{"keys", {{{"frame", 1}, {"points", {{150, 5}, {170, 5}, {170, 25}, {150, 25}}}},
+                                  {{"frame", 3}, {"points", {{170, 5}, {190, 5}, {190, 25}, {170, 25}}}}}}}}}}}}};
+    const std::string project = dir.file("corr.json");
+    ASSERT_TRUE(saveDocument(project, "retime", fields).ok());
+    SilentProgress progress;
+    ASSERT_TRUE(findMode("retime")->commands.at(0).run({project, "--quiet"}, progress).ok());
+    auto doc = loadDocument(project);
+    auto d = readRetimeDocument(*doc);
+    auto clip = RetimeClip::open(*doc, *d);
+    auto masks = MaskSet::open(*doc, *d, **clip, true, progress);
+    ASSERT_TRUE(masks.ok()) << masks.error().message;
+    auto at = [&](int f, int x, int y) { return (*masks->mask(0, f))->at<std::uint8_t>(x, y); };
+    EXPECT_EQ(at(0, 160, 15), 0);    // before the lasso's first key
+    EXPECT_EQ(at(1, 160, 15), 255);  // its first key
+    EXPECT_EQ(at(2, 175, 15), 255);  // halfway: moved by 10 px
+    EXPECT_EQ(at(2, 152, 15), 0);
+    EXPECT_EQ(at(3, 185, 15), 255);
+    EXPECT_EQ(at(2, int(sampleObjectA(p, 2).x), 70), 0);    // the erase stroke
+    EXPECT_EQ(at(2, int(sampleObjectA(p, 2).x), 60), 255);  // the disc above it
+}
+
+}  // namespace
+}  // namespace tl::retime
