@@ -148,6 +148,7 @@ public:
         cv::Mat fgBin = W >= 0.5f;  // 255 / 0
         Image result;
         cv::Mat bin;  // CV_8U 0/1 at the reduced size
+        cv::Mat hybridExtra;
         if (cv::countNonZero(fgBin) < 16) {
             bin = cv::Mat::zeros(ss, CV_8U);
         } else if (m_p.boxGrabCut) {
@@ -157,6 +158,16 @@ public:
         } else {
             if (m_p.localBackground) learnLocalBackground(c1, fgBin, s);
             bin = refineBand(c1, W, fgBin, E, s);
+            if (m_p.hybridReachPx > 0) {
+                // The band cut is the state carried to the next frame; the output adds what GrabCut
+                // in the box finds within reach of it (the parts the band cut is losing).
+                auto b = boxSegment(c1, fgBin, E, s, progress);
+                if (!b) return b.error();
+                cv::Mat reach;
+                const int rr = std::max(1, int(std::lround(m_p.hybridReachPx * s)));
+                cv::dilate(bin, reach, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * rr + 1, 2 * rr + 1)));
+                hybridExtra = (*b & reach);
+            }
         }
 
         // Back to full size on the crop, edges snapped to the full-resolution colour.
@@ -177,6 +188,15 @@ public:
         seed /= 255;
         keepComponentsTouching(fullBin, seed);
         outMat(crop) = fullBin * 255;
+        cv::Mat stateMat;
+        if (!hybridExtra.empty()) {
+            stateMat = outMat.clone();
+            cv::Mat extraF, extraUp;
+            hybridExtra.convertTo(extraF, CV_32F);
+            cv::resize(extraF, extraUp, crop.size(), 0, 0, cv::INTER_LINEAR);
+            cv::Mat extraBin = extraUp >= 0.5f;
+            outMat(crop).setTo(255, extraBin);
+        }
 
         // Re-anchor when the tracker and the flow disagree.
         const PixelRect newBox = maskBounds(out.view());
@@ -194,7 +214,7 @@ public:
         }
         m_grey = grey;
         m_colour = colour;
-        m_mask = outMat.clone();
+        m_mask = stateMat.empty() ? outMat.clone() : stateMat;
         if (m_p.colourRate > 0) learnColours(m_colour, m_mask, m_p.colourRate);
         return out;
     }

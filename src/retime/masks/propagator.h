@@ -45,6 +45,7 @@ struct PropagationParams {
     float smoothness = 50.0f;   // γ of the band's graph cut (GrabCut's)
     float priorWeight = 3.0f;   // weight of the warped mask's −log prior against the colour term
     bool boxGrabCut = false;     // refine by GrabCut in the warped box seeded by its interior (else the band cut)
+    float hybridReachPx = 0.0f; // > 0: output adds box GrabCut's result within this reach of the band cut (state stays the band cut)
     bool localBackground = true;  // the background colours also from this frame's ring around the warped mask
     bool dropRevealed = false;   // the warped mask is 0 where the forward-backward check fails
     float growPx = 0.0f;        // the warped mask grows by this before the refinement (px)
@@ -70,6 +71,7 @@ void visitFields(V& v, Self& p) {
     v.field("smoothness", p.smoothness, Range{0.f, 1000.f}, "Contrast-sensitive smoothness of the band's graph cut");
     v.field("prior_weight", p.priorWeight, Range{0.f, 100.f}, "Weight of the warped mask against the colour models");
     v.field("box_grabcut", p.boxGrabCut, "Refine by GrabCut in the warped mask's box, seeded by its interior (else a band graph cut)");
+    v.field("hybrid_reach_px", p.hybridReachPx, Range{0.f, 100.f}, "Add box GrabCut's result within this distance of the band cut to the output (0: off)");
     v.field("local_background", p.localBackground, "Learn the background colours from each frame's ring around the object too");
     v.field("drop_revealed", p.dropRevealed, "Clear the warped mask where the flow check fails (uncovered background)");
     v.field("grow_px", p.growPx, Range{0.f, 20.f}, "Growth of the warped mask before the refinement (px)");
