@@ -71,11 +71,11 @@ Image ObjectLayer::alphaImage() const { return mask ? maskToAlpha(mask->view()) 
 
 Image shiftImage(ConstImageView image, glm::vec2 shift) {
     const int w = image.width(), h = image.height(), ch = image.channels();
-    Image out(w, h, ch, PixelType::Float);
     const float fx = std::floor(shift.x), fy = std::floor(shift.y);
     const float ux = shift.x - fx, uy = shift.y - fy;  // out(p) = image(p − shift)
     const int ix = int(fx), iy = int(fy);
-    if (ux == 0 && uy == 0) {  // whole pixels: row copies
+    if (ux == 0 && uy == 0) {  // whole pixels: row copies, in the image's own sample type
+        Image out(w, h, ch, image.type());
         const std::size_t px = image.spec().pixelBytes();
         parallelFor(h, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) {
@@ -88,6 +88,7 @@ Image shiftImage(ConstImageView image, glm::vec2 shift) {
         });
         return out;
     }
+    Image out(w, h, ch, PixelType::Float);
     // p − shift = p − ix − ux − iy − uy: between source pixels (x − ix − 1, x − ix) with weight ux on the first.
     parallelFor(h, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
@@ -159,6 +160,14 @@ Expected<ObjectLayer> RetimeScene::sampled(int o, int t, double tau, glm::vec2 s
         unpremultiply(mid->view(), (*fa)->channels(), L.owned, L.alpha);
     }
     const int k = nearestFrame(tau, n);
+    const bool whole = shift.x == std::floor(shift.x) && shift.y == std::floor(shift.y);
+    if (L.mask && !(m_aligner && k != t) && whole && (shift.x != 0 || shift.y != 0)) {
+        // A whole-pixel shift of a plain sample: the mask moves as it is, no float alpha.
+        L.owned = shiftImage(L.colour(), shift);
+        L.frame.reset();
+        L.mask = std::make_shared<const Image>(shiftImage(L.mask->view(), shift));
+        return L;
+    }
     if ((m_aligner && k != t) || shift.x != 0 || shift.y != 0) {
         if (L.mask) {
             L.alpha = maskToAlpha(L.mask->view());
@@ -269,8 +278,13 @@ Expected<Image> RetimeScene::objectUnion(int f) {
 Expected<CompositeFrame> RetimeScene::composite(int t, Progress& progress) {
     auto v = m_clip.frame(t);
     if (!v) return v.error();
-    auto ab = backgroundAlpha(t);
-    if (!ab) return ab.error();
+    std::vector<FramePtr> originals;  // every original mask at t (a duplicate's once)
+    for (int o = 0; o < int(m_d.objects.size()); ++o) {
+        if (!m_d.objects[o].source.empty()) continue;
+        auto m = m_masks.mask(o, t);
+        if (!m) return m.error();
+        originals.push_back(*m);
+    }
     std::vector<ObjectLayer> layers;
     for (int o : compositingOrder(m_d)) {
         const RetimeObject& obj = m_d.objects[o];
@@ -281,7 +295,8 @@ Expected<CompositeFrame> RetimeScene::composite(int t, Progress& progress) {
     }
     const ConstImageView V = (*v)->view();
     const int w = V.width(), h = V.height(), ch = V.channels();
-    CompositeFrame out{Image(w, h, ch, PixelType::Float), Image(w, h, 1, PixelType::U8), std::move(*ab)};
+    CompositeFrame out{Image::uninitialized({w, h, ch, PixelType::Float}), Image(w, h, 1, PixelType::U8),
+                       Image::uninitialized({w, h, 1, PixelType::U8})};
     std::vector<ConstImageView> colours, alphas;
     for (const ObjectLayer& L : layers) {
         colours.push_back(L.colour());
@@ -294,21 +309,26 @@ Expected<CompositeFrame> RetimeScene::composite(int t, Progress& progress) {
     parallelFor(h, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y) {
             const float* vb = V.row<float>(y);
-            const float* a = out.background.row<float>(y);
+            std::uint8_t* bg = out.background.row<std::uint8_t>(y);
             float* p = out.preview.row<float>(y);
             std::uint8_t* hole = out.mismatch.row<std::uint8_t>(y);
             for (int x = 0; x < w; ++x) {
+                // Binary masks: A_B = Π (1 − M_o) ≥ ½ exactly when no original mask is set.
+                bool visible = true;
+                for (const FramePtr& m : originals) visible = visible && m->row<std::uint8_t>(y)[x] < 128;
+                bg[x] = visible ? 255 : 0;
                 const float* src = nullptr;
                 for (std::size_t k = 0; k < colours.size(); ++k)
                     if (covers(k, x, y)) {
                         src = colours[k].row<float>(y) + x * ch;
                         break;
                     }
-                if (!src && a[x] >= 0.5f) src = vb + x * ch;
+                if (!src && visible) src = vb + x * ch;
                 if (src) {
                     for (int c = 0; c < ch; ++c) p[x * ch + c] = src[c];
                 } else {
                     hole[x] = 255;
+                    for (int c = 0; c < ch; ++c) p[x * ch + c] = 0.0f;
                     if (ch == 4) p[x * ch + 3] = 1.0f;
                 }
             }

@@ -41,7 +41,7 @@ struct ObjectLayer {
 struct CompositeFrame {
     Image preview;     // P(t): float, holes black
     Image mismatch;    // U8 255 on the holes
-    Image background;  // A_B(t), float 0…1
+    Image background;  // U8 255 where A_B(t) ≥ ½ (the masks are binary: no original object there)
 };
 
 /// The data of the 3D mismatch volume the editor shows (5.3.2, Fig. 5.4): per output frame the
@@ -87,7 +87,8 @@ private:
     BackgroundAligner* m_aligner = nullptr;
 };
 
-/// out(p) = image(p − shift), bilinear, zero outside (any channel count, float).
+/// out(p) = image(p − shift), bilinear, zero outside (any channel count): float, or the image's
+/// own sample type for a whole-pixel shift (rows copied).
 Image shiftImage(ConstImageView image, glm::vec2 shift);
 
 /// The object's speed ρ at output time t (the slope of its time map).
