@@ -127,8 +127,8 @@ TEST(GroundTruth, StrokeRendersMatchTheTrueLongExposure) {
         std::printf("stroke (%g,%g)-(%g,%g): %zu samples, PSNR %.2f dB\n", c.a.x, c.a.y, c.b.x, c.b.y, s.size(), db);
         EXPECT_GE(db, 30.0);
         static int k = 0;
-        writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-gt-" + std::to_string(k) + "-got.png", encodeForOutput(got.view(), "x.png"));
-        writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-gt-" + std::to_string(k++) + "-truth.png", encodeForOutput(truth.view(), "x.png"));
+        (void)writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-gt-" + std::to_string(k) + "-got.png", encodeForOutput(got.view(), "x.png"));
+        (void)writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-gt-" + std::to_string(k++) + "-truth.png", encodeForOutput(truth.view(), "x.png"));
     }
 }
 
@@ -184,8 +184,8 @@ TEST(GroundTruth, ThePersonLeavesNoGhost) {
     const double ea = regionRms(a.view(), truth.view(), region), eb = regionRms(b.view(), truth.view(), region);
     std::printf("RMS error where the person stood: person-aware %.5f, plain %.5f (truth mean level %.3f)\n", ea, eb,
                 regionRms(truth.view(), Image(truth.spec()).view(), region));
-    writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-ghost-aware.png", encodeForOutput(a.view(), "x.png"));
-    writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-ghost-plain.png", encodeForOutput(b.view(), "x.png"));
+    (void)writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-ghost-aware.png", encodeForOutput(a.view(), "x.png"));
+    (void)writeImage(std::string(TL_BINARY_DIR) + "/lightpaint-ghost-plain.png", encodeForOutput(b.view(), "x.png"));
     EXPECT_LE(ea, 0.02);  // about 4 % of the light there (38 dB); the ghost is 30 %
     EXPECT_GE(eb, 5.0 * ea) << "without person-aware weights the person's ghost shows";
 }
