@@ -256,6 +256,25 @@ TEST_F(LightpaintGpu, AccumulationMatchesTheCpu) {
     EXPECT_IMAGES_NEAR(gpuPainting.lighting().view(), cpu.lighting().view(), 1e-5f);
 }
 
+TEST_F(LightpaintGpu, ARenderWithOsmesaMatchesTheCpuRender) {
+    const auto& s = small();
+    tl::test::ScratchDir dir;
+    nlohmann::json fields = {
+        {"capture", {{"bundle", fs::absolute(s.dir.file("bundle")).string()}}},
+        {"strokes", {{{"id", "a"}, {"points", {{{"x", 20}, {"y", 40}, {"intensity", 0.05}, {"color", {1, 0.5, 0.2}}},
+                                              {{"x", 140}, {"y", 45}, {"intensity", 0.05}, {"color", {0.2, 0.5, 1}}}}}}}}};
+    ASSERT_TRUE(saveDocument(dir.file("p.json"), "lightpaint", fields).ok());
+    RenderOptions gpuOpt;
+    gpuOpt.gpu = "osmesa";
+    Status st = renderProject(dir.file("p.json"), dir.file("gpu.exr"), gpuOpt);
+    ASSERT_TRUE(st.ok()) << st.error().message;
+    ASSERT_TRUE(renderProject(dir.file("p.json"), dir.file("cpu.exr")).ok());
+    auto a = readImage(dir.file("gpu.exr")), b = readImage(dir.file("cpu.exr"));
+    ASSERT_TRUE(a.ok() && b.ok());
+    // Half-float files: the two float sums agree to 1e-5, the files to half's rounding.
+    EXPECT_IMAGES_NEAR(convert(a->view(), PixelType::Float).view(), convert(b->view(), PixelType::Float).view(), 2e-3f);
+}
+
 // ---- document, render, errors -------------------------------------------------------------
 
 TEST(LightpaintRender, TheDocumentationsExampleRenders) {
