@@ -111,13 +111,13 @@ TEST(TennisPropagation, SeventyFramesFromARectangleAndThreeScribbles) {
     std::printf("mean precision %.4f recall %.4f; worst precision %.4f recall %.4f; %d re-anchors; %.1f ms/frame\n",
                 sumP / kFrames, sumR / kFrames, worstP, worstR, prop->reanchorCount(), 1000 * seconds / (kFrames - 1));
     // The target is precision and recall ≥ 0.9 on average and ≥ 0.75 on the worst frame.
-    // Precision meets it. Recall does NOT yet (measured 0.688 mean, 0.450 worst: the legs and
+    // Precision meets it. Recall does NOT yet (measured 0.727 mean, 0.460 worst: the legs and
     // arms are lost over the frames, docs/retime.md); until a better propagator lands, the
     // recall bounds below pin what the classical propagator reaches, so it cannot regress.
     EXPECT_GE(sumP / kFrames, 0.9);
     EXPECT_GE(worstP, 0.75);
-    EXPECT_GE(sumR / kFrames, 0.65);
-    EXPECT_GE(worstR, 0.42);
+    EXPECT_GE(sumR / kFrames, 0.70);
+    EXPECT_GE(worstR, 0.44);
 }
 
 }  // namespace

@@ -43,13 +43,13 @@ struct PropagationParams {
     int bandPx = 6;           // half-width of the re-decided band (full-resolution px)
     int grabCutIterations = 2;  // re-anchoring's GrabCut
     float smoothness = 50.0f;   // γ of the band's graph cut (GrabCut's)
-    float priorWeight = 3.0f;   // weight of the warped mask's −log prior against the colour term
+    float priorWeight = 2.0f;   // weight of the warped mask's −log prior against the colour term
     bool boxGrabCut = false;     // refine by GrabCut in the warped box seeded by its interior (else the band cut)
     float hybridReachPx = 0.0f; // > 0: output adds box GrabCut's result within this reach of the band cut (state stays the band cut)
     bool localBackground = true;  // the background colours also from this frame's ring around the warped mask
     bool dropRevealed = false;   // the warped mask is 0 where the forward-backward check fails
     float growPx = 0.0f;        // the warped mask grows by this before the refinement (px)
-    float foregroundBias = 3.0f; // subtracted from the foreground's data term (nats): > 0 keeps thin parts
+    float foregroundBias = 2.5f; // subtracted from the foreground's data term (nats): > 0 keeps thin parts
     float colourRate = 0.0f;    // how fast the colour histograms follow the latest frames (0: the first frame's)
     float flowCheckPx = 2.0f; // forward–backward error above which the flow is not trusted (px)
     bool tracker = false;     // re-anchor with CSRT (off by default: on tennis one re-anchor lost more than it saved)
