@@ -68,6 +68,12 @@ int modeCommand(const ModeInfo& mode, const Args& args) {
         return s;
     };
     if (args.empty()) return usage(name, "needs a command (" + list() + ")");
+    if (args[0] == "--help" || args[0] == "-h") {
+        std::printf("usage: timelight %s COMMAND [ARGS]\n\ncommands:\n", name.c_str());
+        for (const ModeCommand& c : mode.commands) std::printf("  %s %s\n", c.name.c_str(), c.synopsis.c_str());
+        std::printf("\nsee timelight %s COMMAND --help\n", name.c_str());
+        return 0;
+    }
     for (const ModeCommand& c : mode.commands) {
         if (c.name != args[0]) continue;
         const std::string full = name + " " + c.name;

@@ -72,6 +72,20 @@ TEST(Cli, VersionAndHelp) {
     EXPECT_EQ(timelight("frobnicate").status, 2);
 }
 
+TEST(Cli, ModeCommandsDispatchByModeName) {
+    EXPECT_EQ(timelight("lightpaint --help").status, 0);
+    EXPECT_EQ(timelight("lightpaint prepare --help").status, 0);
+    EXPECT_EQ(timelight("retime segment --help").status, 0);
+    CliRun none = timelight("retime");
+    EXPECT_EQ(none.status, 2);
+    EXPECT_NE(none.err.find("segment"), std::string::npos) << none.err;
+    CliRun unknown = timelight("lightpaint frobnicate");
+    EXPECT_EQ(unknown.status, 2);
+    EXPECT_NE(unknown.err.find("prepare"), std::string::npos) << unknown.err;
+    CliRun missing = timelight("retime segment " + q("/nonexistent/shot.retime.json") + " --quiet");
+    EXPECT_EQ(missing.status, 1) << missing.err;
+}
+
 TEST(Cli, UsageErrorsExitTwo) {
     test::ScratchDir dir;
     EXPECT_EQ(timelight("render").status, 2);
