@@ -234,12 +234,7 @@ void ProjectView::openInput() {
 void ProjectView::showFrame(int frame) {
     if (!m_source) return;
     const ColorSpace cs = m_project->inputColorSpace();
-    const std::string key = m_source->id() + "|linear-float|" + colorSpaceName(cs);
-    auto f = FrameCache::global().getOrLoad(key, frame, [&]() -> Expected<Image> {
-        auto raw = m_source->read(frame);
-        if (!raw) return raw.error();
-        return toLinearFloat(raw->view(), cs);
-    });
+    auto f = linearFrame(*m_source, frame, cs, PixelType::Float);
     if (!f) {
         emit errorRaised(QString::fromStdString(f.error().message));
         return;

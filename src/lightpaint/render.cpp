@@ -238,15 +238,9 @@ Status renderLightpaint(const RenderJob& job, Progress& progress) {
     const Stroke* stroke = nullptr;
     for (const Stroke& s : d.strokes)
         if (s.id == a.stroke) stroke = &s;
-    FrameRange range{0, a.frames - 1};
-    if (*kind == OutputKind::Still) range = {a.frames - 1, a.frames - 1};
-    else if (job.options.frames) {
-        range = *job.options.frames;
-        if (range.first >= a.frames)
-            return Error::usage("--frames " + std::to_string(range.first) + "-" + std::to_string(range.last) +
-                                ": the animation has frames 0-" + std::to_string(a.frames - 1) + ".");
-        range.last = std::min(range.last, a.frames - 1);
-    }
+    auto frames = outputFrameRange(job, *kind == OutputKind::Still, a.frames, a.frames - 1);
+    if (!frames) return frames.error();
+    const FrameRange range = *frames;
     auto progressAt = [&](int f) {
         if (a.progress.empty()) return static_cast<float>(f) / a.frames;
         return a.progress.evaluate(f);

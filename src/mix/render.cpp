@@ -22,16 +22,6 @@ namespace {
 const ModeRegistrar kRegistrar(ModeInfo{
     "mix", "a sliding weighted mix of a clip's frames (box-shutter long exposure)", renderMix, makeMixDemo});
 
-/// Frame `index` of the source in linear light, as half, through the process frame cache.
-Expected<FramePtr> linearFrame(FrameSource& src, int index, const ColorSpace& cs) {
-    std::string key = src.id() + "|linear-half|" + colorSpaceName(cs);
-    return FrameCache::global().getOrLoad(key, index, [&]() -> Expected<Image> {
-        auto raw = src.read(index);
-        if (!raw) return raw.error();
-        Image lin = toLinearFloat(raw->view(), cs);
-        return convert(lin.view(), PixelType::Half);
-    });
-}
 
 }  // namespace
 
@@ -53,19 +43,9 @@ Status renderMix(const RenderJob& job, Progress& progress) {
 
     auto kind = outputKindOf(job.output);
     if (!kind) return kind.error();
-    FrameRange range{0, outCount - 1};
-    if (*kind == OutputKind::Still) {
-        if (d.stillFrame >= outCount)
-            return job.document.at("/still_frame").error("is " + std::to_string(d.stillFrame) + "; the mix has " +
-                                                         std::to_string(outCount) + " output frames.");
-        range = {d.stillFrame, d.stillFrame};
-    } else if (job.options.frames) {
-        range = *job.options.frames;
-        if (range.first >= outCount)
-            return Error::usage("--frames " + std::to_string(range.first) + "-" + std::to_string(range.last) +
-                                ": the render has output frames 0-" + std::to_string(outCount - 1) + ".");
-        range.last = std::min(range.last, outCount - 1);
-    }
+    auto frames = outputFrameRange(job, *kind == OutputKind::Still, outCount, d.stillFrame);
+    if (!frames) return frames.error();
+    const FrameRange range = *frames;
 
     double fps = d.fps.value_or(info.fps > 0 ? info.fps / d.step : 24.0);
     auto sink = FrameSink::open(job.output, info.width, info.height, fps);

@@ -48,19 +48,9 @@ Status renderRetime(const RenderJob& job, Progress& progress) {
 
     auto kind = outputKindOf(job.output);
     if (!kind) return kind.error();
-    FrameRange range{0, n - 1};
-    if (*kind == OutputKind::Still) {
-        if (d.stillFrame >= n)
-            return job.document.at("/still_frame").error("is " + std::to_string(d.stillFrame) + "; the clip has " +
-                                                         std::to_string(n) + " frames.");
-        range = {d.stillFrame, d.stillFrame};
-    } else if (job.options.frames) {
-        range = *job.options.frames;
-        if (range.first >= n)
-            return Error::usage("--frames " + std::to_string(range.first) + "-" + std::to_string(range.last) +
-                                ": the render has output frames 0-" + std::to_string(n - 1) + ".");
-        range.last = std::min(range.last, n - 1);
-    }
+    auto frames = outputFrameRange(job, *kind == OutputKind::Still, n, d.stillFrame);
+    if (!frames) return frames.error();
+    const FrameRange range = *frames;
     auto masks = MaskSet::open(job.document, d, **clip, job.options.noPrepare, progress);
     if (!masks) return masks.error();
 

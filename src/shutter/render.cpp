@@ -28,15 +28,6 @@ const ModeRegistrar kRegistrar(ModeInfo{"shutter",
                                         "per-pixel virtual shutters from scribbles, displacement-interpolated (chapter 4)",
                                         renderShutter, makeShutterDemo});
 
-Expected<FramePtr> linearFrame(FrameSource& src, int index, const ColorSpace& cs) {
-    std::string key = src.id() + "|linear-half|" + colorSpaceName(cs);
-    return FrameCache::global().getOrLoad(key, index, [&]() -> Expected<Image> {
-        auto raw = src.read(index);
-        if (!raw) return raw.error();
-        Image lin = toLinearFloat(raw->view(), cs);
-        return convert(lin.view(), PixelType::Half);
-    });
-}
 
 }  // namespace
 
@@ -64,19 +55,9 @@ Status renderShutter(const RenderJob& job, Progress& progress) {
                                                 (prepared->factor > 1 ? " (fully exposed)" : "") +
                                                 " frames, too few for one output frame from M(0) = " +
                                                 std::to_string(outputToInput(d, 0)) + ".");
-    FrameRange range{0, outCount - 1};
-    if (*kind == OutputKind::Still) {
-        if (d.stillFrame >= outCount)
-            return job.document.at("/still_frame").error("is " + std::to_string(d.stillFrame) + "; the render has " +
-                                                         std::to_string(outCount) + " output frames.");
-        range = {d.stillFrame, d.stillFrame};
-    } else if (job.options.frames) {
-        range = *job.options.frames;
-        if (range.first >= outCount)
-            return Error::usage("--frames " + std::to_string(range.first) + "-" + std::to_string(range.last) +
-                                ": the render has output frames 0-" + std::to_string(outCount - 1) + ".");
-        range.last = std::min(range.last, outCount - 1);
-    }
+    auto frames = outputFrameRange(job, *kind == OutputKind::Still, outCount, d.stillFrame);
+    if (!frames) return frames.error();
+    const FrameRange range = *frames;
     const double step = d.output.frames.size() > 1
                             ? double(d.output.frames.back() - d.output.frames.front()) / double(d.output.frames.size() - 1)
                             : double(d.output.step);

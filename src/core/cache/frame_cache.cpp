@@ -85,4 +85,16 @@ Expected<Image> CachedFrameSource::read(int index) {
     return (*frame)->clone();
 }
 
+Expected<FramePtr> linearFrame(FrameSource& src, int index, const ColorSpace& cs, PixelType type) {
+    const std::string key =
+        src.id() + (type == PixelType::Half ? "|linear-half|" : "|linear-float|") + colorSpaceName(cs);
+    return FrameCache::global().getOrLoad(key, index, [&]() -> Expected<Image> {
+        auto raw = src.read(index);
+        if (!raw) return raw.error();
+        Image lin = toLinearFloat(raw->view(), cs);
+        if (type == PixelType::Float) return lin;
+        return convert(lin.view(), type);
+    });
+}
+
 }  // namespace tl

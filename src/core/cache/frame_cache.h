@@ -18,6 +18,7 @@
 #include <mutex>
 #include <string>
 
+#include "core/color/transfer.h"
 #include "core/error.h"
 #include "core/image/image.h"
 #include "core/io/frame_source.h"
@@ -88,5 +89,9 @@ private:
     // key run at a time, and this serializes loads of different keys.
     std::mutex m_readMutex;
 };
+
+/// Frame `index` of `src` in linear light as `type` (Half or Float), decoded and linearized once
+/// through FrameCache::global() (keyed by the source, the colour space and the type).
+Expected<FramePtr> linearFrame(FrameSource& src, int index, const ColorSpace& cs, PixelType type = PixelType::Half);
 
 }  // namespace tl

@@ -37,6 +37,25 @@ std::vector<const ModeInfo*> registeredModes() {
     return out;
 }
 
+Expected<FrameRange> outputFrameRange(const RenderJob& job, bool stillOutput, int outputCount, int stillFrame,
+                                      const std::string& stillPointer) {
+    if (stillOutput) {
+        if (stillFrame < 0 || stillFrame >= outputCount)
+            return job.document.at(stillPointer).error("is " + std::to_string(stillFrame) + "; the render has " +
+                                                       std::to_string(outputCount) + " output frames.");
+        return FrameRange{stillFrame, stillFrame};
+    }
+    FrameRange range{0, outputCount - 1};
+    if (job.options.frames) {
+        range = *job.options.frames;
+        if (range.first >= outputCount)
+            return Error::usage("--frames " + std::to_string(range.first) + "-" + std::to_string(range.last) +
+                                ": the render has output frames 0-" + std::to_string(outputCount - 1) + ".");
+        range.last = std::min(range.last, outputCount - 1);
+    }
+    return range;
+}
+
 std::optional<FrameRange> parseFrameRange(const std::string& text) {
     static const std::regex re("^([0-9]{1,9})(-([0-9]{1,9}))?$");
     std::smatch m;

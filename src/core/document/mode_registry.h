@@ -67,6 +67,12 @@ struct ModeRegistrar {
     explicit ModeRegistrar(ModeInfo mode) { registerMode(std::move(mode)); }
 };
 
+/// The output frames a render writes, of `outputCount`: `stillFrame` alone for a still output,
+/// else all of them or the --frames chunk (clamped to the end). A still frame out of range is an
+/// error on /still_frame (or on `stillPointer`), a chunk that starts past the end a usage error.
+Expected<FrameRange> outputFrameRange(const RenderJob& job, bool stillOutput, int outputCount, int stillFrame,
+                                      const std::string& stillPointer = "/still_frame");
+
 /// Parse "A-B" (or "A") into a range; nullopt when malformed or B < A.
 std::optional<FrameRange> parseFrameRange(const std::string& text);
 

@@ -26,12 +26,7 @@ Expected<std::unique_ptr<RetimeClip>> RetimeClip::open(const LoadedDocument& doc
 
 Expected<FramePtr> RetimeClip::frame(int i) {
     i = std::clamp(i, 0, info().frameCount - 1);
-    const std::string key = m_source->id() + "|linear-float|" + colorSpaceName(m_cs);
-    return FrameCache::global().getOrLoad(key, i, [&]() -> Expected<Image> {
-        auto raw = m_source->read(i);
-        if (!raw) return raw.error();
-        return toLinearFloat(raw->view(), m_cs);
-    });
+    return linearFrame(*m_source, i, m_cs, PixelType::Float);
 }
 
 std::string maskKind(const RetimeObject& o) { return "retime-masks-" + o.id; }
