@@ -1,5 +1,9 @@
 #include "app/project.h"
 
+#include <functional>
+
+#include "core/document/mode_registry.h"
+
 #include <QDir>
 #include <QFileInfo>
 #include <QStandardPaths>
@@ -26,8 +30,8 @@ std::unique_ptr<Project> Project::create(const QString& mode, const QString& inp
     std::unique_ptr<Project> p(new Project());
     p->m_mode = mode;
     p->m_untitledId = QUuid::createUuid().toString(QUuid::WithoutBraces).left(8);
-    p->m_root = {{"timelight", kFormatVersion}, {"mode", mode.toStdString()},
-                 {"input", {{"path", QFileInfo(inputPath).absoluteFilePath().toStdString()}}}};
+    p->m_root = {{"timelight", kFormatVersion}, {"mode", mode.toStdString()}};
+    p->m_root[nlohmann::json::json_pointer(p->inputPointer() + "/path")] = QFileInfo(inputPath).absoluteFilePath().toStdString();
     connect(&p->m_undo, &QUndoStack::cleanChanged, p.get(), [raw = p.get()] { emit raw->modifiedChanged(raw->isModified()); });
     return p;
 }
@@ -53,15 +57,20 @@ QString Project::resolve(const QString& mediaPath) const {
     return QString::fromStdString(loaded().resolve(mediaPath.toStdString()));
 }
 
+std::string Project::inputPointer() const {
+    const ModeInfo* mode = findMode(m_mode.toStdString());
+    return mode ? mode->inputPointer : std::string("/input");
+}
+
 QString Project::inputPath() const {
-    auto p = value("/input/path");
+    auto p = value(inputPointer() + "/path");
     return p.is_string() ? resolve(QString::fromStdString(p.get<std::string>())) : QString();
 }
 
 ColorSpace Project::inputColorSpace() const {
     MediaRef ref;
-    auto in = value("/input");
-    if (in.is_object() && readFields(in, ref, loaded().at("/input")).ok()) return ref.effectiveColorSpace();
+    auto in = value(inputPointer());
+    if (in.is_object() && readFields(in, ref, loaded().at(inputPointer())).ok()) return ref.effectiveColorSpace();
     return defaultColorSpaceForPath(inputPath().toStdString());
 }
 
@@ -97,10 +106,23 @@ Status Project::save(const QString& path) {
     const QString target = QFileInfo(path).absoluteFilePath();
     nlohmann::json root = m_root;
     if (target != m_path) {
-        // Save As: keep the input pointing at the same media from the new folder.
-        auto in = value("/input/path");
-        if (in.is_string() && !in.get<std::string>().empty())
-            root["input"]["path"] = relativeToProject(inputPath().toStdString(), target.toStdString());
+        // Save As: keep every media path (each string under a key "path") pointing at the same
+        // file from the new folder.
+        std::function<void(nlohmann::json&)> rebase = [&](nlohmann::json& j) {
+            if (j.is_array()) {
+                for (auto& e : j) rebase(e);
+            } else if (j.is_object()) {
+                for (auto it = j.begin(); it != j.end(); ++it) {
+                    if (it.key() == "path" && it->is_string() && !it->get<std::string>().empty()) {
+                        const std::string abs = loaded().resolve(it->get<std::string>());
+                        *it = relativeToProject(abs, target.toStdString());
+                    } else {
+                        rebase(*it);
+                    }
+                }
+            }
+        };
+        rebase(root);
     }
     if (Status s = saveDocument(target.toStdString(), m_mode.toStdString(), fieldsOf(root)); !s) return s;
     removeAutosave();

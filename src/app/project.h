@@ -38,6 +38,8 @@ public:
     LoadedDocument loaded() const;
     /// A media path of the document made absolute ("" stays "").
     QString resolve(const QString& mediaPath) const;
+    /// Where the mode keeps its main input MediaRef ("/input", "/photo", ...: ModeInfo::inputPointer).
+    std::string inputPointer() const;
     /// The input MediaRef's path, resolved, and its colour space (by the tag or the extension).
     QString inputPath() const;
     ColorSpace inputColorSpace() const;
@@ -50,7 +52,7 @@ public:
     /// Set the value at a JSON pointer and emit changed(); for undo commands.
     void setValue(const std::string& pointer, const nlohmann::json& v);
 
-    /// Save to `path` (Save As when it differs: the input path is re-expressed relative to the
+    /// Save to `path` (Save As when it differs: every media path is re-expressed relative to the
     /// new folder). Atomic; marks the undo stack clean and removes the autosave sidecar.
     Status save(const QString& path);
 

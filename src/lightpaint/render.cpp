@@ -31,7 +31,8 @@ const ModeRegistrar kRegistrar(ModeInfo{
     "light painting: strokes drawn with the light of a captured video (a long exposure or an animation)",
     renderLightpaint,
     makeLightpaintDemo,
-    {ModeCommand{"prepare", "VIDEO... -o CAPTURE_DIR [--ambient-frames N] [--color-space CS] [--quiet]", kPrepareHelp, prepareCommand}}});
+    {ModeCommand{"prepare", "VIDEO... -o CAPTURE_DIR [--ambient-frames N] [--color-space CS] [--quiet]", kPrepareHelp, prepareCommand}},
+    "/capture/videos/0"});
 
 std::vector<std::string> videoPaths(const LoadedDocument& doc, const LightpaintDocument& d) {
     std::vector<std::string> v;

@@ -23,7 +23,7 @@ namespace {
 const ModeRegistrar kRegistrar(ModeInfo{"motionblur",
                                         "motion blur added to one photo: layered objects, occlusion-correct blur, "
                                         "direction fields, HDR, Harris shutter, trails",
-                                        renderMotionBlur, makeMotionBlurDemo});
+                                        renderMotionBlur, makeMotionBlurDemo, {}, "/photo"});
 
 PixelRect rectOf(const std::vector<float>& r) {
     return {static_cast<int>(std::floor(r[0])), static_cast<int>(std::floor(r[1])), static_cast<int>(std::ceil(r[2])),

@@ -240,6 +240,7 @@ TEST(Studio, WheelZoomKeepsThePointUnderTheCursor) {
     Studio s;
     ProjectView* v = s.window->openFile(QString::fromStdString(dir.file("photo.png")));
     ASSERT_NE(v, nullptr);
+    settle(*s.window);  // the photo's render arrives and lays the view out first
     Viewport* vp = v->viewport();
     const QPointF cursor(vp->width() * 0.3, vp->height() * 0.6);
     const QPointF before = vp->widgetToImage(cursor);
@@ -247,8 +248,11 @@ TEST(Studio, WheelZoomKeepsThePointUnderTheCursor) {
     vp->setZoom(z * 2.5, cursor);
     EXPECT_NEAR(vp->zoom(), z * 2.5, 1e-9);
     const QPointF after = vp->widgetToImage(cursor);
-    EXPECT_NEAR(after.x(), before.x(), 1.0 / vp->zoom());
-    EXPECT_NEAR(after.y(), before.y(), 1.0 / vp->zoom());
+    // The view's offset is rounded to whole device pixels (sharp 1:1), before and after: half a
+    // screen pixel each, in image pixels.
+    const double tol = 0.5 / z + 0.5 / vp->zoom();
+    EXPECT_NEAR(after.x(), before.x(), tol);
+    EXPECT_NEAR(after.y(), before.y(), tol);
 }
 
 TEST(Studio, AnEditUndoRedoRoundTripRestoresTheDocument) {
@@ -500,6 +504,13 @@ TEST(Studio, OpensTheDemoProjectsWithTheirRenders) {
     first->timeline()->setFrame(20);
     QTest::qWait(120);
     ASSERT_TRUE(s.window->grab().save(QString::fromStdString((artifactDir() / "studio-demo.png").string())));
+    // Every mode's page with its demo project and render, for a look.
+    for (const QString mode : {"lightpaint", "motionblur", "retime"}) {
+        if (s.window->page(mode)->views().isEmpty()) continue;
+        s.window->showPage(mode);
+        QTest::qWait(120);
+        s.window->grab().save(QString::fromStdString((artifactDir() / ("studio-demo-" + mode.toStdString() + ".png")).string()));
+    }
     EXPECT_TRUE(s.errors.isEmpty()) << s.errors.join("; ").toStdString();
 }
 

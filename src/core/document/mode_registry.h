@@ -57,6 +57,10 @@ struct ModeInfo {
     /// Write this mode's demo inputs and projects into `folder`; returns what to render.
     std::function<Expected<std::vector<DemoProject>>(const std::filesystem::path& folder, Progress&)> makeDemo;
     std::vector<ModeCommand> commands;  // mode-specific commands, if any
+    /// Where the document names its main input media (a MediaRef: {"path", "color_space"}), for
+    /// the studio's input view. Every string under a key "path" in a document is a file relative
+    /// to the project (the studio rewrites them all on Save As).
+    std::string inputPointer = "/input";
 };
 
 void registerMode(ModeInfo mode);
