@@ -60,16 +60,6 @@ Image linearizeWithHdr(ConstImageView encoded, const ColorSpace& cs, std::span<c
 
 namespace {
 
-/// The part of a polyline between arc lengths s0 ≤ s1.
-Polyline section(std::span<const glm::vec2> p, float s0, float s1) {
-    Polyline out{pointAtLength(p, s0)};
-    std::vector<float> cum = cumulativeLengths(p);
-    for (std::size_t i = 0; i < p.size(); ++i)
-        if (cum[i] > s0 && cum[i] < s1) out.push_back(p[i]);
-    out.push_back(pointAtLength(p, s1));
-    return out;
-}
-
 Kernel pointKernel(glm::vec2 q, const PsfParams& p) {
     glm::vec2 one[1] = {q};
     return psfFromPath(one, p);
@@ -81,7 +71,7 @@ std::array<Kernel, 3> harrisKernels(std::span<const glm::vec2> traj, const PsfPa
     if (traj.empty()) return {Kernel{}, Kernel{}, Kernel{}};
     float L = polylineLength(traj);
     glm::vec2 mid = pointAtLength(traj, 0.5f * L);
-    Polyline first = section(traj, 0.0f, 0.5f * L), second = section(traj, 0.5f * L, L);
+    Polyline first = subPolyline(traj, 0.0f, 0.5f * L), second = subPolyline(traj, 0.5f * L, L);
     return {psfFromPath(first, p), pointKernel(mid, p), psfFromPath(second, p)};
 }
 

@@ -51,16 +51,6 @@ glm::vec2 Kernel::centroid() const {
 
 namespace {
 
-/// The part of the polyline between arc lengths s0 and s1 (s0 <= s1).
-Polyline subPath(std::span<const glm::vec2> p, float s0, float s1) {
-    Polyline out{pointAtLength(p, s0)};
-    std::vector<float> cum = cumulativeLengths(p);
-    for (std::size_t i = 0; i < p.size(); ++i)
-        if (cum[i] > s0 && cum[i] < s1) out.push_back(p[i]);
-    out.push_back(pointAtLength(p, s1));
-    return out;
-}
-
 Kernel trimmedNormalized(Kernel k) {
     int x0 = k.width, x1 = -1, y0 = k.height, y1 = -1;
     for (int y = 0; y < k.height; ++y)
@@ -97,7 +87,7 @@ Kernel psfFromPath(std::span<const glm::vec2> path, const PsfParams& p) {
     float length = polylineLength(path);
     Polyline core;
     if (length <= 1.0f) core = {pointAtLength(path, 0.5f * length)};
-    else core = subPath(path, 0.5f, length - 0.5f);
+    else core = subPolyline(path, 0.5f, length - 0.5f);
 
     glm::vec2 lo = core[0], hi = core[0];
     for (glm::vec2 q : core) {

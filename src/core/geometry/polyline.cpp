@@ -91,6 +91,15 @@ Polyline resampleByLength(std::span<const glm::vec2> p, float step) {
     return out;
 }
 
+Polyline subPolyline(std::span<const glm::vec2> p, float s0, float s1) {
+    Polyline out{pointAtLength(p, s0)};
+    std::vector<float> cum = cumulativeLengths(p);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (cum[i] > s0 && cum[i] < s1) out.push_back(p[i]);
+    out.push_back(pointAtLength(p, s1));
+    return out;
+}
+
 Polyline resampleCount(std::span<const glm::vec2> p, int count) {
     if (count <= 0 || p.empty()) return {};
     if (count == 1 || p.size() == 1) return Polyline(static_cast<std::size_t>(count), p[0]);

@@ -35,6 +35,10 @@ glm::vec2 tangentAtLength(std::span<const glm::vec2> p, float s);
 /// returns the input; step <= 0 returns the input.
 Polyline resampleByLength(std::span<const glm::vec2> p, float step);
 
+/// The part of the polyline between arc lengths s0 <= s1: the points at s0 and s1 (clamped to the
+/// ends) and every vertex strictly between them.
+Polyline subPolyline(std::span<const glm::vec2> p, float s0, float s1);
+
 /// `count` points equally spaced along the polyline from the first to the last point
 /// (count >= 2; count == 1 gives the first point; 0 gives none).
 Polyline resampleCount(std::span<const glm::vec2> p, int count);

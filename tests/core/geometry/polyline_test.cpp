@@ -89,5 +89,17 @@ TEST(Polyline, RemoveDuplicatesKeepsEnds) {
     EXPECT_EQ(r.back(), glm::vec2(2, 0));
 }
 
+TEST(SubPolyline, KeepsTheVerticesBetweenTheTwoArcLengths) {
+    const Polyline p{{0, 0}, {10, 0}, {10, 10}};
+    const Polyline s = subPolyline(p, 5.0f, 15.0f);
+    ASSERT_EQ(s.size(), 3u);
+    EXPECT_EQ(s[0], glm::vec2(5, 0));
+    EXPECT_EQ(s[1], glm::vec2(10, 0));
+    EXPECT_EQ(s[2], glm::vec2(10, 5));
+    EXPECT_FLOAT_EQ(polylineLength(s), 10.0f);
+    const Polyline whole = subPolyline(p, 0.0f, 20.0f);
+    EXPECT_EQ(whole, p);
+}
+
 }  // namespace
 }  // namespace tl
