@@ -24,24 +24,6 @@ std::string frameName(int i) {
     return b;
 }
 
-struct Scores {
-    double precision = 0, recall = 0;
-};
-
-Scores score(ConstImageView sel, ConstImageView mask, ConstImageView core) {
-    double s = 0, sm = 0, c = 0, sc = 0;
-    for (int y = 0; y < sel.height(); ++y)
-        for (int x = 0; x < sel.width(); ++x) {
-            const bool a = sel.at<std::uint8_t>(x, y) >= 128;
-            const bool m = mask.at<std::uint8_t>(x, y) >= 128;
-            const bool k = core.at<std::uint8_t>(x, y) >= 128;
-            s += a;
-            sm += a && m;
-            c += k;
-            sc += a && k;
-        }
-    return {s > 0 ? sm / s : 0.0, c > 0 ? sc / c : 1.0};
-}
 
 // The rectangle of the issue and the three scribbles the vision layer's frame-0 test uses: a
 // foreground stroke from the hair down the shirt and shorts to the left ankle, one down the other
@@ -101,7 +83,7 @@ TEST(TennisPropagation, SeventyFramesFromARectangleAndThreeScribbles) {
                 }
             (void)writeImage(std::string(out) + "/ov_" + frameName(i) + ".png", ov);
         }
-        const Scores s = score(mask.view(), gt.view(), core.view());
+        const test::SelectionScores s = test::scoreSelection(mask.view(), gt.view(), core.view());
         std::printf("frame %2d: precision %.4f recall %.4f\n", i, s.precision, s.recall);
         sumP += s.precision;
         sumR += s.recall;

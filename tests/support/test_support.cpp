@@ -86,6 +86,21 @@ Image noiseImage(int seed, int w, int h, int channels, PixelType type, float lo,
     return type == PixelType::Float ? std::move(f) : convert(f.view(), type);
 }
 
+SelectionScores scoreSelection(ConstImageView sel, ConstImageView mask, ConstImageView core) {
+    double s = 0, sm = 0, c = 0, sc = 0;
+    for (int y = 0; y < sel.height(); ++y)
+        for (int x = 0; x < sel.width(); ++x) {
+            const bool a = sel.at<std::uint8_t>(x, y) >= 128;
+            const bool m = mask.at<std::uint8_t>(x, y) >= 128;
+            const bool k = core.at<std::uint8_t>(x, y) >= 128;
+            s += a;
+            sm += a && m;
+            c += k;
+            sc += a && k;
+        }
+    return {s > 0 ? sm / s : 0.0, c > 0 ? sc / c : 1.0};
+}
+
 std::vector<fs::path> listFiles(const fs::path& dir) {
     std::vector<fs::path> out;
     if (!fs::is_directory(dir)) return out;

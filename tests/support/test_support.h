@@ -38,6 +38,14 @@ double psnr(ConstImageView a, ConstImageView b, double peak = 1.0);
 float noiseSample(int seed, int x, int y, int c, float lo, float hi);
 Image noiseImage(int seed, int w, int h, int channels, PixelType type, float lo, float hi);
 
+/// A selection scored on the tennis clip (../shared/data/tennis/README): precision =
+/// |sel ∩ mask| / |sel| (0 for an empty selection), recall = |sel ∩ core| / |core| (1 for an
+/// empty core). All three are U8 masks, set where >= 128.
+struct SelectionScores {
+    double precision = 0, recall = 0;
+};
+SelectionScores scoreSelection(ConstImageView sel, ConstImageView mask, ConstImageView core);
+
 /// Files in a folder, sorted.
 std::vector<fs::path> listFiles(const fs::path& dir);
 

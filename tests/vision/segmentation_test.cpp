@@ -12,24 +12,10 @@
 namespace tl::vision {
 namespace {
 
-struct Scores {
-    double precision = 0, recall = 0;
-};
+using Scores = test::SelectionScores;
 
-/// precision = |sel ∩ mask| / |sel|, recall = |sel ∩ core| / |core| (the tennis README).
 Scores score(const Image& sel, const Image& mask, const Image& core) {
-    double s = 0, sm = 0, c = 0, sc = 0;
-    for (int y = 0; y < sel.height(); ++y)
-        for (int x = 0; x < sel.width(); ++x) {
-            const bool a = sel.at<std::uint8_t>(x, y) >= 128;
-            const bool m = mask.at<std::uint8_t>(x, y) >= 128;
-            const bool k = core.at<std::uint8_t>(x, y) >= 128;
-            s += a;
-            sm += a && m;
-            c += k;
-            sc += a && k;
-        }
-    return {s > 0 ? sm / s : 0.0, c > 0 ? sc / c : 0.0};
+    return test::scoreSelection(sel.view(), mask.view(), core.view());
 }
 
 double iou(const Image& a, const Image& b) {
