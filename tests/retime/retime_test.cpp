@@ -279,16 +279,18 @@ TEST(RetimeMasks, SegmentFillsTheCacheAndRenderUsesIt) {
     SilentProgress progress;
     EXPECT_EQ(segment.run({}, progress).error().kind, ErrorKind::Usage);
     ASSERT_TRUE(segment.run({project, "--quiet"}, progress).ok());
-    // Every propagated mask covers the disc: IoU with the truth ≥ 0.9 on every frame.
+    // Every propagated mask covers the disc: IoU with the truth (grown by the edge spread, as
+    // stored) ≥ 0.9 on every frame.
     auto o = open(project);
     for (int f = 0; f <= 8; ++f) {
         auto m = o->masks->mask(0, f);
         ASSERT_TRUE(m.ok());
         const SampleFrame truth = renderSampleScene(p, f, f, f);
+        const Image spread = spreadMask(truth.maskA.view(), PropagationParams{}.edgeSpreadPx);  // what is stored
         double inter = 0, uni = 0;
         for (int y = 0; y < p.height; ++y)
             for (int x = 0; x < p.width; ++x) {
-                const bool g = (*m)->at<std::uint8_t>(x, y) > 127, t = truth.maskA.at<std::uint8_t>(x, y) > 127;
+                const bool g = (*m)->at<std::uint8_t>(x, y) > 127, t = spread.at<std::uint8_t>(x, y) > 127;
                 inter += g && t;
                 uni += g || t;
             }
@@ -436,8 +438,10 @@ TEST(RetimeCorrections, StrokesAndKeyframedLassosEditTheMasksOfTheirFrames) {
            // Frame 2: erase a horizontal band through the disc, not fed back.
            {"corrections", {{{"frame", 2}, {"feed_back", false},
                              {"stroke", {{"points", {{0, 70}, {239, 70}}}, {"width", 6}, {"erase", true}}}}}},
-           // Frames 1–3: a square at the top left, moving right by 10 px per frame.
-           {"lassos", {{{"keys", {{{"frame", 1}, {"points", {{150, 5}, {170, 5}, {170, 25}, {150, 25}}}},
+           // Frames 1–3: a square at the top left, moving right by 10 px per frame (not fed back:
+           // the propagation would carry frame 1's square on as part of the object).
+           {"lassos", {{{"feed_back", false},
+                        {"keys", {{{"frame", 1}, {"points", {{150, 5}, {170, 5}, {170, 25}, {150, 25}}}},
                                   {{"frame", 3}, {"points", {{170, 5}, {190, 5}, {190, 25}, {170, 25}}}}}}}}}}}}};
     const std::string project = dir.file("corr.json");
     ASSERT_TRUE(saveDocument(project, "retime", fields).ok());
@@ -456,6 +460,20 @@ TEST(RetimeCorrections, StrokesAndKeyframedLassosEditTheMasksOfTheirFrames) {
     EXPECT_EQ(at(3, 185, 15), 255);
     EXPECT_EQ(at(2, int(sampleObjectA(p, 2).x), 70), 0);    // the erase stroke
     EXPECT_EQ(at(2, int(sampleObjectA(p, 2).x), 60), 255);  // the disc above it
+
+    // A fed-back correction that erases the whole disc on frame 3 leaves nothing to propagate
+    // (and the frames read above are not served again from the frame cache).
+    fields["objects"][0]["corrections"].push_back(
+        {{"frame", 3}, {"stroke", {{"points", {{0, 68}, {239, 68}}}, {"width", 120}, {"erase", true}}}});
+    ASSERT_TRUE(saveDocument(project, "retime", fields).ok());
+    ASSERT_TRUE(findMode("retime")->commands.at(0).run({project, "--quiet"}, progress).ok());
+    doc = loadDocument(project);
+    d = readRetimeDocument(*doc);
+    masks = MaskSet::open(*doc, *d, **clip, true, progress);
+    ASSERT_TRUE(masks.ok()) << masks.error().message;
+    EXPECT_NE(maskBounds((*masks->mask(0, 2))->view()), PixelRect{});
+    EXPECT_LE(maskBounds((*masks->mask(0, 3))->view()).y1, 26);  // only the lasso's square is left
+    for (int f = 4; f <= 5; ++f) EXPECT_EQ(maskBounds((*masks->mask(0, f))->view()), PixelRect{}) << "frame " << f;
 }
 
 }  // namespace

@@ -135,7 +135,10 @@ Status propagateObject(RetimeClip& clip, const RetimeDocument& d, const RetimeOb
         } else if (fed) {
             prop->correct(mask.view());
         }
-        Image stored = mask.clone();
+        // The propagation carries the tight mask; the stored one takes the object's edge along.
+        // Every correction is applied after the spread, so that an erased stroke stays erased.
+        Image stored = spreadMask(mask.view(), d.propagation.edgeSpreadPx);
+        applyCorrections(o, f, stored.view(), true);
         applyCorrections(o, f, stored.view(), false);
         if (Status s = writeImage((writer->dir() / maskFileName(f)).string(), stored); !s) return s;
         if (!progress.step(stage, f - first + 1, last - first + 1) || inner.cancelled()) return Error::cancelled();
@@ -197,7 +200,9 @@ Expected<MaskSet> MaskSet::open(const LoadedDocument& doc, const RetimeDocument&
         s.entry = *entry;
         s.first = o.startFrame;
         s.last = objectLastFrame(o, n);
-        s.cacheId = entry->string() + "|retime-mask";
+        // The key too: a re-segmentation with other corrections or settings writes the same
+        // folder, and frames read before must not be served from the frame cache.
+        s.cacheId = entry->string() + "|" + maskKey(clip, d, o).hex() + "|retime-mask";
     }
     set.m_sources.resize(d.objects.size());
     for (std::size_t i = 0; i < d.objects.size(); ++i) {

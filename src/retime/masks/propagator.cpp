@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/imgproc/detail/gcgraph.hpp>
 #include <opencv2/tracking.hpp>
@@ -113,6 +114,8 @@ public:
         cv::resize(m_grey(crop), g0, ss, 0, 0, cv::INTER_AREA);
         cv::resize(grey(crop), g1, ss, 0, 0, cv::INTER_AREA);
         cv::resize(colour(crop), c1, ss, 0, 0, cv::INTER_AREA);
+        cv::Mat c0;
+        cv::resize(m_colour(crop), c0, ss, 0, 0, cv::INTER_AREA);
         cv::Mat prevCropF;
         m_mask(crop).convertTo(prevCropF, CV_32F, 1.0 / 255.0);
         cv::resize(prevCropF, m0, ss, 0, 0, cv::INTER_AREA);
@@ -157,7 +160,7 @@ public:
             bin = *b;
         } else {
             if (m_p.localBackground) learnLocalBackground(c1, fgBin, s);
-            bin = refineBand(c1, W, fgBin, E, s);
+            bin = refineBand(c1, c0, W, fgBin, E, toMat(backward->view()), s);
             if (m_p.hybridReachPx > 0) {
                 // The band cut is the state carried to the next frame; the output adds what GrabCut
                 // in the box finds within reach of it (the parts the band cut is losing).
@@ -246,10 +249,76 @@ private:
             }
         }
         if (nf < 50 || nb < 50) return;
+        if (m_fgHist.empty() || rate >= 1.0f) learnStrips(colour, area, b, fg, bg);
         if (m_fgHist.empty() || rate >= 1.0f) { m_fgHist.assign(4096, 0.f); m_bgHist.assign(4096, 0.f); rate = 1.0f; }
         for (int i = 0; i < 4096; ++i) {
             m_fgHist[i] = (1 - rate) * m_fgHist[i] + rate * float(hf[i] / nf);
             m_bgHist[i] = (1 - rate) * m_bgHist[i] + rate * float(hb[i] / nb);
+        }
+    }
+
+    /// Histograms per horizontal strip of the object's box (the head against the banner, the
+    /// shorts against the wall, the legs against the clay): colours the whole object and the
+    /// whole background share are told apart where they meet. Pixels above or below the box
+    /// count to the first or last strip; each strip borrows a little from its neighbours, as the
+    /// object bends and crouches.
+    int stripOf(int y, int y0, int h) const {
+        const int k = int(std::floor(double(y - y0) * m_p.colourStrips / std::max(1, h)));
+        return std::clamp(k, 0, m_p.colourStrips - 1);
+    }
+    static void normalizeStrips(std::vector<std::vector<float>>& strips, const std::vector<double>& counts,
+                                const std::vector<float>& fallback) {
+        const int k = int(strips.size());
+        std::vector<std::vector<float>> out(k, std::vector<float>(4096, 0.f));
+        for (int i = 0; i < k; ++i) {
+            double n = 0;
+            std::vector<double> acc(4096, 0.0);
+            for (int j = std::max(0, i - 1); j <= std::min(k - 1, i + 1); ++j) {
+                const double w = j == i ? 0.6 : 0.2;
+                for (int c = 0; c < 4096; ++c) acc[c] += w * strips[j][c];
+                n += w * counts[j];
+            }
+            for (int c = 0; c < 4096; ++c)
+                out[i][c] = n >= 30 ? float(0.8 * acc[c] / n + 0.2 * fallback[c]) : fallback[c];
+        }
+        strips = std::move(out);
+    }
+    void learnStrips(const cv::Mat& colour, const cv::Rect& area, const PixelRect& b, const cv::Mat& fg, const cv::Mat& bg) {
+        const int k = m_p.colourStrips;
+        if (k <= 1) return;
+        m_fgStrip.assign(k, std::vector<float>(4096, 0.f));
+        m_bgStrip.assign(k, std::vector<float>(4096, 0.f));
+        std::vector<double> nf(k, 0), nb(k, 0);
+        std::vector<float> gf(4096, 0.f), gb(4096, 0.f);
+        double tf = 0, tb = 0;
+        for (int y = 0; y < area.height; ++y) {
+            const int i = stripOf(area.y + y, b.y0, b.height());
+            const std::uint8_t* c = colour.ptr<std::uint8_t>(area.y + y) + 3 * area.x;
+            for (int x = 0; x < area.width; ++x) {
+                const int bin = colourBin(c + 3 * x);
+                if (fg.at<std::uint8_t>(y, x)) { m_fgStrip[i][bin] += 1; ++nf[i]; gf[bin] += 1; ++tf; }
+                else if (!bg.at<std::uint8_t>(y, x)) { m_bgStrip[i][bin] += 1; ++nb[i]; gb[bin] += 1; ++tb; }
+            }
+        }
+        for (auto& v : gf) v = float(v / std::max(1.0, tf));
+        for (auto& v : gb) v = float(v / std::max(1.0, tb));
+        normalizeStrips(m_fgStrip, nf, gf);
+        normalizeStrips(m_bgStrip, nb, gb);
+    }
+
+    /// The strips' background from this frame's ring around the warped mask, as below.
+    void learnLocalStrips(const cv::Mat& colour, const cv::Mat& ringMask, const PixelRect& box) {
+        const int k = m_p.colourStrips;
+        std::vector<std::vector<float>> h(k, std::vector<float>(4096, 0.f));
+        std::vector<double> n(k, 0);
+        for (int y = 0; y < colour.rows; ++y) {
+            const int i = stripOf(y, box.y0, box.height());
+            for (int x = 0; x < colour.cols; ++x)
+                if (ringMask.at<std::uint8_t>(y, x)) { h[i][colourBin(colour.ptr<std::uint8_t>(y) + 3 * x)] += 1; ++n[i]; }
+        }
+        for (int i = 0; i < k; ++i) {
+            if (n[i] < 30) continue;
+            for (int c = 0; c < 4096; ++c) m_bgStrip[i][c] = 0.5f * m_bgStrip[i][c] + 0.5f * float(h[i][c] / n[i]);
         }
     }
 
@@ -270,18 +339,140 @@ private:
                 }
         if (nb < 100 || m_bgHist.empty()) return;
         for (int i = 0; i < 4096; ++i) m_bgHist[i] = 0.5f * m_bgHist[i] + 0.5f * float(hb[i] / nb);
+        if (!m_fgStrip.empty()) learnLocalStrips(colour, outer & ~inner, maskBounds(viewOf(fgBin)));
+    }
+
+    /// The background's motion on the reduced crop, from the backward flow outside the warped
+    /// mask: one homography (RANSAC) for the whole crop, and a local field (the flow's normalized
+    /// convolution) for planes the homography does not fit, such as the banner behind the wall.
+    struct BackgroundMotion {
+        cv::Mat H;               // this frame's pixel → where the background there was in the previous frame
+        cv::Mat weight, u, v;    // local field = (u, v) / weight where weight > 0
+        cv::Mat sample;          // CV_8U: the pixels the background was measured on
+        cv::Point2d homography(int x, int y) const {
+            const double* h = H.ptr<double>();
+            const double w = h[6] * x + h[7] * y + h[8];
+            return {(h[0] * x + h[1] * y + h[2]) / w, (h[3] * x + h[4] * y + h[5]) / w};
+        }
+        bool local(int x, int y, cv::Point2d& source) const {
+            const float w = weight.at<float>(y, x);
+            if (!(w > 1e-3f)) return false;
+            source = {x + u.at<float>(y, x) / w, y + v.at<float>(y, x) / w};
+            return true;
+        }
+    };
+
+    bool backgroundMotion(const cv::Mat& backward, const cv::Mat& fgBin, const cv::Mat& distOut, double s,
+                          BackgroundMotion& bm) const {
+        const float away = float(2 * std::max(2.0, m_p.bandPx * s));  // clear of the object's flow
+        bm.sample = (~fgBin) & (distOut > away);
+        std::vector<cv::Point2f> from, to;
+        for (int y = 0; y < backward.rows; y += 2)
+            for (int x = 0; x < backward.cols; x += 2)
+                if (bm.sample.at<std::uint8_t>(y, x)) {
+                    const cv::Vec2f g = backward.at<cv::Vec2f>(y, x);
+                    from.emplace_back(float(x), float(y));
+                    to.emplace_back(x + g[0], y + g[1]);
+                }
+        if (from.size() < 50) return false;
+        bm.H = cv::findHomography(from, to, cv::RANSAC, std::max(0.5, 1.0 * s));
+        if (bm.H.empty()) return false;
+        cv::Mat w, ch[2];
+        bm.sample.convertTo(w, CV_32F, 1.0 / 255.0);
+        cv::split(backward, ch);
+        const double sigma = std::max(2.0, m_p.motionLocalPx * s);
+        cv::GaussianBlur(w, bm.weight, cv::Size(), sigma);
+        cv::GaussianBlur(ch[0].mul(w), bm.u, cv::Size(), sigma);
+        cv::GaussianBlur(ch[1].mul(w), bm.v, cv::Size(), sigma);
+        return true;
+    }
+
+    /// Evidence (nats; > 0 for the object, < 0 for the background) from how pixels move:
+    ///  - the flow's residual against the background's motion (the smaller of the homography's
+    ///    and the local field's, in full-resolution px): above the background's own 90th
+    ///    percentile it speaks for the object, up to 2·motionWeight — the camera's pan makes a
+    ///    player stand out even where the flow of a thin fast leg is too poor to carry the mask;
+    ///  - a photometric check, pixel-exact where the flow bleeds onto the clay beside a fast leg:
+    ///    a pixel whose colour is found where the background's motion says it came from (mean
+    ///    absolute difference of sRGB codes below photoTolerance) is background, by up to
+    ///    photoWeight, whatever its flow says.
+    cv::Mat movementEvidence(const cv::Mat& colour, const cv::Mat& prevColour, const cv::Mat& backward,
+                             const cv::Mat& flowError, const cv::Mat& fgBin, const cv::Mat& distOut, double s) const {
+        BackgroundMotion bm;
+        if (!backgroundMotion(backward, fgBin, distOut, s, bm)) return {};
+        cv::Mat evidence(backward.size(), CV_32F, cv::Scalar(0));
+        if (m_p.motionWeight > 0) {
+            std::vector<float> bgResidual;
+            for (int y = 0; y < evidence.rows; ++y)
+                for (int x = 0; x < evidence.cols; ++x) {
+                    const cv::Vec2f g = backward.at<cv::Vec2f>(y, x);
+                    const cv::Point2d q(x + g[0], y + g[1]);
+                    double r = cv::norm(q - bm.homography(x, y));
+                    cv::Point2d l;
+                    if (bm.local(x, y, l)) r = std::min(r, cv::norm(q - l));
+                    evidence.at<float>(y, x) = float(r / s);
+                    if (bm.sample.at<std::uint8_t>(y, x)) bgResidual.push_back(float(r / s));
+                }
+            auto p90 = bgResidual.begin() + bgResidual.size() * 9 / 10;
+            std::nth_element(bgResidual.begin(), p90, bgResidual.end());
+            const float r0 = std::max(m_p.motionFloorPx, *p90);
+            // Only where the flow is trusted: background the object uncovers has no good flow.
+            const float check = float(m_p.flowCheckPx * s);
+            for (int y = 0; y < evidence.rows; ++y) {
+                float* e = evidence.ptr<float>(y);
+                const float* fe = flowError.ptr<float>(y);
+                for (int x = 0; x < evidence.cols; ++x)
+                    e[x] = fe[x] <= check ? m_p.motionWeight * std::clamp((e[x] - r0) / r0, 0.0f, 2.0f) : 0.0f;
+            }
+        }
+        if (m_p.photoWeight > 0) {
+            auto difference = [&](int x, int y, const cv::Point2d& from) {
+                const int ix = int(std::floor(from.x)), iy = int(std::floor(from.y));
+                if (ix < 0 || iy < 0 || ix + 1 >= prevColour.cols || iy + 1 >= prevColour.rows) return 255.0f;
+                const float fx = float(from.x - ix), fy = float(from.y - iy);
+                const std::uint8_t* a = prevColour.ptr<std::uint8_t>(iy) + 3 * ix;
+                const std::uint8_t* b = prevColour.ptr<std::uint8_t>(iy + 1) + 3 * ix;
+                const std::uint8_t* c = colour.ptr<std::uint8_t>(y) + 3 * x;
+                float d = 0;
+                for (int k = 0; k < 3; ++k)
+                    d += std::abs((1 - fy) * ((1 - fx) * a[k] + fx * a[k + 3]) + fy * ((1 - fx) * b[k] + fx * b[k + 3]) - c[k]);
+                return d / 3;
+            };
+            cv::Mat diff(evidence.size(), CV_32F);
+            for (int y = 0; y < diff.rows; ++y)
+                for (int x = 0; x < diff.cols; ++x) {
+                    float d = difference(x, y, bm.homography(x, y));
+                    cv::Point2d l;
+                    if (bm.local(x, y, l)) d = std::min(d, difference(x, y, l));
+                    diff.at<float>(y, x) = d;
+                }
+            cv::GaussianBlur(diff, diff, cv::Size(), 1.0);  // JPEG noise, sub-pixel misregistration
+            const float tau = m_p.photoTolerance;
+            for (int y = 0; y < diff.rows; ++y) {
+                float* e = evidence.ptr<float>(y);
+                const float* d = diff.ptr<float>(y);
+                for (int x = 0; x < diff.cols; ++x)
+                    if (d[x] < tau) e[x] = -m_p.photoWeight * (1 - d[x] / tau);
+            }
+        }
+        return evidence;
     }
 
     /// A graph cut in the band around the warped boundary of the reduced crop: data term the
     /// colour histograms plus the warped mask as a prior, GrabCut's contrast-sensitive smoothness.
     /// Returns 0/1 labels.
-    cv::Mat refineBand(const cv::Mat& colour, const cv::Mat& W, const cv::Mat& fgBin, const cv::Mat& E, double s) {
+    cv::Mat refineBand(const cv::Mat& colour, const cv::Mat& prevColour, const cv::Mat& W, const cv::Mat& fgBin,
+                       const cv::Mat& E, const cv::Mat& backward, double s) {
         cv::Mat distIn, distOut, bgBin;
         cv::bitwise_not(fgBin, bgBin);
         cv::distanceTransform(fgBin, distIn, cv::DIST_L2, 3);
         cv::distanceTransform(bgBin, distOut, cv::DIST_L2, 3);
         const float band = float(std::max(1.0, m_p.bandPx * s));
         const float check = float(m_p.flowCheckPx * s);
+        const float reach = float(std::max(double(band), m_p.reachPx * s));
+        const cv::Mat movement = m_p.motionWeight > 0 || m_p.photoWeight > 0
+                                     ? movementEvidence(colour, prevColour, backward, E, fgBin, distOut, s)
+                                     : cv::Mat();
         cv::Mat prior;
         cv::GaussianBlur(W, prior, cv::Size(), std::max(0.5, 0.5 * band));
         const int w = W.cols, h = W.rows;
@@ -297,7 +488,7 @@ private:
                 int& n = node[std::size_t(y) * w + x];
                 if (border) n = -1;
                 else if (fg) n = distIn.at<float>(y, x) > b ? -2 : nodes++;
-                else n = distOut.at<float>(y, x) > b ? -1 : nodes++;
+                else n = distOut.at<float>(y, x) > std::max(b, reach) ? -1 : nodes++;
             }
         cv::Mat bin(h, w, CV_8U);
         for (int y = 0; y < h; ++y)
@@ -327,18 +518,36 @@ private:
         cv::detail::GCGraph<double> graph(nodes, 4 * nodes);
         std::vector<double> source(nodes, 0.0), sink(nodes, 0.0);
         const float alpha = 1e-4f;
-        for (int y = 0; y < h; ++y)
+        const PixelRect box = maskBounds(viewOf(fgBin));
+        const bool strips = !m_fgStrip.empty();
+        for (int y = 0; y < h; ++y) {
+            // Strip interpolation between the strips' centres.
+            const double u = strips ? double(y - box.y0) * m_p.colourStrips / std::max(1, box.height()) - 0.5 : 0.0;
+            const int k0 = std::clamp(int(std::floor(u)), 0, std::max(0, m_p.colourStrips - 1));
+            const int k1 = std::clamp(int(std::floor(u)) + 1, 0, std::max(0, m_p.colourStrips - 1));
+            const float t = float(std::clamp(u - std::floor(u), 0.0, 1.0));
             for (int x = 0; x < w; ++x) {
                 const int n = node[std::size_t(y) * w + x];
                 if (n < 0) continue;
                 graph.addVtx();
                 const int b = colourBin(colour.ptr<std::uint8_t>(y) + 3 * x);
-                const double pf = std::clamp(double(prior.at<float>(y, x)), 0.02, 0.98);
-                const double dFg = -std::log(m_fgHist[b] + alpha) - priorWeight * std::log(pf) - m_p.foregroundBias;
-                const double dBg = -std::log(m_bgHist[b] + alpha) - priorWeight * std::log(1.0 - pf);
+                const float fgP = strips ? (1 - t) * m_fgStrip[k0][b] + t * m_fgStrip[k1][b] : m_fgHist[b];
+                const float bgP = strips ? (1 - t) * m_bgStrip[k0][b] + t * m_bgStrip[k1][b] : m_bgHist[b];
+                double pf = std::clamp(double(prior.at<float>(y, x)), 0.02, 0.98);
+                if (m_p.priorDecayPx > 0 && W.at<float>(y, x) < 0.5f)  // outside: a prior that fades with distance
+                    pf = std::max(pf, 0.5 * std::exp(-distOut.at<float>(y, x) / (m_p.priorDecayPx * s)));
+                double dFg = -std::log(fgP + alpha) - priorWeight * std::log(pf) - m_p.foregroundBias;
+                if (!movement.empty()) {
+                    // Moving unlike the background speaks for the object only where the colour does
+                    // not speak against it: the flow of a fast leg bleeds onto the clay beside it.
+                    const float mv = movement.at<float>(y, x);
+                    if (mv < 0 || fgP > bgP) dFg -= mv;
+                }
+                const double dBg = -std::log(bgP + alpha) - priorWeight * std::log(1.0 - pf);
                 source[n] += dBg;  // cut when the pixel is background
                 sink[n] += dFg;
             }
+        }
         static const int dx[4] = {1, 0, 1, -1}, dy[4] = {0, 1, 1, 1};
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
@@ -489,6 +698,7 @@ private:
     double m_trackScale = 1.0;
     int m_reanchors = 0;
     std::vector<float> m_fgHist, m_bgHist;
+    std::vector<std::vector<float>> m_fgStrip, m_bgStrip;  // per strip of the object's box (colourStrips > 1)
 };
 
 }  // namespace
@@ -505,6 +715,15 @@ Expected<Image> segmentFirstFrame(ConstImageView frame, const PixelRect& rect,
     auto r = vision::segment({frame, rect, scribbles}, sp, progress);
     if (!r) return r.error();
     return std::move(r->mask);
+}
+
+Image spreadMask(ConstImageView mask, float px) {
+    Image out(mask.width(), mask.height(), 1, PixelType::U8);
+    cv::Mat in = toMat(mask), o = toMat(out.view());
+    const int r = int(std::lround(px));
+    if (r <= 0) in.copyTo(o);
+    else cv::dilate(in, o, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+    return out;
 }
 
 cv::Mat srgbBgr8(ConstImageView linear) {

@@ -51,6 +51,15 @@ struct PropagationParams {
     float growPx = 0.0f;        // the warped mask grows by this before the refinement (px)
     float foregroundBias = 2.5f; // subtracted from the foreground's data term (nats): > 0 keeps thin parts
     float colourRate = 0.0f;    // how fast the colour histograms follow the latest frames (0: the first frame's)
+    int colourStrips = 8;       // colour models per horizontal strip of the object's box (1: one for the whole object)
+    float reachPx = 30.0f;      // how far outside the warped mask the cut may add pixels (px; at least bandPx)
+    float priorDecayPx = 40.0f; // outside the warped mask the prior fades over this distance (px; 0: the band's blur only)
+    float motionWeight = 3.0f;  // evidence of moving unlike the background, per residual unit (0: off)
+    float motionFloorPx = 1.0f; // smallest residual against the background's motion that counts as moving (px)
+    float motionLocalPx = 50.0f; // reach of the local background motion (Gaussian σ, px; 0: the homography only)
+    float photoWeight = 6.0f;   // evidence of a pixel the background's motion explains (0: off)
+    float photoTolerance = 20.0f; // colour difference (sRGB codes) below which the background's motion explains a pixel
+    float edgeSpreadPx = 3.0f;  // the stored masks grow by this: the object takes its mixed edge pixels along (px)
     float flowCheckPx = 2.0f; // forward–backward error above which the flow is not trusted (px)
     bool tracker = false;     // re-anchor with CSRT (off by default: on tennis one re-anchor lost more than it saved)
     float driftIou = 0.2f;    // IoU of mask box and tracker box below which the flow has drifted
@@ -77,6 +86,15 @@ void visitFields(V& v, Self& p) {
     v.field("grow_px", p.growPx, Range{0.f, 20.f}, "Growth of the warped mask before the refinement (px)");
     v.field("foreground_bias", p.foregroundBias, Range{-10.f, 10.f}, "Bias of the band's data term towards the object (nats)");
     v.field("colour_rate", p.colourRate, Range{0.f, 1.f}, "How fast the colour models follow the latest frames");
+    v.field("colour_strips", p.colourStrips, Range{1, 32}, "Colour models per horizontal strip of the object's box (1: one model)");
+    v.field("reach_px", p.reachPx, Range{0.f, 200.f}, "How far outside the warped mask the cut may add pixels (px; at least band_px)");
+    v.field("prior_decay_px", p.priorDecayPx, Range{0.f, 500.f}, "Distance over which the prior fades outside the warped mask (px; 0: the band's blur only)");
+    v.field("motion_weight", p.motionWeight, Range{0.f, 20.f}, "Weight of the evidence that a pixel moves unlike the background (0: off)");
+    v.field("motion_floor_px", p.motionFloorPx, Range{0.1f, 50.f}, "Smallest residual against the background's motion that counts as moving (px)");
+    v.field("motion_local_px", p.motionLocalPx, Range{0.f, 500.f}, "Reach of the local background motion (px; 0: one homography)");
+    v.field("photo_weight", p.photoWeight, Range{0.f, 20.f}, "Weight of the evidence that the background's motion explains a pixel (0: off)");
+    v.field("photo_tolerance", p.photoTolerance, Range{1.f, 255.f}, "Colour difference (sRGB codes) below which the background's motion explains a pixel");
+    v.field("edge_spread_px", p.edgeSpreadPx, Range{0.f, 20.f}, "Growth of the stored masks over the object's edge (px; the propagation keeps the tight mask)");
     v.field("flow_check_px", p.flowCheckPx, Range{0.1f, 100.f}, "Forward-backward error above which the flow is not trusted (px)");
     v.field("tracker", p.tracker, "Re-anchor with a bounding-box tracker (CSRT) when the flow drifts");
     v.field("drift_iou", p.driftIou, Range{0.f, 1.f}, "Overlap of mask and tracker boxes below which the mask is re-anchored");
@@ -103,6 +121,10 @@ std::unique_ptr<MaskPropagator> makeFlowPropagator(const PropagationParams& para
 Expected<Image> segmentFirstFrame(ConstImageView frame, const PixelRect& rect,
                                   const std::vector<vision::Scribble>& scribbles, const PropagationParams& params,
                                   Progress& progress);
+
+/// The mask grown by `px` (a disc): what is stored and composited, so that an object moved or
+/// delayed takes its mixed edge pixels along instead of leaving their outline behind.
+Image spreadMask(ConstImageView mask, float px);
 
 /// Frame (linear float/half, 3–4 channels) as 8-bit sRGB BGR for OpenCV's colour models.
 cv::Mat srgbBgr8(ConstImageView linear);
