@@ -43,8 +43,19 @@ std::vector<Image> tennisFrames(int scale, int count) {
     return out;
 }
 
+// Arg 0: scale of the tennis frames (1: 960x512, 2: 1920x1024). Arg 1: 1 = the defaults, 0 = the
+// band cut alone (no strips, no movement evidence, no reach: the propagator before them), as a
+// baseline run side by side.
 void BM_Propagation(benchmark::State& state) {
     const int scale = int(state.range(0));
+    PropagationParams params;
+    if (state.range(1) == 0) {
+        params.colourStrips = 1;
+        params.motionWeight = 0;
+        params.photoWeight = 0;
+        params.reachPx = 0;
+        params.priorDecayPx = 0;
+    }
     const int count = 24;
     std::vector<Image> frames = fs::exists(tennisDir()) ? tennisFrames(scale, count) : std::vector<Image>{};
     Image mask0;
@@ -70,7 +81,7 @@ void BM_Propagation(benchmark::State& state) {
     SilentProgress progress;
     int frameCount = 0;
     for (auto _ : state) {
-        auto prop = makeFlowPropagator({});
+        auto prop = makeFlowPropagator(params);
         (void)prop->start(frames[0].view(), mask0.view());
         for (int i = 1; i < count; ++i) {
             auto m = prop->next(frames[i].view(), progress);
@@ -80,7 +91,7 @@ void BM_Propagation(benchmark::State& state) {
     }
     state.counters["fps"] = benchmark::Counter(frameCount, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Propagation)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Propagation)->Args({1, 1})->Args({1, 0})->Args({2, 1})->Args({2, 0})->Unit(benchmark::kMillisecond)->Iterations(1);
 
 struct Project {
     fs::path dir;

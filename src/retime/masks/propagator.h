@@ -11,13 +11,26 @@
 //       - DIS flow both ways between the crops (vision/flow.h); the mask of t−1 is warped onto t
 //         with the backward flow, W(q) = M_{t−1}(q + G(q)) (bilinear);
 //       - the forward–backward check marks where the flow cannot be trusted;
-//       - a band of ±bandPx (full-resolution px) around W's 0.5 boundary, widened where the check
-//         fails, is re-decided by GrabCut (cv::grabCut seeded with the mask: sure foreground
-//         inside the band, sure background outside it and on the crop's border), colour models
-//         learnt from this frame's own pixels;
-//       - the result is brought back to full size and thresholded at 0.5, and connected
-//         components that do not touch the warped interior are dropped.
-//  3. Re-anchoring: a bounding-box tracker (OpenCV contrib's CSRT) follows the object; when the
+//       - a graph cut re-decides a band of ±bandPx (full-resolution px) around W's 0.5
+//         boundary, widened where the check fails, and up to reachPx outside W; the rest of the
+//         crop keeps W's label. Its data term adds up, in nats:
+//           · colour: histograms per horizontal strip of the object's box (colourStrips), the
+//             object's from the first frame, the background's from the first frame mixed with
+//             this frame's ring around W — the head is told from the banner, the black shorts
+//             from the dark wall, the legs from the clay, each where they meet;
+//           · shape: W as a prior, fading with the distance outside W (priorDecayPx), so a part
+//             the warp lost can come back, and a bias for the object (foregroundBias);
+//           · movement: the flow's residual against the background's motion (a homography, or
+//             the local background flow where a plane does not fit it) speaks for the object
+//             where the colour agrees and the flow is trusted; a pixel whose colour the
+//             background's motion explains (photometric check) speaks for the background —
+//             pixel-exact where the flow of a fast leg bleeds onto the clay;
+//         and GrabCut's contrast-sensitive smoothness;
+//       - the result is brought back to full size (guided filter), thresholded at 0.5, and
+//         connected components that do not touch the warped interior are dropped.
+//     What is stored grows by edgeSpreadPx (spreadMask): the object takes its mixed edge
+//     pixels along; the propagation itself carries the tight mask.
+//  3. Re-anchoring (off by default, `tracker`): a bounding-box tracker (OpenCV contrib's CSRT) follows the object; when the
 //     box of the propagated mask overlaps the tracker's box by less than driftIou (IoU), the
 //     flow has drifted: the frame is segmented again with GrabCut inside the tracker's box, the
 //     warped mask giving the probable labels, and the tracker restarts from the new mask's box.
