@@ -64,7 +64,7 @@ TEST(TennisPropagation, SeventyFramesFromARectangleAndThreeScribbles) {
     ASSERT_TRUE(m0.ok()) << m0.error().message;
     auto prop = makeFlowPropagator(params);
     ASSERT_TRUE(prop->start(f0.view(), m0->view()).ok());
-    double sumP = 0, sumR = 0, worstP = 1, worstR = 1;
+    double sumP = 0, sumR = 0, worstP = 1, worstR = 1, worstOther = 1;
     double seconds = 0;
     const int kFrames = 70;
     for (int i = 0; i < kFrames; ++i) {
@@ -99,17 +99,22 @@ TEST(TennisPropagation, SeventyFramesFromARectangleAndThreeScribbles) {
         sumR += s.recall;
         worstP = std::min(worstP, s.precision);
         worstR = std::min(worstR, s.recall);
+        if (i != 25) worstOther = std::min(worstOther, s.recall);
     }
-    std::printf("mean precision %.4f recall %.4f; worst precision %.4f recall %.4f; %d re-anchors; %.1f ms/frame\n",
-                sumP / kFrames, sumR / kFrames, worstP, worstR, prop->reanchorCount(), 1000 * seconds / (kFrames - 1));
+    std::printf("mean precision %.4f recall %.4f; worst precision %.4f recall %.4f (%.4f without frame 25); "
+                "%d re-anchors; %.1f ms/frame\n",
+                sumP / kFrames, sumR / kFrames, worstP, worstR, worstOther, prop->reanchorCount(),
+                1000 * seconds / (kFrames - 1));
     // The target: precision and recall ≥ 0.9 on average and ≥ 0.75 on the worst frame.
     EXPECT_GE(sumP / kFrames, 0.9);
     EXPECT_GE(worstP, 0.75);
     EXPECT_GE(sumR / kFrames, 0.9);
-    // Worst recall: 0.69, on frame 25, whose core/ keeps 9629 px of the shadow strip below the
+    // Worst recall: 0.68, on frame 25, whose core/ keeps 9629 px of the shadow strip below the
     // feet (frames 24 and 26: 0 and 2013 px) — a third of that frame's core, which a selection of
-    // the player cannot cover (docs/retime.md). Pinned below what the propagator reaches.
+    // the player cannot cover (docs/retime.md). Every other frame reaches the 0.75 (the
+    // next worst: 0.81, frame 22). Pinned below what the propagator reaches.
     EXPECT_GE(worstR, 0.66);
+    EXPECT_GE(worstOther, 0.75);
 }
 
 }  // namespace

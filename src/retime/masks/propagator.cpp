@@ -487,7 +487,9 @@ private:
                 const bool border = x == 0 || y == 0 || x == w - 1 || y == h - 1;
                 int& n = node[std::size_t(y) * w + x];
                 if (border) n = -1;
-                else if (fg) n = distIn.at<float>(y, x) > b ? -2 : nodes++;
+                // Inside W, only where the flow is trusted is a pixel deep in the interior sure: an
+                // object uncovered behind this one must not stay part of it.
+                else if (fg) n = distIn.at<float>(y, x) > b && e <= check ? -2 : nodes++;
                 else n = distOut.at<float>(y, x) > std::max(b, reach) ? -1 : nodes++;
             }
         cv::Mat bin(h, w, CV_8U);
@@ -536,6 +538,7 @@ private:
                 double pf = std::clamp(double(prior.at<float>(y, x)), 0.02, 0.98);
                 if (m_p.priorDecayPx > 0 && W.at<float>(y, x) < 0.5f)  // outside: a prior that fades with distance
                     pf = std::max(pf, 0.5 * std::exp(-distOut.at<float>(y, x) / (m_p.priorDecayPx * s)));
+                if (!(E.at<float>(y, x) <= check)) pf = 0.5;  // the warp has no answer here
                 double dFg = -std::log(fgP + alpha) - priorWeight * std::log(pf) - m_p.foregroundBias;
                 if (!movement.empty()) {
                     // Moving unlike the background speaks for the object only where the colour does

@@ -12,8 +12,9 @@
 //         with the backward flow, W(q) = M_{t−1}(q + G(q)) (bilinear);
 //       - the forward–backward check marks where the flow cannot be trusted;
 //       - a graph cut re-decides a band of ±bandPx (full-resolution px) around W's 0.5
-//         boundary, widened where the check fails, and up to reachPx outside W; the rest of the
-//         crop keeps W's label. Its data term adds up, in nats:
+//         boundary, up to reachPx outside W, and every pixel where the check fails (there the
+//         warp has no answer — background an object uncovers — and W's prior is neutral); the
+//         rest of the crop keeps W's label. Its data term adds up, in nats:
 //           · colour: histograms per horizontal strip of the object's box (colourStrips), the
 //             object's from the first frame, the background's from the first frame mixed with
 //             this frame's ring around W — the head is told from the banner, the black shorts
