@@ -105,16 +105,17 @@ TEST(TennisPropagation, SeventyFramesFromARectangleAndThreeScribbles) {
                 "%d re-anchors; %.1f ms/frame\n",
                 sumP / kFrames, sumR / kFrames, worstP, worstR, worstOther, prop->reanchorCount(),
                 1000 * seconds / (kFrames - 1));
-    // The target: precision and recall ≥ 0.9 on average and ≥ 0.75 on the worst frame.
+    // The target: precision and recall ≥ 0.9 on average and ≥ 0.75 on the worst frame
+    // (measured: precision 0.992 / 0.942, recall 0.951 / 0.764).
     EXPECT_GE(sumP / kFrames, 0.9);
     EXPECT_GE(worstP, 0.75);
     EXPECT_GE(sumR / kFrames, 0.9);
-    // Worst recall: 0.68, on frame 25, whose core/ keeps 9629 px of the shadow strip below the
-    // feet (frames 24 and 26: 0 and 2013 px) — a third of that frame's core, which a selection of
-    // the player cannot cover (docs/retime.md). Every other frame reaches the 0.75 (the
-    // next worst: 0.81, frame 22). Pinned below what the propagator reaches.
-    EXPECT_GE(worstR, 0.66);
-    EXPECT_GE(worstOther, 0.75);
+    EXPECT_GE(worstR, 0.75);
+    // The worst frame is 25, whose core/ keeps 9629 px of the shadow strip below the feet
+    // (frames 24 and 26: 0 and 2013 px below y = 345), a third of that frame's core; it passes by
+    // the part of the shadow beside the foot the selection takes, which other settings do not
+    // (band_px 9 or 12: 0.70 / 0.75). Every other frame is above 0.80.
+    EXPECT_GE(worstOther, 0.80);
 }
 
 }  // namespace

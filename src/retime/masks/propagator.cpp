@@ -122,7 +122,7 @@ public:
 
         vision::DisFlowParams fp;
         fp.preset = m_p.flowPreset;
-        fp.boundaryRadiusPx = std::max(0, int(std::lround(8 * s)));
+        fp.boundaryRadiusPx = std::max(0, int(std::lround(m_p.flowBoundaryPx * s)));
         auto backward = vision::computeFlow(viewOf(static_cast<const cv::Mat&>(g1)), viewOf(static_cast<const cv::Mat&>(g0)), fp);
         if (!backward) return backward.error();
         auto forward = vision::computeFlow(viewOf(static_cast<const cv::Mat&>(g0)), viewOf(static_cast<const cv::Mat&>(g1)), fp);
@@ -367,8 +367,8 @@ private:
         const float away = float(2 * std::max(2.0, m_p.bandPx * s));  // clear of the object's flow
         bm.sample = (~fgBin) & (distOut > away);
         std::vector<cv::Point2f> from, to;
-        for (int y = 0; y < backward.rows; y += 2)
-            for (int x = 0; x < backward.cols; x += 2)
+        for (int y = 0; y < backward.rows; y += 3)
+            for (int x = 0; x < backward.cols; x += 3)
                 if (bm.sample.at<std::uint8_t>(y, x)) {
                     const cv::Vec2f g = backward.at<cv::Vec2f>(y, x);
                     from.emplace_back(float(x), float(y));
@@ -377,13 +377,22 @@ private:
         if (from.size() < 50) return false;
         bm.H = cv::findHomography(from, to, cv::RANSAC, std::max(0.5, 1.0 * s));
         if (bm.H.empty()) return false;
+        // The wide blur runs at a quarter of the size: the field is smooth by construction.
         cv::Mat w, ch[2];
         bm.sample.convertTo(w, CV_32F, 1.0 / 255.0);
         cv::split(backward, ch);
-        const double sigma = std::max(2.0, m_p.motionLocalPx * s);
-        cv::GaussianBlur(w, bm.weight, cv::Size(), sigma);
-        cv::GaussianBlur(ch[0].mul(w), bm.u, cv::Size(), sigma);
-        cv::GaussianBlur(ch[1].mul(w), bm.v, cv::Size(), sigma);
+        const int q = 4;
+        const cv::Size small(std::max(1, backward.cols / q), std::max(1, backward.rows / q));
+        const double sigma = std::max(1.0, m_p.motionLocalPx * s / q);
+        auto smooth = [&](const cv::Mat& m, cv::Mat& out) {
+            cv::Mat d;
+            cv::resize(m, d, small, 0, 0, cv::INTER_AREA);
+            cv::GaussianBlur(d, d, cv::Size(), sigma);
+            cv::resize(d, out, backward.size(), 0, 0, cv::INTER_LINEAR);
+        };
+        smooth(w, bm.weight);
+        smooth(ch[0].mul(w), bm.u);
+        smooth(ch[1].mul(w), bm.v);
         return true;
     }
 

@@ -54,7 +54,7 @@ struct PropagationParams {
     vision::DisPreset flowPreset = vision::DisPreset::Medium;
     int workSidePx = 320;     // long side of the reduced crop the refinement runs on
     int marginPx = 40;        // crop = object box grown by this (full-resolution px)
-    int bandPx = 6;           // half-width of the re-decided band (full-resolution px)
+    int bandPx = 10;          // half-width of the re-decided band (full-resolution px)
     int grabCutIterations = 2;  // re-anchoring's GrabCut
     float smoothness = 50.0f;   // γ of the band's graph cut (GrabCut's)
     float priorWeight = 2.0f;   // weight of the warped mask's −log prior against the colour term
@@ -73,7 +73,8 @@ struct PropagationParams {
     float motionLocalPx = 50.0f; // reach of the local background motion (Gaussian σ, px; 0: the homography only)
     float photoWeight = 6.0f;   // evidence of a pixel the background's motion explains (0: off)
     float photoTolerance = 20.0f; // colour difference (sRGB codes) below which the background's motion explains a pixel
-    float edgeSpreadPx = 3.0f;  // the stored masks grow by this: the object takes its mixed edge pixels along (px)
+    float edgeSpreadPx = 4.0f;  // the stored masks grow by this: the object takes its mixed edge pixels along (px)
+    float flowBoundaryPx = 0.0f; // reach of the flow's motion-boundary refinement (vision/flow.h; full-resolution px, 0: off)
     float flowCheckPx = 2.0f; // forward–backward error above which the flow is not trusted (px)
     bool tracker = false;     // re-anchor with CSRT (off by default: on tennis one re-anchor lost more than it saved)
     float driftIou = 0.2f;    // IoU of mask box and tracker box below which the flow has drifted
@@ -109,6 +110,7 @@ void visitFields(V& v, Self& p) {
     v.field("photo_weight", p.photoWeight, Range{0.f, 20.f}, "Weight of the evidence that the background's motion explains a pixel (0: off)");
     v.field("photo_tolerance", p.photoTolerance, Range{1.f, 255.f}, "Colour difference (sRGB codes) below which the background's motion explains a pixel");
     v.field("edge_spread_px", p.edgeSpreadPx, Range{0.f, 20.f}, "Growth of the stored masks over the object's edge (px; the propagation keeps the tight mask)");
+    v.field("flow_boundary_px", p.flowBoundaryPx, Range{0.f, 64.f}, "Reach of the flow's motion-boundary refinement (px; 0: off)");
     v.field("flow_check_px", p.flowCheckPx, Range{0.1f, 100.f}, "Forward-backward error above which the flow is not trusted (px)");
     v.field("tracker", p.tracker, "Re-anchor with a bounding-box tracker (CSRT) when the flow drifts");
     v.field("drift_iou", p.driftIou, Range{0.f, 1.f}, "Overlap of mask and tracker boxes below which the mask is re-anchored");
