@@ -44,8 +44,8 @@ std::vector<Image> tennisFrames(int scale, int count) {
 }
 
 // Arg 0: scale of the tennis frames (1: 960x512, 2: 1920x1024). Arg 1: 1 = the defaults, 0 = the
-// band cut alone (no strips, no movement evidence, no reach: the propagator before them), as a
-// baseline run side by side.
+// band cut alone with the earlier defaults (no strips, no movement evidence, no reach, band 6,
+// motion-boundary refinement 8 px), as a baseline run side by side.
 void BM_Propagation(benchmark::State& state) {
     const int scale = int(state.range(0));
     PropagationParams params;
@@ -55,6 +55,9 @@ void BM_Propagation(benchmark::State& state) {
         params.photoWeight = 0;
         params.reachPx = 0;
         params.priorDecayPx = 0;
+        params.bandPx = 6;
+        params.flowBoundaryPx = 8;
+        params.edgeSpreadPx = 0;
     }
     const int count = 24;
     std::vector<Image> frames = fs::exists(tennisDir()) ? tennisFrames(scale, count) : std::vector<Image>{};
