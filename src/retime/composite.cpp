@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <opencv2/core.hpp>
+
 #include "core/parallel.h"
 #include "retime/reconstruct/fill.h"
 #include "temporal/shutter_function.h"
@@ -191,7 +193,7 @@ Expected<ObjectLayer> RetimeScene::sampled(int o, int t, double tau, glm::vec2 s
     return L;
 }
 
-Expected<ObjectLayer> RetimeScene::shutterLayer(int o, int t, double tau, glm::vec2 shift, Progress&) {
+Expected<ObjectLayer> RetimeScene::shutterLayer(int o, int t, double tau, glm::vec2 shift, Progress& progress) {
     const RetimeObject& obj = m_d.objects[o];
     const std::vector<float> base = obj.shutter.weights.empty() ? std::vector<float>{1.0f} : obj.shutter.weights;
     const double rho = obj.shutter.naturalBlur ? objectSpeed(obj, t) : 1.0;
@@ -210,7 +212,16 @@ Expected<ObjectLayer> RetimeScene::shutterLayer(int o, int t, double tau, glm::v
             auto m = m_masks.mask(o, f);
             if (!m) return m.error();
             channels = (*fr)->channels();
-            layers.push_back(premultiplied((*fr)->view(), (*m)->view()));
+            Image layer = premultiplied((*fr)->view(), (*m)->view());
+            if (m_aligner && f != t) {  // each frame's layer moved to where the scene is in frame t
+                Image coverage;
+                auto aligned = m_aligner->align(layer.view(), f, t, &coverage, progress);
+                if (!aligned) return aligned.error();
+                // A pair the background motion cannot relate keeps its layer where it is rather
+                // than dropping out of the sum.
+                if (cv::countNonZero(toMat(coverage.view())) > 0) layer = std::move(*aligned);
+            }
+            layers.push_back(std::move(layer));
             s.weights.push_back(base[j] / sub);
         }
     for (const Image& l : layers) views.push_back(l.view());

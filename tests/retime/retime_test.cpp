@@ -478,3 +478,59 @@ TEST(RetimeCorrections, StrokesAndKeyframedLassosEditTheMasksOfTheirFrames) {
 
 }  // namespace
 }  // namespace tl::retime
+
+namespace tl::retime {
+namespace {
+
+using namespace test_scene;
+
+TEST(RetimeShutter, APanningCameraSumsTheWindowWhereTheSceneIsInTheOutputFrame) {
+    test::ScratchDir dir;
+    SampleSceneParams p;
+    p.width = 320;
+    p.height = 180;
+    p.frames = 12;
+    p.panPxPerFrame = 4.0f;
+    writeScene(dir, p);
+    nlohmann::json fields = projectWithTrueMasks({{"shutter", {{"weights", {1, 1, 1}}}}}, nlohmann::json::object());
+    const std::string path = dir.file("pan.json");
+    ASSERT_TRUE(saveDocument(path, "retime", fields).ok());
+    auto doc = loadDocument(path);
+    auto d = readRetimeDocument(*doc);
+    ASSERT_TRUE(d.ok()) << d.error().message;
+    auto clip = RetimeClip::open(*doc, *d);
+    ASSERT_TRUE(clip.ok());
+    SilentProgress progress;
+    auto masks = MaskSet::open(*doc, *d, **clip, true, progress);
+    ASSERT_TRUE(masks.ok());
+    RetimeScene scene(*d, **clip, *masks);
+    BackgroundAligner aligner(scene, false);
+    scene.setAligner(&aligner);
+    const int t = 4;
+    auto layer = scene.layer(0, t, progress);
+    ASSERT_TRUE(layer.ok()) << layer.error().message;
+    const Image alpha = layer->alphaImage();
+    // The truth: the camera of frame t seeing the disc at times t − 1, t, t + 1 (B left out).
+    std::vector<SampleFrame> truth;
+    for (int j = t - 1; j <= t + 1; ++j) truth.push_back(renderSampleScene(p, t, j, j, true, false));
+    double alphaError = 0, alphaSum = 0, unalignedError = 0;
+    for (int y = 0; y < p.height; ++y)
+        for (int x = 0; x < p.width; ++x) {
+            double want = 0, unaligned = 0;
+            for (int j = 0; j < 3; ++j) {
+                want += truth[j].maskA.at<std::uint8_t>(x, y) / 255.0 / 3.0;
+                unaligned += (*masks->mask(0, t - 1 + j))->at<std::uint8_t>(x, y) / 255.0 / 3.0;
+            }
+            alphaError += std::abs(alpha.at<float>(x, y) - want);
+            unalignedError += std::abs(unaligned - want);
+            alphaSum += want;
+        }
+    // Relative L1 error of the summed alpha; the unaligned sum is smeared by the pan (4 px a frame).
+    std::printf("alpha error: aligned %.4f, unaligned %.4f (relative L1)\n", alphaError / alphaSum,
+                unalignedError / alphaSum);
+    EXPECT_LT(alphaError / alphaSum, 0.02);
+    EXPECT_GT(unalignedError / alphaSum, 0.1);
+}
+
+}  // namespace
+}  // namespace tl::retime
