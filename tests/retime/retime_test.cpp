@@ -495,19 +495,12 @@ TEST(RetimeShutter, APanningCameraSumsTheWindowWhereTheSceneIsInTheOutputFrame) 
     nlohmann::json fields = projectWithTrueMasks({{"shutter", {{"weights", {1, 1, 1}}}}}, nlohmann::json::object());
     const std::string path = dir.file("pan.json");
     ASSERT_TRUE(saveDocument(path, "retime", fields).ok());
-    auto doc = loadDocument(path);
-    auto d = readRetimeDocument(*doc);
-    ASSERT_TRUE(d.ok()) << d.error().message;
-    auto clip = RetimeClip::open(*doc, *d);
-    ASSERT_TRUE(clip.ok());
+    auto o = open(path);
+    BackgroundAligner aligner(*o->scene, false);
+    o->scene->setAligner(&aligner);
     SilentProgress progress;
-    auto masks = MaskSet::open(*doc, *d, **clip, true, progress);
-    ASSERT_TRUE(masks.ok());
-    RetimeScene scene(*d, **clip, *masks);
-    BackgroundAligner aligner(scene, false);
-    scene.setAligner(&aligner);
     const int t = 4;
-    auto layer = scene.layer(0, t, progress);
+    auto layer = o->scene->layer(0, t, progress);
     ASSERT_TRUE(layer.ok()) << layer.error().message;
     const Image alpha = layer->alphaImage();
     // The truth: the camera of frame t seeing the disc at times t − 1, t, t + 1 (B left out).
@@ -519,7 +512,7 @@ TEST(RetimeShutter, APanningCameraSumsTheWindowWhereTheSceneIsInTheOutputFrame) 
             double want = 0, unaligned = 0;
             for (int j = 0; j < 3; ++j) {
                 want += truth[j].maskA.at<std::uint8_t>(x, y) / 255.0 / 3.0;
-                unaligned += (*masks->mask(0, t - 1 + j))->at<std::uint8_t>(x, y) / 255.0 / 3.0;
+                unaligned += (*o->masks->mask(0, t - 1 + j))->at<std::uint8_t>(x, y) / 255.0 / 3.0;
             }
             alphaError += std::abs(alpha.at<float>(x, y) - want);
             unalignedError += std::abs(unaligned - want);
