@@ -419,6 +419,7 @@ private:
                     double r = cv::norm(q - bm.homography(x, y));
                     cv::Point2d l;
                     if (bm.local(x, y, l)) r = std::min(r, cv::norm(q - l));
+                    if (!std::isfinite(r)) r = 0;  // a degenerate homography at this pixel
                     evidence.at<float>(y, x) = float(r / s);
                     if (bm.sample.at<std::uint8_t>(y, x)) bgResidual.push_back(float(r / s));
                 }
@@ -436,6 +437,7 @@ private:
         }
         if (m_p.photoWeight > 0) {
             auto difference = [&](int x, int y, const cv::Point2d& from) {
+                if (!(std::abs(from.x) < 1e6 && std::abs(from.y) < 1e6)) return 255.0f;
                 const int ix = int(std::floor(from.x)), iy = int(std::floor(from.y));
                 if (ix < 0 || iy < 0 || ix + 1 >= prevColour.cols || iy + 1 >= prevColour.rows) return 255.0f;
                 const float fx = float(from.x - ix), fy = float(from.y - iy);
@@ -467,9 +469,10 @@ private:
         return evidence;
     }
 
-    /// A graph cut in the band around the warped boundary of the reduced crop: data term the
-    /// colour histograms plus the warped mask as a prior, GrabCut's contrast-sensitive smoothness.
-    /// Returns 0/1 labels.
+    /// The graph cut of the reduced crop (the header's step 2): nodes in the band around the
+    /// warped boundary, within the reach outside it and wherever the flow check fails; data term
+    /// colour per strip, the warped mask as a fading prior and the movement evidence; GrabCut's
+    /// contrast-sensitive smoothness. Returns 0/1 labels.
     cv::Mat refineBand(const cv::Mat& colour, const cv::Mat& prevColour, const cv::Mat& W, const cv::Mat& fgBin,
                        const cv::Mat& E, const cv::Mat& backward, double s) {
         cv::Mat distIn, distOut, bgBin;
