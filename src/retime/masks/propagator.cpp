@@ -16,7 +16,6 @@ namespace tl::retime {
 namespace {
 
 cv::Rect toCv(const PixelRect& r) { return {r.x0, r.y0, r.width(), r.height()}; }
-PixelRect fromCv(const cv::Rect& r) { return {r.x, r.y, r.x + r.width, r.y + r.height}; }
 
 double iou(const cv::Rect& a, const cv::Rect& b) {
     const double inter = (a & b).area();
@@ -249,11 +248,19 @@ private:
             }
         }
         if (nf < 50 || nb < 50) return;
-        if (m_fgHist.empty() || rate >= 1.0f) learnStrips(colour, area, b, fg, bg);
-        if (m_fgHist.empty() || rate >= 1.0f) { m_fgHist.assign(4096, 0.f); m_bgHist.assign(4096, 0.f); rate = 1.0f; }
         for (int i = 0; i < 4096; ++i) {
-            m_fgHist[i] = (1 - rate) * m_fgHist[i] + rate * float(hf[i] / nf);
-            m_bgHist[i] = (1 - rate) * m_bgHist[i] + rate * float(hb[i] / nb);
+            hf[i] = float(hf[i] / nf);
+            hb[i] = float(hb[i] / nb);
+        }
+        if (m_fgHist.empty() || rate >= 1.0f) {
+            learnStrips(colour, area, b, fg, bg, hf, hb);
+            m_fgHist.assign(4096, 0.f);
+            m_bgHist.assign(4096, 0.f);
+            rate = 1.0f;
+        }
+        for (int i = 0; i < 4096; ++i) {
+            m_fgHist[i] = (1 - rate) * m_fgHist[i] + rate * hf[i];
+            m_bgHist[i] = (1 - rate) * m_bgHist[i] + rate * hb[i];
         }
     }
 
@@ -283,63 +290,58 @@ private:
         }
         strips = std::move(out);
     }
-    void learnStrips(const cv::Mat& colour, const cv::Rect& area, const PixelRect& b, const cv::Mat& fg, const cv::Mat& bg) {
+    /// The strips from the first frame's pixels (fg / bg as learnColours picks them); a strip
+    /// with too few pixels takes the whole object's (background's) histogram `wholeFg` (`wholeBg`).
+    void learnStrips(const cv::Mat& colour, const cv::Rect& area, const PixelRect& b, const cv::Mat& fg, const cv::Mat& bg,
+                     const std::vector<float>& wholeFg, const std::vector<float>& wholeBg) {
         const int k = m_p.colourStrips;
         if (k <= 1) return;
         m_fgStrip.assign(k, std::vector<float>(4096, 0.f));
         m_bgStrip.assign(k, std::vector<float>(4096, 0.f));
         std::vector<double> nf(k, 0), nb(k, 0);
-        std::vector<float> gf(4096, 0.f), gb(4096, 0.f);
-        double tf = 0, tb = 0;
         for (int y = 0; y < area.height; ++y) {
             const int i = stripOf(area.y + y, b.y0, b.height());
             const std::uint8_t* c = colour.ptr<std::uint8_t>(area.y + y) + 3 * area.x;
             for (int x = 0; x < area.width; ++x) {
                 const int bin = colourBin(c + 3 * x);
-                if (fg.at<std::uint8_t>(y, x)) { m_fgStrip[i][bin] += 1; ++nf[i]; gf[bin] += 1; ++tf; }
-                else if (!bg.at<std::uint8_t>(y, x)) { m_bgStrip[i][bin] += 1; ++nb[i]; gb[bin] += 1; ++tb; }
+                if (fg.at<std::uint8_t>(y, x)) { m_fgStrip[i][bin] += 1; ++nf[i]; }
+                else if (!bg.at<std::uint8_t>(y, x)) { m_bgStrip[i][bin] += 1; ++nb[i]; }
             }
         }
-        for (auto& v : gf) v = float(v / std::max(1.0, tf));
-        for (auto& v : gb) v = float(v / std::max(1.0, tb));
-        normalizeStrips(m_fgStrip, nf, gf);
-        normalizeStrips(m_bgStrip, nb, gb);
-    }
-
-    /// The strips' background from this frame's ring around the warped mask, as below.
-    void learnLocalStrips(const cv::Mat& colour, const cv::Mat& ringMask, const PixelRect& box) {
-        const int k = m_p.colourStrips;
-        std::vector<std::vector<float>> h(k, std::vector<float>(4096, 0.f));
-        std::vector<double> n(k, 0);
-        for (int y = 0; y < colour.rows; ++y) {
-            const int i = stripOf(y, box.y0, box.height());
-            for (int x = 0; x < colour.cols; ++x)
-                if (ringMask.at<std::uint8_t>(y, x)) { h[i][colourBin(colour.ptr<std::uint8_t>(y) + 3 * x)] += 1; ++n[i]; }
-        }
-        for (int i = 0; i < k; ++i) {
-            if (n[i] < 30) continue;
-            for (int c = 0; c < 4096; ++c) m_bgStrip[i][c] = 0.5f * m_bgStrip[i][c] + 0.5f * float(h[i][c] / n[i]);
-        }
+        normalizeStrips(m_fgStrip, nf, wholeFg);
+        normalizeStrips(m_bgStrip, nb, wholeBg);
     }
 
     /// The background histogram from this frame's ring around the warped mask (between 2 and 5
     /// band widths out): the clay beside the legs, the wall beside the shorts.
+    /// (With strips, each strip's background is updated from its part of the same ring.)
     void learnLocalBackground(const cv::Mat& colour, const cv::Mat& fgBin, double s) {
         const int band = std::max(1, int(std::lround(m_p.bandPx * s)));
         cv::Mat inner, outer;
         cv::dilate(fgBin, inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(4 * band + 1, 4 * band + 1)));
         cv::dilate(fgBin, outer, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(10 * band + 1, 10 * band + 1)));
+        const int k = int(m_bgStrip.size());
+        const PixelRect box = maskBounds(viewOf(fgBin));
         std::vector<float> hb(4096, 0.f);
+        std::vector<std::vector<float>> hs(k, std::vector<float>(4096, 0.f));
+        std::vector<double> ns(k, 0);
         double nb = 0;
-        for (int y = 0; y < colour.rows; ++y)
+        for (int y = 0; y < colour.rows; ++y) {
+            const int strip = k > 0 ? stripOf(y, box.y0, box.height()) : 0;
             for (int x = 0; x < colour.cols; ++x)
                 if (outer.at<std::uint8_t>(y, x) && !inner.at<std::uint8_t>(y, x)) {
-                    hb[colourBin(colour.ptr<std::uint8_t>(y) + 3 * x)] += 1;
+                    const int bin = colourBin(colour.ptr<std::uint8_t>(y) + 3 * x);
+                    hb[bin] += 1;
                     ++nb;
+                    if (k > 0) { hs[strip][bin] += 1; ++ns[strip]; }
                 }
+        }
         if (nb < 100 || m_bgHist.empty()) return;
         for (int i = 0; i < 4096; ++i) m_bgHist[i] = 0.5f * m_bgHist[i] + 0.5f * float(hb[i] / nb);
-        if (!m_fgStrip.empty()) learnLocalStrips(colour, outer & ~inner, maskBounds(viewOf(fgBin)));
+        for (int i = 0; i < k; ++i) {
+            if (ns[i] < 30) continue;
+            for (int c = 0; c < 4096; ++c) m_bgStrip[i][c] = 0.5f * m_bgStrip[i][c] + 0.5f * float(hs[i][c] / ns[i]);
+        }
     }
 
     /// The background's motion on the reduced crop, from the backward flow outside the warped
