@@ -30,18 +30,11 @@ SampleSceneParams smallScene(float pan = 0.0f) {
 /// The mismatch masks of a project's output frames, from the engine's own compositing.
 std::vector<Image> mismatches(const std::string& project, int first, int last) {
     std::vector<Image> out;
-    auto doc = loadDocument(project);
-    EXPECT_TRUE(doc.ok());
-    auto d = readRetimeDocument(*doc);
-    EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
-    auto clip = RetimeClip::open(*doc, *d);
-    EXPECT_TRUE(clip.ok());
+    auto o = openProject(project, true);
+    RetimeScene& scene = *o->scene;
+    BackgroundAligner aligner(scene, o->d.staticCamera);
+    if (!o->d.staticCamera) scene.setAligner(&aligner);
     SilentProgress progress;
-    auto masks = MaskSet::open(*doc, *d, **clip, true, progress);
-    EXPECT_TRUE(masks.ok());
-    RetimeScene scene(*d, **clip, *masks);
-    BackgroundAligner aligner(scene, d->staticCamera);
-    if (!d->staticCamera) scene.setAligner(&aligner);
     for (int t = first; t <= last; ++t) {
         auto c = scene.composite(t, progress);
         EXPECT_TRUE(c.ok());

@@ -39,33 +39,6 @@ Expected<RetimeDocument> parse(const std::string& text) {
     return readRetimeDocument(*doc);
 }
 
-/// The engine's objects for a project (masks must exist).
-struct Opened {
-    LoadedDocument doc;
-    RetimeDocument d;
-    std::unique_ptr<RetimeClip> clip;
-    std::optional<MaskSet> masks;
-    std::unique_ptr<RetimeScene> scene;
-};
-std::unique_ptr<Opened> open(const std::string& project) {
-    auto o = std::make_unique<Opened>();
-    auto doc = loadDocument(project);
-    EXPECT_TRUE(doc.ok());
-    o->doc = *doc;
-    auto d = readRetimeDocument(o->doc);
-    EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
-    o->d = *d;
-    auto clip = RetimeClip::open(o->doc, o->d);
-    EXPECT_TRUE(clip.ok());
-    o->clip = std::move(*clip);
-    SilentProgress progress;
-    auto masks = MaskSet::open(o->doc, o->d, *o->clip, false, progress);
-    EXPECT_TRUE(masks.ok()) << (masks.ok() ? "" : masks.error().message);
-    o->masks.emplace(std::move(*masks));
-    o->scene = std::make_unique<RetimeScene>(o->d, *o->clip, *o->masks);
-    return o;
-}
-
 TEST(RetimeDocument, MalformedFieldsNameTheFileAndPointer) {
     auto bad = [](const std::string& objects, const std::string& rest = "") {
         auto r = parse(R"({"timelight": 1, "mode": "retime", "input": {"path": "clip.mp4"}, "objects": )" + objects + rest + "}");
@@ -121,7 +94,7 @@ TEST(RetimeCompositing, OrderDecidesWhoIsInFront) {
     const SampleFrame truth = renderSampleScene(p, 2, 2, 2);
     for (const char* front : {"a", "b"}) {
         fields["order"] = {front};
-        auto o = open(writeProject(dir, fields));
+        auto o = openProject(writeProject(dir, fields));
         auto c = o->scene->composite(2, progress);
         ASSERT_TRUE(c.ok());
         // The centre of the disc shows the disc when A is in front, the square's (moved) pixel when B is.
@@ -139,7 +112,7 @@ TEST(RetimeCompositing, RemovedObjectLeavesAHoleThatIsFilledFromOtherFrames) {
     writeScene(dir, p);
     nlohmann::json fields = projectWithTrueMasks({{"removed", true}}, {});
     fields["static_camera"] = true;
-    auto o = open(writeProject(dir, fields));
+    auto o = openProject(writeProject(dir, fields));
     SilentProgress progress;
     BackgroundAligner aligner(*o->scene, true);
     Image holes;
@@ -162,7 +135,7 @@ TEST(RetimeFills, AnchorsWithOneTranslationEqualAPatchCopy) {
     test::ScratchDir dir;
     const SampleSceneParams p = tinyScene();
     writeScene(dir, p);
-    auto o = open(writeProject(dir, projectWithTrueMasks({}, {})));
+    auto o = openProject(writeProject(dir, projectWithTrueMasks({}, {})));
     SilentProgress progress;
     Image region(p.width, p.height, 1, PixelType::U8);
     for (int y = 90; y < 120; ++y)
@@ -193,7 +166,7 @@ TEST(RetimeFills, FlowPropagationMovesThePatchRegionWithTheContent) {
     SampleSceneParams p = tinyScene();
     p.panPxPerFrame = 3.0f;  // the background moves 3 px left per frame
     writeScene(dir, p);
-    auto o = open(writeProject(dir, projectWithTrueMasks({}, {})));
+    auto o = openProject(writeProject(dir, projectWithTrueMasks({}, {})));
     SilentProgress progress;
     Fill f;
     f.kind = FillKind::Patch;
@@ -219,7 +192,7 @@ TEST(RetimeDrag, ADragAlongTheMotionGivesTheShiftAndSpeed) {
     test::ScratchDir dir;
     const SampleSceneParams p = tinyScene();
     writeScene(dir, p);
-    auto o = open(writeProject(dir, projectWithTrueMasks({}, {})));
+    auto o = openProject(writeProject(dir, projectWithTrueMasks({}, {})));
     SilentProgress progress;
     const glm::vec2 v = sampleObjectB(p, 5) - sampleObjectB(p, 4);  // B: constant velocity
     const DragSample one[] = {{3, 3.0f * v}};
@@ -281,7 +254,7 @@ TEST(RetimeMasks, SegmentFillsTheCacheAndRenderUsesIt) {
     ASSERT_TRUE(segment.run({project, "--quiet"}, progress).ok());
     // Every propagated mask covers the disc: IoU with the truth (grown by the edge spread, as
     // stored) ≥ 0.9 on every frame.
-    auto o = open(project);
+    auto o = openProject(project);
     for (int f = 0; f <= 8; ++f) {
         auto m = o->masks->mask(0, f);
         ASSERT_TRUE(m.ok());
@@ -380,23 +353,16 @@ TEST(RetimeShutter, ABoxShutterAveragesTheObjectOverItsWindowAndNaturalBlurFollo
     fields["static_camera"] = true;
     const std::string path = dir.file("shutter.json");
     ASSERT_TRUE(saveDocument(path, "retime", fields).ok());
-    auto doc = loadDocument(path);
-    ASSERT_TRUE(doc.ok());
-    auto d = readRetimeDocument(*doc);
-    ASSERT_TRUE(d.ok()) << d.error().message;
-    auto clip = RetimeClip::open(*doc, *d);
-    ASSERT_TRUE(clip.ok());
+    auto o = openProject(path);
+    RetimeScene& scene = *o->scene;
     SilentProgress progress;
-    auto masks = MaskSet::open(*doc, *d, **clip, true, progress);
-    ASSERT_TRUE(masks.ok());
-    RetimeScene scene(*d, **clip, *masks);
     auto box = scene.layer(1, 4, progress);
     ASSERT_TRUE(box.ok()) << box.error().message;
     auto fast = scene.layer(2, 3, progress);  // τ = 6, ρ = 2: samples at τ ± 0.5 → frames 6 and 7
     ASSERT_TRUE(fast.ok()) << fast.error().message;
     const Image a = box->alphaImage(), b = fast->alphaImage();
     std::vector<FramePtr> m;
-    for (int f = 3; f <= 7; ++f) m.push_back(*masks->mask(1, f));
+    for (int f = 3; f <= 7; ++f) m.push_back(*o->masks->mask(1, f));
     double worstBox = 0, worstFast = 0, sumBox = 0;
     for (int y = 0; y < p.height; ++y)
         for (int x = 0; x < p.width; ++x) {
@@ -495,7 +461,7 @@ TEST(RetimeShutter, APanningCameraSumsTheWindowWhereTheSceneIsInTheOutputFrame) 
     nlohmann::json fields = projectWithTrueMasks({{"shutter", {{"weights", {1, 1, 1}}}}}, nlohmann::json::object());
     const std::string path = dir.file("pan.json");
     ASSERT_TRUE(saveDocument(path, "retime", fields).ok());
-    auto o = open(path);
+    auto o = openProject(path);
     BackgroundAligner aligner(*o->scene, false);
     o->scene->setAligner(&aligner);
     SilentProgress progress;

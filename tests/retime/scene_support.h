@@ -3,6 +3,8 @@
 // its true masks (8-bit PNG sequences) and helpers to render projects over it and read the
 // output back.
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -10,6 +12,8 @@
 #include "core/document/document.h"
 #include "core/document/mode_registry.h"
 #include "core/io/image_io.h"
+#include "retime/composite.h"
+#include "retime/masks/mask_store.h"
 #include "retime/render.h"
 #include "retime/sample_scene.h"
 #include "support/test_support.h"
@@ -39,6 +43,34 @@ inline nlohmann::json projectWithTrueMasks(nlohmann::json a, nlohmann::json b, c
     b["id"] = "b";
     b["masks"] = {{"path", stem + "_b.####.png"}};
     return {{"input", {{"path", stem + ".####.exr"}, {"color_space", "linear"}}}, {"objects", {a, b}}};
+}
+
+/// The engine's objects for a project: document, clip, masks (propagated first unless
+/// noPrepare) and the scene.
+struct OpenedProject {
+    LoadedDocument doc;
+    RetimeDocument d;
+    std::unique_ptr<RetimeClip> clip;
+    std::optional<MaskSet> masks;
+    std::unique_ptr<RetimeScene> scene;
+};
+inline std::unique_ptr<OpenedProject> openProject(const std::string& project, bool noPrepare = false) {
+    auto o = std::make_unique<OpenedProject>();
+    auto doc = loadDocument(project);
+    EXPECT_TRUE(doc.ok());
+    o->doc = *doc;
+    auto d = readRetimeDocument(o->doc);
+    EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().message);
+    o->d = *d;
+    auto clip = RetimeClip::open(o->doc, o->d);
+    EXPECT_TRUE(clip.ok());
+    o->clip = std::move(*clip);
+    SilentProgress progress;
+    auto masks = MaskSet::open(o->doc, o->d, *o->clip, noPrepare, progress);
+    EXPECT_TRUE(masks.ok()) << (masks.ok() ? "" : masks.error().message);
+    o->masks.emplace(std::move(*masks));
+    o->scene = std::make_unique<RetimeScene>(o->d, *o->clip, *o->masks);
+    return o;
 }
 
 inline Status renderProject(const std::string& project, const std::string& out, RenderOptions o = {}) {
