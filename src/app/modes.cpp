@@ -1,5 +1,7 @@
 #include "app/modes.h"
 
+#include "app/editing/edit_model.h"
+
 #include <QFileInfo>
 
 #include "core/io/frame_source.h"
@@ -29,6 +31,7 @@ const StudioMode* studioMode(const QString& id) {
 
 QString pageForDocumentMode(const QString& documentMode) {
     if (documentMode == "mix") return "shutter";
+    if (const editing::EditorSpec* spec = editing::editorSpec(documentMode); spec && !spec->page.isEmpty()) return spec->page;
     return studioMode(documentMode) ? documentMode : QString();
 }
 

@@ -1,6 +1,7 @@
 #include "app/project_view.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QComboBox>
 #include <QCryptographicHash>
 #include <QDir>
@@ -19,7 +20,11 @@
 #include "app/modes.h"
 #include "app/preferences.h"
 #include "app/project.h"
-#include "app/properties_panel.h"
+#include "app/editing/edit_session.h"
+#include "app/editing/inspector.h"
+#include "app/editing/keyframe_lanes.h"
+#include "app/editing/outliner.h"
+#include "app/editing/viewport_tools.h"
 #include "app/timeline.h"
 #include "app/viewport.h"
 #include "core/color/transfer.h"
@@ -48,21 +53,49 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     m_timeline = new Timeline;
     centreColumn->addWidget(m_timeline);
     split->addWidget(centre);
+    m_session = new editing::EditSession(m_project.get(), this);
+    m_tools = new editing::ViewportTools(m_viewport, m_session, this);
+    m_lanes = new editing::KeyframeLanes(m_session, m_timeline);
+    m_timeline->addRow(m_lanes);
 
     auto* side = new QWidget;
     side->setObjectName("propertiesSide");
     auto* sideColumn = new QVBoxLayout(side);
     sideColumn->setContentsMargins(0, 0, 0, 0);
     sideColumn->setSpacing(0);
-    auto* sideTitle = new QLabel("  Properties");
+    auto* sideSplit = new QSplitter(Qt::Vertical);
+    sideSplit->setChildrenCollapsible(false);
+    if (m_session->spec()) {
+        auto* outlinerBox = new QWidget;
+        auto* outlinerColumn = new QVBoxLayout(outlinerBox);
+        outlinerColumn->setContentsMargins(0, 0, 0, 0);
+        outlinerColumn->setSpacing(0);
+        auto* outlinerTitle = new QLabel("  Outliner");
+        outlinerTitle->setObjectName("panelTitle");
+        outlinerColumn->addWidget(outlinerTitle);
+        m_outliner = new editing::Outliner(m_session);
+        m_outliner->setFrameShape(QFrame::NoFrame);
+        outlinerColumn->addWidget(m_outliner, 1);
+        sideSplit->addWidget(outlinerBox);
+    }
+    auto* inspectorBox = new QWidget;
+    auto* inspectorColumn = new QVBoxLayout(inspectorBox);
+    inspectorColumn->setContentsMargins(0, 0, 0, 0);
+    inspectorColumn->setSpacing(0);
+    auto* sideTitle = new QLabel("  Inspector");
     sideTitle->setObjectName("panelTitle");
-    sideColumn->addWidget(sideTitle);
-    m_properties = new PropertiesPanel(m_project.get());
+    inspectorColumn->addWidget(sideTitle);
+    m_inspector = new editing::Inspector(m_project.get(), m_session);
     m_propertiesScroll = new QScrollArea;
-    m_propertiesScroll->setWidget(m_properties);
+    m_propertiesScroll->setWidget(m_inspector);
     m_propertiesScroll->setWidgetResizable(true);
+    // The fields fit the column (they wrap and shrink); a sideways scroll bar would hide them.
+    m_propertiesScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     m_propertiesScroll->setFrameShape(QFrame::NoFrame);
-    sideColumn->addWidget(m_propertiesScroll, 1);
+    inspectorColumn->addWidget(m_propertiesScroll, 1);
+    sideSplit->addWidget(inspectorBox);
+    if (m_outliner) sideSplit->setSizes({240, 420});
+    sideColumn->addWidget(sideSplit, 1);
     m_info = new QLabel;
     m_info->setWordWrap(true);
     m_info->setObjectName("inputInfo");
@@ -85,7 +118,11 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     mono.setPointSizeF(8.5);
     m_readout->setFont(mono);
     m_readout->setObjectName("pixelReadout");
-    footerRow->addWidget(m_readout, 1);
+    m_hint = new QLabel;
+    m_hint->setObjectName("toolHint");
+    m_hint->setText(m_tools->hint());
+    footerRow->addWidget(m_hint, 3);
+    footerRow->addWidget(m_readout, 2);
     auto* zoomLabel = new QLabel;
     zoomLabel->setFont(mono);
     footerRow->addWidget(zoomLabel);
@@ -94,12 +131,19 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     connect(m_viewport, &Viewport::readoutChanged, this, [this](const QString& t) { m_readout->setText(t.isEmpty() ? " " : t); });
     connect(m_viewport, &Viewport::zoomChanged, zoomLabel, [zoomLabel](double z) { zoomLabel->setText(QString("%1%").arg(z * 100, 0, 'f', z < 0.1 ? 1 : 0)); });
     connect(m_timeline, &Timeline::frameChanged, this, &ProjectView::showFrame);
+    connect(m_timeline, &Timeline::frameChanged, m_session, [this](int f) { m_session->setFrame(f); });
+    connect(m_tools, &editing::ViewportTools::hintChanged, m_hint, &QLabel::setText);
+    connect(m_session, &editing::EditSession::viewStateChanged, this, [this] {
+        // Hiding or showing an item changes what the preview renders.
+        if (canRender() && m_session->previewRoot() != m_lastPreviewRoot) m_renderDebounce.start();
+    });
     connect(m_project.get(), &Project::changed, this, &ProjectView::documentChanged);
     connect(m_project.get(), &Project::modifiedChanged, this, &ProjectView::titleChanged);
     connect(m_project.get(), &Project::pathChanged, this, &ProjectView::titleChanged);
 
     m_renderDebounce.setSingleShot(true);
-    m_renderDebounce.setInterval(500);
+    // At once: the next event-loop turn, so several edits of one gesture make one render.
+    m_renderDebounce.setInterval(0);
     connect(&m_renderDebounce, &QTimer::timeout, this, &ProjectView::renderPreview);
     connect(m_jobs, &JobRunner::finished, this, [this] {
         if (m_previewQueued && !m_jobs->isRunning()) m_renderDebounce.start(0);
@@ -135,19 +179,39 @@ void ProjectView::buildToolBar() {
     };
     m_toolBar->addWidget(new QLabel("  View "));
     m_compare = new QComboBox;
-    m_compare->addItems({"A  input", "B  render", "A | B  side by side"});
-    m_compare->setToolTip("What the viewer shows (keys A, B, S; T toggles A and B)");
+    m_compare->addItems({"A  input", "B  render", "A | B  side by side", "A / B  split wipe"});
+    m_compare->setToolTip("What the viewer shows (keys A, Shift+B, S, W; T toggles A and B)");
     connect(m_compare, &QComboBox::currentIndexChanged, this, [this](int i) {
-        m_viewport->setCompare(i == 0 ? Viewport::Compare::A : i == 1 ? Viewport::Compare::B : Viewport::Compare::SideBySide);
+        static const Viewport::Compare modes[] = {Viewport::Compare::A, Viewport::Compare::B, Viewport::Compare::SideBySide,
+                                                  Viewport::Compare::Wipe};
+        m_viewport->setCompare(modes[std::clamp(i, 0, 3)]);
     });
     m_toolBar->addWidget(m_compare);
+    m_toolBar->addSeparator();
+    // The viewport tools this page offers, one active at a time (their keys work in the viewer).
+    auto* tools = new QActionGroup(this);
+    tools->setExclusive(true);
+    static const char* titles[] = {"Select", "Rectangle", "Brush", "Erase", "Pen", "Lasso", "Hand"};
+    for (editing::ToolId t : m_tools->availableTools()) {
+        auto* a = new QAction(titles[int(t)], tools);
+        a->setCheckable(true);
+        a->setChecked(t == m_tools->tool());
+        a->setObjectName(QString("tool-") + editing::toolName(t));
+        a->setToolTip(QString("%1  (%2)").arg(titles[int(t)]).arg(editing::toolKey(t)));
+        connect(a, &QAction::triggered, this, [this, t] { m_tools->setTool(t); });
+        m_toolBar->addAction(a);
+    }
+    connect(m_tools, &editing::ViewportTools::toolChanged, this, [tools](editing::ToolId t) {
+        for (QAction* a : tools->actions())
+            if (a->objectName() == QString("tool-") + editing::toolName(t)) a->setChecked(true);
+    });
     m_toolBar->addSeparator();
     // Plain keys (F, 1, A, B, S, T, the transport keys) are handled in keyPressEvent, so a text or
     // number field with the focus keeps them.
     m_toolBar->addAction(add("Fit", QKeySequence(), "Fit the image in the viewer  (F)", [this] { m_viewport->setAutoFit(true); m_viewport->zoomToFit(); }));
     m_toolBar->addAction(add("1:1", QKeySequence(), "One image pixel per screen pixel  (1)", [this] { m_viewport->zoomOneToOne(); }));
     m_toolBar->addSeparator();
-    m_toolBar->addWidget(new QLabel("  Exposure "));
+    m_toolBar->addWidget(new QLabel("  View exposure "));
     m_exposure = new QDoubleSpinBox;
     m_exposure->setRange(-16, 16);
     m_exposure->setSingleStep(0.5);
@@ -174,10 +238,17 @@ void ProjectView::buildToolBar() {
 }
 
 void ProjectView::keyPressEvent(QKeyEvent* e) {
+    // The tools first: their keys, Esc, Delete, the arrows while something is selected.
+    if (m_tools->handleKey(e)) return e->accept();
     if (e->modifiers() & ~(Qt::KeypadModifier | Qt::ShiftModifier)) return QWidget::keyPressEvent(e);
+    const bool shift = e->modifiers() & Qt::ShiftModifier;
     switch (e->key()) {
     case Qt::Key_Space: m_timeline->togglePlay(); break;
-    case Qt::Key_K: m_timeline->stop(); break;
+    case Qt::Key_K:
+        for (const editing::ItemRef& r : m_session->selection()) m_session->setKeyHere(r);
+        break;
+    case Qt::Key_Comma: m_timeline->stepFrames(shift ? -10 : -1); break;
+    case Qt::Key_Period: m_timeline->stepFrames(shift ? 10 : 1); break;
     case Qt::Key_L: m_timeline->shuttleForward(); break;
     case Qt::Key_J: m_timeline->shuttleBackward(); break;
     case Qt::Key_Left: m_timeline->stepFrames(e->modifiers() & Qt::ShiftModifier ? -10 : -1); break;
@@ -189,8 +260,12 @@ void ProjectView::keyPressEvent(QKeyEvent* e) {
     case Qt::Key_F: m_viewport->setAutoFit(true); m_viewport->zoomToFit(); break;
     case Qt::Key_1: m_viewport->zoomOneToOne(); break;
     case Qt::Key_A: m_compare->setCurrentIndex(0); break;
-    case Qt::Key_B: m_compare->setCurrentIndex(1); break;
+    case Qt::Key_B:
+        if (!shift) return QWidget::keyPressEvent(e);
+        m_compare->setCurrentIndex(1);
+        break;
     case Qt::Key_S: m_compare->setCurrentIndex(2); break;
+    case Qt::Key_W: m_compare->setCurrentIndex(3); break;
     case Qt::Key_T: m_compare->setCurrentIndex(m_compare->currentIndex() == 0 ? 1 : 0); break;
     default: return QWidget::keyPressEvent(e);
     }
@@ -264,17 +339,25 @@ bool ProjectView::renderPreview() {
     const ModeInfo* mode = findMode(m_project->mode().toStdString());
     if (!mode) return false;
     if (m_jobs->isRunning()) {
-        // One job at a time: a preview of an older document is not worth finishing.
-        if (m_previewPending) m_jobs->cancel();
+        // One job at a time: a preview of an older document is not worth finishing; it stops at
+        // its next progress step, and this request runs when the worker frees.
+        if (m_previewPending && !m_previewQueued) {
+            m_jobs->cancel();
+            ++m_cancelledPreviews;
+        }
         m_previewQueued = true;
+        m_viewport->setImageLabel(Viewport::B, "B · rendering…");
         return false;
     }
     m_previewQueued = false;
     m_previewPending = true;
-    const LoadedDocument doc = m_project->loaded();
+    LoadedDocument doc = m_project->loaded();
+    doc.root = m_session->previewRoot();  // hidden items are not rendered
+    m_lastPreviewRoot = doc.root;
     const QString out = previewPath();
     const std::string gpu = Preferences::load().gpuChoice();
     m_viewport->setPlaceholder(Viewport::B, "Rendering…");
+    m_viewport->setImageLabel(Viewport::B, "B · rendering…");
     return m_jobs->start("Rendering the preview", [mode, doc, out, gpu](Progress& p) -> Status {
         RenderOptions o;
         o.quiet = true;
@@ -295,7 +378,8 @@ bool ProjectView::renderPreview() {
             return;
         }
         auto lin = std::make_shared<const Image>(toLinearFloat(img->view(), ColorSpace::linear()));
-        m_viewport->setImage(Viewport::B, lin, "B · render · " + m_project->mode());
+        m_viewport->setImage(Viewport::B, lin, m_previewQueued ? "B · rendering…" : "B · render · " + m_project->mode());
+        ++m_shownPreviews;
     });
 }
 

@@ -1,9 +1,10 @@
 #pragma once
-// One open project on its mode's page: the skeleton every mode editor shares — a tool bar, the
-// central viewport, a properties panel and, for clips, a timeline. Until a mode's editor lands it
-// is a viewer: slot A shows the project's input at the timeline's frame, slot B the render of the
-// document (its still: the mode's `render` to an EXR in the project's cache folder, on the worker
-// thread, redone after each edit), side by side or as an A/B toggle.
+// One open project on its mode's page: the skeleton every mode editor shares — a tool bar with the
+// viewport tools, the central viewport, the outliner and the inspector on the right and, for
+// clips, a timeline with the selected item's keyframe lanes (app/editing/). Slot A shows the
+// project's input at the timeline's frame, slot B the render of the document (its still: the
+// mode's `render` to an EXR in the project's cache folder, on the worker thread, started at once
+// after each edit, a stale one cancelled), side by side, as an A/B toggle or as a split wipe.
 //
 // Preview renders go to <project folder>/.timelight-cache/preview/ (untitled projects: the user
 // cache folder), one file per project, replaced atomically by each render.
@@ -11,6 +12,8 @@
 #include <QWidget>
 
 #include <memory>
+
+#include <nlohmann/json.hpp>
 
 #include "core/cache/frame_cache.h"
 #include "core/io/frame_source.h"
@@ -26,8 +29,14 @@ namespace tl::app {
 
 class JobRunner;
 class Project;
-class PropertiesPanel;
 class Timeline;
+namespace editing {
+class EditSession;
+class Inspector;
+class KeyframeLanes;
+class Outliner;
+class ViewportTools;
+}  // namespace editing
 class Viewport;
 struct StudioMode;
 
@@ -40,7 +49,15 @@ public:
     Project* project() const { return m_project.get(); }
     Viewport* viewport() const { return m_viewport; }
     Timeline* timeline() const { return m_timeline; }
-    PropertiesPanel* properties() const { return m_properties; }
+    editing::Inspector* properties() const { return m_inspector; }
+    editing::EditSession* session() const { return m_session; }
+    editing::ViewportTools* tools() const { return m_tools; }
+    editing::Outliner* outliner() const { return m_outliner; }
+    editing::KeyframeLanes* lanes() const { return m_lanes; }
+    /// Preview renders cancelled because a newer edit came (a test hook).
+    int cancelledPreviews() const { return m_cancelledPreviews; }
+    /// Preview renders finished and shown.
+    int shownPreviews() const { return m_shownPreviews; }
     /// The input's frame source (null when it failed to open; inputError() says why).
     FrameSource* source() const { return m_source.get(); }
     QString inputError() const { return m_inputError; }
@@ -53,6 +70,8 @@ public:
     /// is busy (the request is kept and runs when it frees) or the mode has no engine.
     bool renderPreview();
     bool previewPending() const { return m_previewPending; }
+    /// True when B shows the render of the document as it is now (nothing scheduled or running).
+    bool previewUpToDate() const { return !m_previewPending && !m_previewQueued && !m_renderDebounce.isActive(); }
     /// Render to a file on the worker, with the progress bar and Cancel; `done` gets the status.
     bool renderTo(const QString& output, std::function<void(const Status&)> done = {});
 
@@ -79,8 +98,16 @@ private:
     QToolBar* m_toolBar;
     Viewport* m_viewport;
     Timeline* m_timeline;
-    PropertiesPanel* m_properties;
+    editing::EditSession* m_session;
+    editing::ViewportTools* m_tools;
+    editing::Outliner* m_outliner = nullptr;
+    editing::Inspector* m_inspector;
+    editing::KeyframeLanes* m_lanes;
     QScrollArea* m_propertiesScroll;
+    QLabel* m_hint;
+    nlohmann::json m_lastPreviewRoot;
+    int m_cancelledPreviews = 0;
+    int m_shownPreviews = 0;
     QLabel* m_info;
     QLabel* m_readout;
     QComboBox* m_compare;

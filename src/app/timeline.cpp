@@ -75,8 +75,10 @@ protected:
         if (e->buttons() & Qt::LeftButton) m_t->setFrame(frameAt(e->position().x()));
     }
 
-private:
+public:
     static constexpr double kPad = 8;
+
+private:
     Timeline* m_t;
 };
 
@@ -130,6 +132,17 @@ Timeline::Timeline(QWidget* parent) : QWidget(parent) {
     connect(&m_timer, &QTimer::timeout, this, &Timeline::tick);
     setClip(1, 0);
 }
+
+double Timeline::xOfFrame(double frame, double width) const {
+    return TimelineRuler::kPad + (frame + 0.5) / m_frames * (width - 2.0 * TimelineRuler::kPad);
+}
+
+int Timeline::frameAtX(double x, double width) const {
+    const double w = std::max(1.0, width - 2.0 * TimelineRuler::kPad);
+    return std::clamp(int(std::floor((x - TimelineRuler::kPad) / w * m_frames)), 0, m_frames - 1);
+}
+
+void Timeline::addRow(QWidget* row) { layout()->addWidget(row); }
 
 void Timeline::setClip(int frames, double fps) {
     stop();

@@ -29,6 +29,12 @@ public:
     void setClip(int frames, double fps);
     int frameCount() const { return m_frames; }
     double fps() const { return m_fps; }
+    /// Where a frame lies across a row of `width` pixels aligned with the ruler (keyframe lanes).
+    double xOfFrame(double frame, double width) const;
+    /// The frame under x of such a row (whole frames, clamped to the clip).
+    int frameAtX(double x, double width) const;
+    /// Put a row under the ruler, aligned with it (the keyframe lanes).
+    void addRow(QWidget* row);
     int frame() const { return m_frame; }
     int inMark() const { return m_in; }
     int outMark() const { return m_out; }

@@ -72,6 +72,22 @@ protected:
             }
         }
         if (!any && v.m_layers[Viewport::A].texture == nullptr && v.m_layers[Viewport::B].texture == nullptr) return;
+        if (v.m_compare == Viewport::Compare::Wipe) {
+            const QTransform t = v.imageToWidget(Viewport::A);
+            const QRectF r = v.contentRect(Viewport::A);
+            const QPointF top = t.map(QPointF(r.width() * v.m_wipe, 0)), bottom = t.map(QPointF(r.width() * v.m_wipe, r.height()));
+            p.setPen(QPen(QColor(0, 0, 0, 160), 3));
+            p.drawLine(top, bottom);
+            p.setPen(QPen(QColor(235, 235, 240), 1));
+            p.drawLine(top, bottom);
+            p.setBrush(QColor(235, 235, 240));
+            p.drawEllipse((top + bottom) / 2, 5, 5);
+            QFont f = font();
+            f.setPointSizeF(8.5);
+            p.setFont(f);
+            p.drawText(QRectF(top.x() - 60, top.y() - 18, 54, 16), Qt::AlignRight | Qt::AlignVCenter, "A");
+            p.drawText(QRectF(top.x() + 6, top.y() - 18, 54, 16), Qt::AlignLeft | Qt::AlignVCenter, "B");
+        }
         QTransform t = v.imageToWidget(Viewport::A);
         for (auto& [id, painter] : v.m_painters) {
             p.save();
@@ -126,7 +142,7 @@ void Viewport::resizeEvent(QResizeEvent* e) {
 }
 
 bool Viewport::shown(Slot s) const {
-    if (m_compare == Compare::SideBySide) return true;
+    if (m_compare == Compare::SideBySide || m_compare == Compare::Wipe) return true;
     return (m_compare == Compare::A) == (s == A);
 }
 
@@ -138,6 +154,7 @@ QRectF Viewport::contentRect(Slot s) const {
         return o.texture ? QSizeF(o.texture->width(), o.texture->height()) : QSizeF(480, 270);
     };
     if (m_compare == Compare::SideBySide && s == B) return QRectF(QPointF(size(A).width() + kGap, 0), size(B));
+    if (m_compare == Compare::Wipe) return QRectF(QPointF(0, 0), size(A));
     return QRectF(QPointF(0, 0), size(s));
 }
 
@@ -162,6 +179,10 @@ QTransform Viewport::imageToWidget(Slot slot) const {
 
 QPointF Viewport::widgetToImage(QPointF p, Slot* slot) const {
     QPointF c = (p - offset()) / m_zoom;
+    if (m_compare == Compare::Wipe) {
+        if (slot) *slot = c.x() < contentRect(A).width() * m_wipe ? A : B;
+        return c;
+    }
     for (Slot s : {A, B}) {
         if (shown(s) && contentRect(s).contains(c)) {
             if (slot) *slot = s;
@@ -208,7 +229,14 @@ void Viewport::paintGL() {
                                                        float(2 * p1.x() / W - 1), float(1 - 2 * p1.y() / H)));
         m_program->setUniformValue("u_channels", l.channels);
         l.texture->bindTexture(0);
+        if (m_compare == Compare::Wipe && s == B) {
+            // B only right of the divider.
+            const double x = imageToWidget(A).map(QPointF(contentRect(A).width() * m_wipe, 0)).x();
+            glEnable(GL_SCISSOR_TEST);
+            glScissor(int(std::lround(x * dpr)), 0, std::max(0, int(std::lround((W - x) * dpr))), int(H * dpr));
+        }
         glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        glDisable(GL_SCISSOR_TEST);
     }
     glBindTexture(GL_TEXTURE_2D, 0);
     m_vao->release();
@@ -262,6 +290,11 @@ void Viewport::setTexture(Slot slot, std::shared_ptr<gpu::Texture> texture, int 
     changed();
 }
 
+void Viewport::setImageLabel(Slot slot, const QString& label) {
+    m_layers[slot].label = label;
+    changed();
+}
+
 void Viewport::setPlaceholder(Slot slot, const QString& text) {
     m_layers[slot].placeholder = text;
     changed();
@@ -272,6 +305,19 @@ void Viewport::setCompare(Compare c) {
     m_compare = c;
     if (m_autoFit) zoomToFit();
     changed();
+}
+
+void Viewport::setWipe(double fraction) {
+    m_wipe = std::clamp(fraction, 0.0, 1.0);
+    changed();
+}
+
+bool Viewport::isOnWipeDivider(QPointF p) const {
+    if (m_compare != Compare::Wipe) return false;
+    const QTransform t = imageToWidget(A);
+    const QRectF r = contentRect(A);
+    const QPointF top = t.map(QPointF(r.width() * m_wipe, 0)), bottom = t.map(QPointF(r.width() * m_wipe, r.height()));
+    return std::abs(p.x() - top.x()) <= 6 && p.y() >= top.y() - 6 && p.y() <= bottom.y() + 6;
 }
 
 void Viewport::setExposure(double stops) {
@@ -339,6 +385,11 @@ void Viewport::wheelEvent(QWheelEvent* e) {
 }
 
 void Viewport::mousePressEvent(QMouseEvent* e) {
+    if (e->button() == Qt::LeftButton && isOnWipeDivider(e->position())) {
+        m_wipeDragging = true;
+        e->accept();
+        return;
+    }
     if (e->button() == Qt::MiddleButton || (e->button() == Qt::LeftButton && m_leftPans)) {
         m_panning = true;
         m_lastMouse = e->pos();
@@ -350,6 +401,10 @@ void Viewport::mousePressEvent(QMouseEvent* e) {
 }
 
 void Viewport::mouseMoveEvent(QMouseEvent* e) {
+    if (m_wipeDragging) {
+        const QRectF r = contentRect(A);
+        setWipe(imageToWidget(A).inverted().map(e->position()).x() / std::max(1.0, r.width()));
+    }
     if (m_panning) {
         m_autoFit = false;
         m_center -= QPointF(e->pos() - m_lastMouse) / m_zoom;
@@ -361,6 +416,7 @@ void Viewport::mouseMoveEvent(QMouseEvent* e) {
 }
 
 void Viewport::mouseReleaseEvent(QMouseEvent* e) {
+    m_wipeDragging = false;
     if (m_panning) {
         m_panning = false;
         unsetCursor();

@@ -3,7 +3,7 @@
 // through the GPU. Images live as textures of the studio's display context (qt_gl_context.h),
 // shared with this widget's own, so a compute pass's output texture is shown without a read-back.
 //
-// Two slots, A (the input) and B (the render), shown alone or side by side. Pan (middle drag, or
+// Two slots, A (the input) and B (the render), shown alone, side by side or as a split wipe. Pan (middle drag, or
 // left drag while no tool claims it), zoom (wheel about the cursor, fit, 1:1), a pixel readout
 // (image coordinates and the linear value under the cursor), a display control (exposure in
 // stops and gamma, then the sRGB encode, in shaders/app/viewport.frag) and overlay hooks the
@@ -31,7 +31,7 @@ class Viewport : public QOpenGLWidget, protected QOpenGLExtraFunctions {
     Q_OBJECT
 public:
     enum Slot { A = 0, B = 1 };
-    enum class Compare { A, B, SideBySide };
+    enum class Compare { A, B, SideBySide, Wipe };
 
     explicit Viewport(QWidget* parent = nullptr);
     ~Viewport() override;
@@ -46,10 +46,20 @@ public:
     /// What an empty slot says ("No render yet", "The retime engine is not in this build yet").
     void setPlaceholder(Slot slot, const QString& text);
     bool hasImage(Slot slot) const { return bool(m_layers[slot].texture); }
+    /// The linear image a slot shows (its readout), or null.
+    FramePtr image(Slot slot) const { return m_layers[slot].readout; }
     QString label(Slot slot) const { return m_layers[slot].label; }
+    /// Change a slot's label alone ("B · rendering…" while its image is stale).
+    void setImageLabel(Slot slot, const QString& label);
 
     void setCompare(Compare c);
     Compare compare() const { return m_compare; }
+    /// The split wipe: A left of the divider, B right of it, over the same place; the divider's
+    /// place as a fraction of the image width (drag it with the left button).
+    void setWipe(double fraction);
+    double wipe() const { return m_wipe; }
+    /// True when a widget point is on the wipe's divider (tools leave the press to the viewport).
+    bool isOnWipeDivider(QPointF widgetPoint) const;
 
     void setExposure(double stops);
     void setGamma(double gamma);
@@ -121,6 +131,8 @@ private:
     bool m_autoFit = true;
     bool m_leftPans = true;
     bool m_panning = false;
+    bool m_wipeDragging = false;
+    double m_wipe = 0.5;
     QPoint m_lastMouse;
     QString m_error;
     std::unique_ptr<QOpenGLShaderProgram> m_program;

@@ -1,5 +1,7 @@
 #include "lightpaint/document.h"
 
+#include "core/document/schema.h"
+
 #include <set>
 
 namespace tl::lightpaint {
@@ -100,6 +102,19 @@ nlohmann::json writeLightpaintDocument(const LightpaintDocument& d) {
         j["animation"] = aj;
     }
     return j;
+}
+
+nlohmann::json lightpaintDocumentSchema() {
+    SchemaWriter w;
+    const LightpaintDocument defaults;
+    visitRoot(w, defaults);
+    nlohmann::json fields = w.fields();
+    nlohmann::json animation = fieldSchema(AnimationFields{});
+    animation.push_back({{"key", "progress"}, {"kind", "track"}, {"default", nullptr},
+                         {"description", "Progress 0…1 along the path over the output frames (empty: linear)"}});
+    fields.push_back({{"key", "animation"}, {"kind", "object"}, {"optional", true}, {"default", nullptr},
+                      {"description", "A light moving along a stroke's path"}, {"fields", animation}});
+    return fields;
 }
 
 }  // namespace tl::lightpaint

@@ -148,5 +148,7 @@ struct LightpaintDocument {
 Expected<LightpaintDocument> readLightpaintDocument(const LoadedDocument& doc);
 /// The document's fields as JSON (for saveDocument).
 nlohmann::json writeLightpaintDocument(const LightpaintDocument& d);
+/// The document's fields for editors (core/document/schema.h).
+nlohmann::json lightpaintDocumentSchema();
 
 }  // namespace tl::lightpaint

@@ -32,7 +32,8 @@ const ModeRegistrar kRegistrar(ModeInfo{
     renderLightpaint,
     makeLightpaintDemo,
     {ModeCommand{"prepare", "VIDEO... -o CAPTURE_DIR [--ambient-frames N] [--color-space CS] [--quiet]", kPrepareHelp, prepareCommand}},
-    "/capture/videos/0"});
+    "/capture/videos/0",
+    lightpaintDocumentSchema});
 
 std::vector<std::string> videoPaths(const LoadedDocument& doc, const LightpaintDocument& d) {
     std::vector<std::string> v;

@@ -10,6 +10,7 @@
 #include "core/io/image_io.h"
 #include "gpu/select.h"
 #include "gpu/weighted_sum.h"
+#include "core/document/schema.h"
 #include "mix/document.h"
 #include "mix/sample_clip.h"
 
@@ -20,7 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const ModeRegistrar kRegistrar(ModeInfo{
-    "mix", "a sliding weighted mix of a clip's frames (box-shutter long exposure)", renderMix, makeMixDemo});
+    "mix", "a sliding weighted mix of a clip's frames (box-shutter long exposure)", renderMix, makeMixDemo, {}, "/input", [] { return fieldSchema(MixDocument{}); }});
 
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "core/geometry/spline.h"
+#include "core/document/schema.h"
 #include "core/io/frame_sink.h"
 #include "core/io/image_io.h"
 #include "gpu/select.h"
@@ -23,7 +24,8 @@ namespace {
 const ModeRegistrar kRegistrar(ModeInfo{"motionblur",
                                         "motion blur added to one photo: layered objects, occlusion-correct blur, "
                                         "direction fields, HDR, Harris shutter, trails",
-                                        renderMotionBlur, makeMotionBlurDemo, {}, "/photo"});
+                                        renderMotionBlur, makeMotionBlurDemo, {}, "/photo",
+                                        [] { return fieldSchema(MotionBlurDocument{}); }});
 
 PixelRect rectOf(const std::vector<float>& r) {
     return {static_cast<int>(std::floor(r[0])), static_cast<int>(std::floor(r[1])), static_cast<int>(std::ceil(r[2])),
@@ -397,7 +399,7 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
     }
     // The label image: from the project's cache when the segmentation's inputs are unchanged.
     CacheKey key = labelsCacheKey(d, job.document);
-    fs::path cacheFolder = projectCacheFolder(job.document.path);
+    fs::path cacheFolder = documentCacheFolder(job.document);
     const std::string cacheKind = "motionblur-layers";
     Image labels;
     if (auto entry = findCacheEntry(cacheFolder, cacheKind, key)) {

@@ -4,6 +4,7 @@
 
 #include "core/io/frame_sink.h"
 #include "core/io/image_io.h"
+#include "core/document/schema.h"
 #include "retime/document.h"
 #include "retime/masks/mask_store.h"
 #include "retime/reconstruct/fill.h"
@@ -29,7 +30,9 @@ const ModeRegistrar kRegistrar(ModeInfo{
     "per-object time maps: masks through a clip, retimed objects composited, revealed areas filled",
     renderRetime,
     makeRetimeDemo,
-    {ModeCommand{"segment", "PROJECT.json [--force] [--quiet]", kSegmentHelp, segmentCommand}}});
+    {ModeCommand{"segment", "PROJECT.json [--force] [--quiet]", kSegmentHelp, segmentCommand}},
+    "/input",
+    [] { return fieldSchema(RetimeDocument{}); }});
 
 }  // namespace
 

@@ -7,6 +7,7 @@
 
 #include "core/cache/frame_cache.h"
 #include "core/color/transfer.h"
+#include "core/document/schema.h"
 #include "core/io/frame_sink.h"
 #include "core/io/frame_source.h"
 #include "core/io/image_io.h"
@@ -26,7 +27,8 @@ namespace {
 
 const ModeRegistrar kRegistrar(ModeInfo{"shutter",
                                         "per-pixel virtual shutters from scribbles, displacement-interpolated (chapter 4)",
-                                        renderShutter, makeShutterDemo});
+                                        renderShutter, makeShutterDemo, {}, "/input",
+                                        [] { return fieldSchema(ShutterDocument{}); }});
 
 
 }  // namespace

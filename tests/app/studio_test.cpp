@@ -22,10 +22,11 @@
 #include "app/modes.h"
 #include "app/project.h"
 #include "app/project_view.h"
-#include "app/properties_panel.h"
+#include "app/editing/inspector.h"
 #include "app/timeline.h"
 #include "app/viewport.h"
 #include "app_test.h"
+#include "studio_support.h"
 #include "core/color/transfer.h"
 #include "core/document/document.h"
 #include "core/document/mode_registry.h"
@@ -41,6 +42,9 @@ namespace fs = std::filesystem;
 using app::MainWindow;
 using app::ProjectView;
 using app::Viewport;
+using test::artifactDir;
+using test::settle;
+using test::Studio;
 
 namespace {
 
@@ -88,35 +92,6 @@ std::string writeMixProject(const test::ScratchDir& dir, int window = 8) {
     return path;
 }
 
-/// The window with prompts that never block: recovery accepted, unsaved changes discarded,
-/// clips opened on `mode`, errors recorded.
-struct Studio {
-    std::unique_ptr<MainWindow> window = std::make_unique<MainWindow>();
-    QStringList errors;
-    QStringList recoverOffers;
-    explicit Studio(const QString& clipMode = "shutter") {
-        auto& p = window->prompts();
-        p.error = [this](const QString& m) { errors << m; };
-        p.recover = [this](const QString& project, const QString&) { recoverOffers << project; return true; };
-        p.unsaved = [](const QString&) { return MainWindow::Unsaved::Discard; };
-        p.chooseMode = [clipMode](const QString&, const QStringList&) { return clipMode; };
-        window->resize(1280, 760);
-        window->show();
-        EXPECT_TRUE(QTest::qWaitForWindowExposed(window.get()));
-        // Shortcuts go to the active window; Xvfb has no window manager to activate it.
-        QApplication::setActiveWindow(window.get());
-    }
-    ~Studio() {
-        if (window) window->close();
-    }
-};
-
-/// Wait until every job (the preview render a mix project starts on open) is done.
-void settle(MainWindow& w) {
-    EXPECT_TRUE(w.jobs()->wait(60000));
-    QTest::qWait(50);
-}
-
 /// The expected screen value of an encoded sample: decode by its colour space, display as sRGB
 /// (exposure 0, gamma 1), 8 bits.
 int displayed(std::uint8_t v, const ColorSpace& cs) {
@@ -142,11 +117,6 @@ int worstDifference(Viewport* v, const Image& frame, const ColorSpace& cs) {
     return worst;
 }
 
-fs::path artifactDir() {
-    fs::path d = fs::path(TL_BINARY_DIR) / "test-artifacts";
-    fs::create_directories(d);
-    return d;
-}
 
 }  // namespace
 
@@ -228,7 +198,7 @@ TEST(Studio, ScrubbingAnH264ClipShowsTheDecodedFrame) {
     QTest::keyClick(v->viewport(), Qt::Key_Space);
     EXPECT_TRUE(v->timeline()->isPlaying());
     QTest::qWait(300);
-    QTest::keyClick(v->viewport(), Qt::Key_K);
+    QTest::keyClick(v->viewport(), Qt::Key_Space);
     EXPECT_FALSE(v->timeline()->isPlaying());
     EXPECT_GT(v->shownFrame() + v->timeline()->droppedFrames(), 2);
 }

@@ -61,6 +61,8 @@ struct ModeInfo {
     /// the studio's input view. Every string under a key "path" in a document is a file relative
     /// to the project (the studio rewrites them all on Save As).
     std::string inputPointer = "/input";
+    /// The document's fields for editors (core/document/schema.h): kind, default, range, description.
+    std::function<nlohmann::json()> schema;
 };
 
 void registerMode(ModeInfo mode);

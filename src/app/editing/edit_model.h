@@ -1,0 +1,146 @@
+#pragma once
+// How a mode declares what its editor edits, for the generic toolkit (tools on the viewport, the
+// outliner, the inspector, keyframe lanes). The toolkit names no mode: a mode's editor folder
+// (app/editors/<mode>/) registers an EditorSpec for its document mode, and every page of that
+// mode gets the tools, the outliner and the lanes. A mode with no spec still gets the view
+// tools (select, hand) and the document's fields in the inspector.
+//
+// An item is one JSON value in the document: an element of a list (`"/scribbles"`, each a
+// `{"points": [[x, y], ...], "width_px": 8}`) or a single value (`"/rect"`: `[x0, y0, x1, y1]`).
+// Its kind says how to read its geometry at a frame (shape, width), how to write a moved or
+// reshaped geometry back, how to make a new item out of a tool's gesture, and which of its
+// properties are keyframed. Geometry is in image pixels of the page's input (x right, y down).
+//
+// The ready-made kinds below cover the documents' usual layouts (point lists, point objects,
+// rectangles, keyed shapes); a mode may build its own ItemKind with other functions.
+#include <QColor>
+#include <QHash>
+#include <QPointF>
+#include <QString>
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace tl::app::editing {
+
+/// The viewport tools of the toolkit; each mode binds the creating ones to its item kinds.
+enum class ToolId { Select, Rectangle, Brush, Erase, Pen, Lasso, Hand };
+
+/// "select", "rectangle", ... and the key that picks the tool (V R B E P Q H).
+const char* toolName(ToolId t);
+QChar toolKey(ToolId t);
+
+enum class Shape { Rect, Polyline, Polygon, Point };
+
+/// What an item looks like at a frame: its points (a rectangle: two corners, x0 y0 then x1 y1),
+/// the brush width of a stroke (0: a hairline), and whether the outline closes.
+struct Geometry {
+    Shape shape = Shape::Polyline;
+    std::vector<QPointF> points;
+    double width = 0.0;
+    bool operator==(const Geometry&) const = default;
+};
+
+/// What a finished gesture of a creating tool drew, in image pixels.
+struct Gesture {
+    ToolId tool = ToolId::Brush;
+    std::vector<QPointF> points;  // rectangle: the two dragged corners; pen: the clicked points
+    double width = 0.0;           // brush and erase
+    std::vector<int> curved;      // pen: indices of points placed with a drag (curved points)
+};
+
+/// A keyframed property of an item: its keys are the objects of `keysKey`, each with a time under
+/// `timeKey` and an interpolation under `interpKey`. Setting a key (K) writes the item's geometry
+/// as it is shown at the frame back at that frame (ItemKind::setGeometry makes the key).
+struct KeyedProperty {
+    QString title;                     // "Shape"
+    std::string keysKey = "keys";      // the item's list of keys
+    std::string timeKey = "t";
+    std::string interpKey = "interp";  // "" when the keys have no interpolation field
+};
+
+struct ItemKind {
+    QString id;                        // "scribble"
+    QString title;                     // "Scribbles", the outliner's group
+    std::string pointer;               // "/scribbles": a list of items, or a single item
+    bool single = false;               // true: `pointer` is one item (absent: none yet)
+    bool ordered = true;               // list order matters (the outliner offers reordering)
+    std::string nameKey;               // field holding the item's name ("id"); "" → "Scribble 3"
+    std::optional<KeyedProperty> keyed;
+    std::function<Geometry(const nlohmann::json& item, double frame)> geometry;
+    /// Write a moved or reshaped geometry back (at `frame`: a keyed item sets that key).
+    std::function<void(nlohmann::json& item, const Geometry& g, double frame)> setGeometry;
+    /// A new item from a gesture of a tool bound to this kind (the binding's template merged in).
+    std::function<nlohmann::json(const Gesture& g, double frame)> create;
+    std::function<QColor(const nlohmann::json& item)> colour;
+};
+
+/// A creating tool bound to a kind on this mode's page, with the status bar's hint.
+struct ToolBinding {
+    ToolId tool;
+    QString kind;                      // ItemKind::id
+    nlohmann::json itemTemplate = nlohmann::json::object();  // merged into every new item
+    QString hint;                      // "Drag to draw a scribble"
+};
+
+struct EditorSpec {
+    /// The studio page documents of this mode open on, when it is not the mode's own ("" → own).
+    QString page;
+    std::vector<ItemKind> kinds;
+    std::vector<ToolBinding> tools;
+    const ItemKind* kind(const QString& id) const;
+    const ToolBinding* binding(ToolId t) const;
+};
+
+/// Register the spec of a document mode (app/editors/<mode>/ does it at start-up; tests too).
+void registerEditorSpec(const QString& mode, EditorSpec spec);
+const EditorSpec* editorSpec(const QString& mode);
+
+/// One item of a document: which kind, and its index in the kind's list (0 for a single item).
+struct ItemRef {
+    QString kind;
+    int index = 0;
+    bool operator==(const ItemRef&) const = default;
+    auto operator<=>(const ItemRef&) const = default;
+};
+inline size_t qHash(const ItemRef& r, size_t seed = 0) { return qHashMulti(seed, r.kind, r.index); }
+
+/// The items of a kind present in a document root, in list order.
+int itemCount(const ItemKind& k, const nlohmann::json& root);
+/// The JSON pointer of an item ("/scribbles/3", or the kind's pointer for a single item).
+std::string itemPointer(const ItemKind& k, int index);
+/// The item's name: its `nameKey` field, or the kind's title in the singular and its number.
+QString itemName(const ItemKind& k, const nlohmann::json& item, int index);
+
+// Ready-made layouts ----------------------------------------------------------------------------
+
+/// [[x, y], ...] or [{"x": x, "y": y, ...}, ...] → points; anything else → none.
+std::vector<QPointF> pointsFromJson(const nlohmann::json& j);
+/// Points as [[x, y], ...], rounded to 1/1000 px so saved files stay readable.
+nlohmann::json pointsToJson(const std::vector<QPointF>& p);
+
+/// Items `{pointsKey: [[x, y], ...], widthKey: w}` in a list: brush strokes, scribbles, paths.
+/// `closed` reads them as polygons (lassos). widthKey "" for items without a width.
+ItemKind pointListKind(QString id, QString title, std::string pointer, std::string pointsKey = "points",
+                       std::string widthKey = "width_px", bool closed = false);
+/// Items whose point list holds objects `{"x": x, "y": y, ...}` (control points with more fields:
+/// a moved point keeps its other fields; new points copy the template's first point's fields).
+ItemKind pointObjectListKind(QString id, QString title, std::string pointer, std::string pointsKey = "points");
+/// Rectangles `[x0, y0, x1, y1]`, under `rectKey` of each list item, or the item itself when
+/// rectKey is "" (and `single`: one rectangle at `pointer`).
+ItemKind rectKind(QString id, QString title, std::string pointer, std::string rectKey = "", bool single = false);
+/// Items keyed in time: `{"keys": [{"t": frame, "points": [[x, y], ...], "interp": "linear"}, ...]}`.
+/// The shape at a frame interpolates the keys point by point (core/keyframes, a Shape track);
+/// writing a geometry at a frame sets the key there, inserting one (from the shown shape) when
+/// the frame has none, so a drag at a new frame is an automatic key.
+ItemKind keyedShapeKind(QString id, QString title, std::string pointer, Shape shape, std::string keysKey = "keys",
+                        std::string timeKey = "t", std::string pointsKey = "points", std::string interpKey = "interp");
+
+/// The frame of every key of an item's keyed property (empty when the kind has none).
+std::vector<double> keyTimes(const ItemKind& k, const nlohmann::json& item);
+
+}  // namespace tl::app::editing

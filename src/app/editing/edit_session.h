@@ -1,0 +1,95 @@
+#pragma once
+// The editing state of one open project, shared by the viewport's tools, the outliner, the
+// inspector and the keyframe lanes: the mode's EditorSpec, the selection (items and one control
+// point), what is hidden or locked (view state of this session: hidden items are neither drawn
+// nor rendered in the preview; the saved file keeps them), the frame the tools edit at, and the
+// edits themselves. Every edit is one undo step on the project's stack: a SetFieldCommand holding
+// the kind's JSON before and after; edits that share a gesture id (one drag) merge.
+#include <QList>
+#include <QObject>
+#include <QSet>
+
+#include <nlohmann/json.hpp>
+
+#include "app/editing/edit_model.h"
+
+namespace tl::app {
+class Project;
+}
+
+namespace tl::app::editing {
+
+class EditSession : public QObject {
+    Q_OBJECT
+public:
+    EditSession(Project* project, QObject* parent = nullptr);
+
+    Project* project() const { return m_project; }
+    /// The mode's spec; null for a mode that declares none (only view tools then).
+    const EditorSpec* spec() const { return m_spec; }
+    const ItemKind* kind(const QString& id) const { return m_spec ? m_spec->kind(id) : nullptr; }
+
+    /// Every item of the document, kind by kind in the spec's order, each list in its order.
+    QList<ItemRef> items() const;
+    bool exists(const ItemRef& r) const;
+    nlohmann::json item(const ItemRef& r) const;
+    /// The item's geometry at the session's frame.
+    Geometry geometry(const ItemRef& r) const;
+    QString name(const ItemRef& r) const;
+
+    const QList<ItemRef>& selection() const { return m_selection; }
+    bool isSelected(const ItemRef& r) const { return m_selection.contains(r); }
+    void setSelection(const QList<ItemRef>& items, int point = -1);
+    /// The selected control point of the single selected item, or -1.
+    int selectedPoint() const { return m_point; }
+
+    bool isHidden(const ItemRef& r) const { return m_hidden.contains(r); }
+    bool isLocked(const ItemRef& r) const { return m_locked.contains(r); }
+    void setHidden(const ItemRef& r, bool on);
+    void setLocked(const ItemRef& r, bool on);
+
+    double frame() const { return m_frame; }
+    void setFrame(double f);
+
+    // Edits, each one undo step (gesture ids merge the steps of one drag).
+    /// Replace one item by `after` (a move, a reshape, a field edit).
+    void replaceItem(const ItemRef& r, const nlohmann::json& after, int gesture = 0);
+    /// Replace several items of possibly different kinds at once (a multi-selection move).
+    void replaceItems(const QList<ItemRef>& refs, const QList<nlohmann::json>& after, int gesture = 0);
+    /// Append a new item of a kind (a single kind's item replaces it); selects it.
+    ItemRef addItem(const QString& kind, const nlohmann::json& item);
+    void removeItems(const QList<ItemRef>& refs);
+    ItemRef duplicate(const ItemRef& r);
+    /// Move an item to another place in its kind's list (order matters: back to front).
+    void moveItem(const ItemRef& r, int toIndex);
+    void rename(const ItemRef& r, const QString& name);
+    /// Set a key of the item's keyed property at the session's frame from the shown geometry.
+    void setKeyHere(const ItemRef& r);
+
+    /// The document a preview renders: the root without its hidden items.
+    nlohmann::json previewRoot() const;
+
+signals:
+    void selectionChanged();
+    /// Hidden, locked or the frame changed: redraw.
+    void viewStateChanged();
+    void frameChanged(double frame);
+
+private:
+    nlohmann::json list(const ItemKind& k) const;
+    void setList(const ItemKind& k, const nlohmann::json& after, const QString& text, int gesture = 0);
+    void documentChanged();
+    /// Index bookkeeping of the view state after an item of `kind` went from index `from` to
+    /// `to` (-1: removed / inserted).
+    void remap(const QString& kind, const std::function<int(int)>& map);
+
+    Project* m_project;
+    const EditorSpec* m_spec;
+    QList<ItemRef> m_selection;
+    int m_point = -1;
+    QSet<ItemRef> m_hidden, m_locked;
+    std::map<QString, int> m_counts;  // items per kind, to notice edits from outside (undo)
+    double m_frame = 0.0;
+};
+
+}  // namespace tl::app::editing

@@ -1,0 +1,354 @@
+#include "app/editing/inspector.h"
+
+#include <QCheckBox>
+#include <QColorDialog>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QSlider>
+#include <QSpinBox>
+#include <QTimer>
+#include <QVBoxLayout>
+
+#include <cmath>
+#include <limits>
+
+#include "app/commands/set_field.h"
+#include "app/editing/edit_session.h"
+#include "app/project.h"
+#include "core/color/transfer.h"
+#include "core/document/mode_registry.h"
+#include "core/document/schema.h"
+
+namespace tl::app::editing {
+
+using nlohmann::json;
+
+namespace {
+QString title(const std::string& key) {
+    QString t = QString::fromStdString(key).replace('_', ' ');
+    if (!t.isEmpty()) t[0] = t[0].toUpper();
+    return t;
+}
+
+QString tooltipOf(const json& f) {
+    QString t = QString::fromStdString(f.value("description", ""));
+    if (f.contains("min") && f.contains("max"))
+        t += QString("\nRange %1 … %2").arg(f["min"].get<double>(), 0, 'g', 7).arg(f["max"].get<double>(), 0, 'g', 7);
+    if (f.contains("default") && !f["default"].is_null() && !f["default"].is_object() && !f["default"].is_array())
+        t += "\nDefault " + QString::fromStdString(f["default"].dump());
+    return t.trimmed();
+}
+
+bool isColourKey(const std::string& key) { return key.find("color") != std::string::npos || key.find("colour") != std::string::npos; }
+
+/// A spin box that never takes the wheel unless it has the focus: scrolling the panel must not edit.
+template <class Box>
+Box* quietBox() {
+    auto* b = new Box;
+    b->setFocusPolicy(Qt::StrongFocus);
+    b->setMinimumWidth(60);
+    b->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+    return b;
+}
+
+double finiteOr(const json& f, const char* key, double fallback) {
+    return f.contains(key) && f[key].is_number() ? f[key].get<double>() : fallback;
+}
+}  // namespace
+
+Inspector::Inspector(Project* project, EditSession* session, QWidget* parent)
+    : QWidget(parent), m_project(project), m_session(session) {
+    m_layout = new QVBoxLayout(this);
+    m_layout->setContentsMargins(8, 8, 8, 8);
+    const ModeInfo* mode = findMode(project->mode().toStdString());
+    m_schema = mode && mode->schema ? mode->schema() : schemaFromJson(project->root());
+    connect(project, &Project::changed, this, [this] {
+        if (!m_pushing) scheduleRebuild();
+    });
+    if (session) connect(session, &EditSession::selectionChanged, this, &Inspector::scheduleRebuild);
+    rebuild();
+}
+
+QWidget* Inspector::editorFor(const std::string& pointer) const {
+    auto it = m_editors.find(pointer);
+    return it == m_editors.end() ? nullptr : it->second;
+}
+
+void Inspector::scheduleRebuild() {
+    // Later, not now: the change may come from one of the widgets this would delete.
+    if (m_rebuildQueued) return;
+    m_rebuildQueued = true;
+    QTimer::singleShot(0, this, [this] {
+        m_rebuildQueued = false;
+        rebuild();
+    });
+}
+
+json Inspector::valueOr(const std::string& pointer, const json& field) const {
+    json v = m_project->value(pointer);
+    return v.is_null() ? field.value("default", json()) : v;
+}
+
+void Inspector::rebuild() {
+    m_editors.clear();
+    if (m_body) {
+        m_body->hide();
+        m_body->deleteLater();
+    }
+    m_body = new QWidget;
+    auto* column = new QVBoxLayout(m_body);
+    column->setContentsMargins(0, 0, 0, 0);
+    m_base.clear();
+    json fields = m_schema;
+    QString heading = QString("<b>%1</b> document").arg(m_project->mode());
+    if (m_session && m_session->selection().size() == 1) {
+        const ItemRef r = m_session->selection().front();
+        if (const ItemKind* k = m_session->kind(r.kind)) {
+            m_base = itemPointer(*k, r.index);
+            fields = schemaFieldsAt(m_schema, m_base);
+            if (fields.is_null()) fields = schemaFromJson(m_session->item(r));
+            heading = "<b>" + m_session->name(r).toHtmlEscaped() + "</b>";
+        }
+    } else if (m_session && m_session->selection().size() > 1) {
+        heading = QString("<b>%1 items</b> selected").arg(m_session->selection().size());
+        fields = json::array();
+    }
+    auto* label = new QLabel(heading);
+    label->setWordWrap(true);
+    column->addWidget(label);
+    auto* form = new QFormLayout;
+    form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    form->setRowWrapPolicy(QFormLayout::WrapLongRows);
+    column->addLayout(form);
+    if (fields.is_array()) addFields(form, m_base, fields, 0);
+    column->addStretch(1);
+    m_layout->addWidget(m_body);
+}
+
+void Inspector::addFields(QFormLayout* form, const std::string& prefix, const json& fields, int depth) {
+    for (const json& f : fields) {
+        const std::string key = f.value("key", "");
+        if (prefix.empty() && (key == "timelight" || key == "mode")) continue;
+        const std::string pointer = prefix + "/" + key;
+        const std::string kind = f.value("kind", "value");
+        if (kind == "object" && f.contains("fields") && !(f.value("optional", false) && m_project->value(pointer).is_null())) {
+            auto* box = new QGroupBox(title(key));
+            box->setToolTip(tooltipOf(f));
+            auto* inner = new QFormLayout(box);
+            inner->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+            inner->setRowWrapPolicy(QFormLayout::WrapLongRows);
+            addFields(inner, pointer, f["fields"], depth + 1);
+            form->addRow(box);
+            continue;
+        }
+        QWidget* e = makeEditor(pointer, f);
+        if (!e) continue;
+        e->setToolTip(tooltipOf(f));
+        m_editors[pointer] = e;
+        auto* name = new QLabel(title(key));
+        name->setToolTip(tooltipOf(f));
+        name->setWordWrap(true);
+        form->addRow(name, e);
+    }
+}
+
+QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
+    const std::string kind = f.value("kind", "value");
+    const json v = valueOr(pointer, f);
+    auto gesture = std::make_shared<int>(newGestureId());
+    if (kind == "bool") {
+        auto* c = new QCheckBox;
+        c->setChecked(v.is_boolean() && v.get<bool>());
+        connect(c, &QCheckBox::toggled, this, [this, pointer](bool on) { push(pointer, on, 0); });
+        return c;
+    }
+    if (kind == "int" && !f.value("optional", false)) {
+        auto* s = quietBox<QSpinBox>();
+        s->setRange(int(std::max(finiteOr(f, "min", -1e9), -1e9)), int(std::min(finiteOr(f, "max", 1e9), 1e9)));
+        s->setValue(v.is_number() ? v.get<int>() : 0);
+        s->setAccelerated(true);
+        connect(s, &QSpinBox::valueChanged, this, [this, pointer, gesture](int x) { push(pointer, x, *gesture); });
+        connect(s, &QSpinBox::editingFinished, this, [gesture] { *gesture = newGestureId(); });
+        return s;
+    }
+    if (kind == "number" && !f.value("optional", false)) {
+        const double lo = finiteOr(f, "min", -1e9), hi = finiteOr(f, "max", 1e9);
+        auto* s = quietBox<QDoubleSpinBox>();
+        s->setRange(lo, hi);
+        s->setDecimals(4);
+        s->setSingleStep(hi - lo <= 10 ? 0.01 : hi - lo <= 1000 ? 0.1 : 1.0);
+        s->setValue(v.is_number() ? v.get<double>() : 0.0);
+        connect(s, &QDoubleSpinBox::valueChanged, this, [this, pointer, gesture](double x) { push(pointer, x, *gesture); });
+        connect(s, &QDoubleSpinBox::editingFinished, this, [gesture] { *gesture = newGestureId(); });
+        if (hi - lo > 1e5) return s;
+        // A bounded number gets a slider beside its box; one drag is one undo step.
+        auto* row = new QWidget;
+        auto* h = new QHBoxLayout(row);
+        h->setContentsMargins(0, 0, 0, 0);
+        auto* slider = new QSlider(Qt::Horizontal);
+        slider->setObjectName("slider");
+        slider->setRange(0, 1000);
+        slider->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+        slider->setMinimumWidth(40);
+        auto toSlider = [lo, hi](double x) { return int(std::lround((x - lo) / (hi - lo) * 1000)); };
+        slider->setValue(toSlider(s->value()));
+        connect(slider, &QSlider::valueChanged, s, [s, lo, hi](int p) { s->setValue(lo + (hi - lo) * p / 1000.0); });
+        connect(s, &QDoubleSpinBox::valueChanged, slider, [slider, toSlider](double x) {
+            const QSignalBlocker b(slider);
+            slider->setValue(toSlider(x));
+        });
+        connect(slider, &QSlider::sliderReleased, this, [gesture] { *gesture = newGestureId(); });
+        h->addWidget(slider, 2);
+        h->addWidget(s, 1);
+        m_editors[pointer + "#box"] = s;
+        return row;
+    }
+    if (kind == "choice" || kind == "color_space") {
+        auto* c = new QComboBox;
+        c->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+        c->setMinimumWidth(60);
+        QStringList items;
+        if (kind == "choice")
+            for (const json& n : f["choices"]) items << QString::fromStdString(n.get<std::string>());
+        else
+            items = {"srgb", "rec709", "linear", "gamma2.2"};
+        c->addItems(items);
+        if (kind == "color_space") c->setEditable(true);
+        c->setCurrentText(v.is_string() ? QString::fromStdString(v.get<std::string>()) : QString());
+        connect(c, &QComboBox::textActivated, this, [this, pointer](const QString& t) { push(pointer, t.toStdString(), 0); });
+        return c;
+    }
+    if (kind == "numbers" && isColourKey(f.value("key", "")) && v.is_array() && v.size() == 3) {
+        // A linear colour: the swatch shows its hue at intensity 1, the box its HDR intensity
+        // (the largest component), so a colour of 4, 2, 1 is orange at intensity 4.
+        auto* row = new QWidget;
+        auto* h = new QHBoxLayout(row);
+        h->setContentsMargins(0, 0, 0, 0);
+        const double r = v[0].get<double>(), g = v[1].get<double>(), b = v[2].get<double>();
+        const double intensity = std::max({r, g, b, 0.0});
+        auto* swatchButton = new QPushButton;
+        swatchButton->setObjectName("colourSwatch");
+        auto show = [](double x, double i) { return int(std::lround(std::clamp(linearToSrgb(float(i > 0 ? x / i : 0)), 0.f, 1.f) * 255)); };
+        const QColor shown(show(r, intensity), show(g, intensity), show(b, intensity));
+        swatchButton->setStyleSheet(QString("background: %1; min-width: 36px;").arg(shown.name()));
+        auto* box = quietBox<QDoubleSpinBox>();
+        box->setObjectName("intensity");
+        box->setRange(0, 100000);
+        box->setDecimals(3);
+        box->setValue(intensity);
+        box->setToolTip("Intensity (the largest linear component)");
+        connect(swatchButton, &QPushButton::clicked, this, [this, pointer, shown, box] {
+            const QColor c = QColorDialog::getColor(shown, this, "Colour");
+            if (!c.isValid()) return;
+            const double i = std::max(box->value(), 1e-6);
+            push(pointer, {srgbToLinear(float(c.redF())) * i, srgbToLinear(float(c.greenF())) * i, srgbToLinear(float(c.blueF())) * i}, 0);
+        });
+        connect(box, &QDoubleSpinBox::valueChanged, this, [this, pointer, r, g, b, intensity, gesture](double i) {
+            const double s = intensity > 0 ? i / intensity : 0.0;
+            json after = intensity > 0 ? json{r * s, g * s, b * s} : json{i, i, i};
+            push(pointer, after, *gesture);
+        });
+        connect(box, &QDoubleSpinBox::editingFinished, this, [gesture] { *gesture = newGestureId(); });
+        h->addWidget(swatchButton);
+        h->addWidget(box, 1);
+        return row;
+    }
+    if (kind == "numbers" && v.is_array() && (v.size() == 2 || v.size() == 4) &&
+        std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number(); })) {
+        // A point (x, y) or a rectangle (x0, y0, x1, y1): one box per coordinate.
+        auto* row = new QWidget;
+        auto* h = new QHBoxLayout(row);
+        h->setContentsMargins(0, 0, 0, 0);
+        static const char* names2[] = {"x", "y"};
+        static const char* names4[] = {"x0", "y0", "x1", "y1"};
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            auto* s = quietBox<QDoubleSpinBox>();
+            s->setRange(std::max(finiteOr(f, "min", -1e6), -1e6), std::min(finiteOr(f, "max", 1e6), 1e6));
+            s->setDecimals(2);
+            s->setPrefix(QString(v.size() == 2 ? names2[i] : names4[i]) + " ");
+            s->setValue(v[i].get<double>());
+            connect(s, &QDoubleSpinBox::valueChanged, this, [this, pointer, i, gesture](double x) {
+                json after = m_project->value(pointer);
+                if (!after.is_array() || after.size() <= i) return;
+                after[i] = x;
+                push(pointer, after, *gesture);
+            });
+            connect(s, &QDoubleSpinBox::editingFinished, this, [gesture] { *gesture = newGestureId(); });
+            h->addWidget(s);
+        }
+        return row;
+    }
+    if (kind == "string" || kind == "numbers" || kind == "int" || kind == "number") {
+        // Text, a list of numbers, or an optional number (empty: the default).
+        auto* e = new QLineEdit;
+        e->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+        e->setMinimumWidth(60);
+        const bool list = kind == "numbers";
+        const bool number = kind == "int" || kind == "number";
+        QString text;
+        if (list && v.is_array()) {
+            QStringList parts;
+            for (const json& x : v)
+                if (x.is_number()) parts << QString::number(x.get<double>(), 'g', 7);
+            text = parts.join(", ");
+        } else if (v.is_string()) {
+            text = QString::fromStdString(v.get<std::string>());
+        } else if (v.is_number()) {
+            text = QString::number(v.get<double>(), 'g', 10);
+        }
+        e->setText(text);
+        if (number) e->setPlaceholderText("default");
+        connect(e, &QLineEdit::editingFinished, this, [this, e, pointer, list, number, kind] {
+            const QString t = e->text().trimmed();
+            json after;
+            auto bad = [e](const QString& why) {
+                e->setStyleSheet("border: 1px solid #d05050;");
+                e->setToolTip(why);
+            };
+            if (list) {
+                after = json::array();
+                for (const QString& part : t.split(',', Qt::SkipEmptyParts)) {
+                    bool ok = false;
+                    const double d = part.trimmed().toDouble(&ok);
+                    if (!ok) return bad("'" + part.trimmed() + "' is not a number");
+                    after.push_back(d);
+                }
+            } else if (number) {
+                if (!t.isEmpty()) {
+                    bool ok = false;
+                    const double d = t.toDouble(&ok);
+                    if (!ok || (kind == "int" && d != std::floor(d))) return bad("'" + t + "' is not a " + (kind == "int" ? "whole " : "") + "number");
+                    after = kind == "int" ? json(std::int64_t(d)) : json(d);
+                }
+            } else {
+                after = t.toStdString();
+            }
+            e->setStyleSheet("");
+            if (after != m_project->value(pointer)) push(pointer, after, 0);
+        });
+        return e;
+    }
+    // Lists, tracks and shapes are the canvas's and the outliner's: say what there is.
+    const json cur = m_project->value(pointer);
+    QString what = kind == "track" ? (cur.is_object() ? QString("%1 keys").arg(cur.value("keys", json::array()).size()) : "no keys")
+                   : cur.is_array() ? QString("%1 item%2").arg(cur.size()).arg(cur.size() == 1 ? "" : "s")
+                   : cur.is_null()  ? QString("none")
+                                    : QString::fromStdString(cur.dump()).left(40);
+    auto* l = new QLabel(what);
+    l->setObjectName("summary");
+    return l;
+}
+
+void Inspector::push(const std::string& pointer, const json& after, int gesture) {
+    m_pushing = true;
+    m_project->undoStack()->push(new SetFieldCommand(m_project, pointer, m_project->value(pointer), after, gesture));
+    m_pushing = false;
+}
+
+}  // namespace tl::app::editing

@@ -1,0 +1,637 @@
+#include "app/editing/viewport_tools.h"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+
+#include <algorithm>
+#include <cmath>
+
+#include "app/editing/edit_session.h"
+#include "app/project.h"
+#include "app/viewport.h"
+
+namespace tl::app::editing {
+
+using nlohmann::json;
+
+namespace {
+constexpr double kHandlePx = 7.0;    // handle squares, screen pixels
+constexpr double kHitPx = 6.0;       // how near a line or handle a click counts as on it
+constexpr double kDragPx = 3.0;      // a press that moves less is a click
+constexpr double kMinBrush = 0.5, kMaxBrush = 1000.0;
+
+double distanceToSegment(QPointF q, QPointF a, QPointF b) {
+    const QPointF ab = b - a;
+    const double len2 = QPointF::dotProduct(ab, ab);
+    const double u = len2 > 0 ? std::clamp(QPointF::dotProduct(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+    const QPointF d = q - (a + u * ab);
+    return std::hypot(d.x(), d.y());
+}
+
+QColor kindColour(int index) {
+    static const QColor palette[] = {QColor(255, 196, 64), QColor(90, 200, 255), QColor(255, 110, 150),
+                                     QColor(130, 230, 120), QColor(200, 150, 255), QColor(255, 150, 80)};
+    return palette[index % 6];
+}
+
+QRectF rectOf(const Geometry& g) {
+    if (g.points.size() < 2) return {};
+    return QRectF(g.points[0], g.points[1]).normalized();
+}
+}  // namespace
+
+ViewportTools::ViewportTools(Viewport* viewport, EditSession* session, QObject* parent)
+    : QObject(parent), m_viewport(viewport), m_session(session) {
+    m_viewport->installEventFilter(this);
+    m_overlayId = m_viewport->addOverlay([this](QPainter& p, const QTransform& t) { paint(p, t); });
+    connect(session, &EditSession::selectionChanged, this, &ViewportTools::changed);
+    connect(session, &EditSession::viewStateChanged, this, &ViewportTools::changed);
+    setTool(ToolId::Select);
+}
+
+ViewportTools::~ViewportTools() {
+    m_viewport->removeEventFilter(this);
+    m_viewport->removeOverlay(m_overlayId);
+}
+
+QList<ToolId> ViewportTools::availableTools() const {
+    QList<ToolId> out{ToolId::Select};
+    for (ToolId t : {ToolId::Rectangle, ToolId::Brush, ToolId::Erase, ToolId::Pen, ToolId::Lasso})
+        if (m_session->spec() && m_session->spec()->binding(t)) out.push_back(t);
+    out.push_back(ToolId::Hand);
+    return out;
+}
+
+bool ViewportTools::setTool(ToolId t) {
+    if (!availableTools().contains(t)) return false;
+    cancelGesture();
+    m_tool = t;
+    m_viewport->setLeftButtonPans(t == ToolId::Hand);
+    updateCursor();
+    emit toolChanged(t);
+    emit hintChanged(hint());
+    changed();
+    return true;
+}
+
+void ViewportTools::setBrushWidth(double px) {
+    m_brushWidth = std::clamp(px, kMinBrush, kMaxBrush);
+    emit hintChanged(hint());
+    changed();
+}
+
+QString ViewportTools::hint() const {
+    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
+    const QString what = b && !b->hint.isEmpty() ? b->hint : QString();
+    switch (m_tool) {
+    case ToolId::Select:
+        return "Click to select, drag to move · drag a point to move it · double-click a path to insert a point · "
+               "Delete removes · arrows nudge (Shift: 10 px) · Ctrl+A / Ctrl+D all / none";
+    case ToolId::Rectangle: return (what.isEmpty() ? "Drag to draw a rectangle" : what) + " · Esc cancels";
+    case ToolId::Brush:
+    case ToolId::Erase:
+        return QString("%1 · [ ] size (%2 px) · Esc cancels")
+            .arg(what.isEmpty() ? "Drag to paint" : what)
+            .arg(m_brushWidth, 0, 'g', 4);
+    case ToolId::Pen:
+        return (what.isEmpty() ? "Click points" : what) +
+               " · drag for a curved point · Enter or double-click finishes · Backspace removes the last point · Esc cancels";
+    case ToolId::Lasso:
+        return (what.isEmpty() ? "Drag around an area" : what) + " · Alt: click by click, Enter finishes · Esc cancels";
+    case ToolId::Hand: return "Drag to pan · wheel zooms";
+    }
+    return {};
+}
+
+void ViewportTools::cancelGesture() {
+    if (m_mode == Mode::Idle) return;
+    m_mode = Mode::Idle;
+    m_points.clear();
+    m_curved.clear();
+    m_moveDelta = {};
+    m_pointIndex = -1;
+    m_polygonByClicks = false;
+    changed();
+}
+
+void ViewportTools::updateCursor() {
+    switch (m_tool) {
+    case ToolId::Select: m_viewport->setCursor(Qt::ArrowCursor); break;
+    case ToolId::Hand: m_viewport->setCursor(Qt::OpenHandCursor); break;
+    default: m_viewport->setCursor(Qt::CrossCursor); break;
+    }
+}
+
+void ViewportTools::changed() { m_viewport->update(); }
+
+QPointF ViewportTools::toImage(QPointF w) const { return m_viewport->imageToWidget(Viewport::A).inverted().map(w); }
+
+bool ViewportTools::eventFilter(QObject* watched, QEvent* event) {
+    if (watched != m_viewport) return false;
+    switch (event->type()) {
+    case QEvent::MouseButtonPress: {
+        auto* e = static_cast<QMouseEvent*>(event);
+        if (e->button() != Qt::LeftButton || m_tool == ToolId::Hand) return false;
+        if (m_mode == Mode::Idle && m_viewport->isOnWipeDivider(e->position())) return false;
+        press(e);
+        return true;
+    }
+    case QEvent::MouseMove: {
+        auto* e = static_cast<QMouseEvent*>(event);
+        m_hover = e->position();
+        move(e);
+        changed();
+        return false;  // the viewport keeps its readout and middle-button pan
+    }
+    case QEvent::MouseButtonRelease: {
+        auto* e = static_cast<QMouseEvent*>(event);
+        if (e->button() != Qt::LeftButton || m_tool == ToolId::Hand || m_mode == Mode::Idle) return false;
+        release(e);
+        return true;
+    }
+    case QEvent::MouseButtonDblClick: {
+        auto* e = static_cast<QMouseEvent*>(event);
+        if (e->button() != Qt::LeftButton || m_tool == ToolId::Hand) return false;
+        doubleClick(e);
+        return true;
+    }
+    case QEvent::Leave:
+        m_hover.reset();
+        changed();
+        return false;
+    default: return false;
+    }
+}
+
+void ViewportTools::press(QMouseEvent* e) {
+    m_viewport->setFocus();
+    m_pressWidget = e->position();
+    m_pressImage = m_lastImage = toImage(e->position());
+    m_dragged = false;
+    switch (m_tool) {
+    case ToolId::Rectangle:
+        m_mode = Mode::Drawing;
+        m_points = {m_pressImage, m_pressImage};
+        break;
+    case ToolId::Brush:
+    case ToolId::Erase:
+        m_mode = Mode::Drawing;
+        m_points = {m_pressImage};
+        break;
+    case ToolId::Lasso:
+        if (e->modifiers() & Qt::AltModifier || m_polygonByClicks) {
+            // Click by click: each press places a point; a click on the first point closes.
+            if (m_mode == Mode::Pen && m_points.size() >= 3) {
+                const QPointF first = m_viewport->imageToWidget(Viewport::A).map(m_points.front());
+                if (QLineF(first, e->position()).length() <= kHitPx) return finishCreating();
+            }
+            m_polygonByClicks = true;
+            m_mode = Mode::Pen;
+            m_points.push_back(m_pressImage);
+        } else {
+            m_mode = Mode::Drawing;
+            m_points = {m_pressImage};
+        }
+        break;
+    case ToolId::Pen:
+        m_mode = Mode::Pen;
+        m_points.push_back(m_pressImage);
+        break;
+    case ToolId::Select: {
+        if (auto h = handleAt(e->position())) {
+            m_mode = Mode::MovingPoint;
+            m_pointItem = h->first;
+            m_pointIndex = h->second;
+            m_pointTo = handlesOf(m_session->geometry(h->first))[std::size_t(h->second)];
+            m_session->setSelection({h->first}, h->second);
+            break;
+        }
+        const bool add = e->modifiers() & (Qt::ShiftModifier | Qt::ControlModifier);
+        if (auto r = itemAt(e->position())) {
+            QList<ItemRef> sel = m_session->selection();
+            if (add) {
+                if (sel.contains(*r)) sel.removeAll(*r);
+                else sel.push_back(*r);
+                m_session->setSelection(sel);
+            } else if (!sel.contains(*r)) {
+                m_session->setSelection({*r});
+            }
+            m_mode = m_session->isSelected(*r) ? Mode::MovingItems : Mode::Idle;
+            m_moveDelta = {};
+            break;
+        }
+        m_mode = Mode::RubberBand;
+        m_bandBase = add ? m_session->selection() : QList<ItemRef>{};
+        if (!add) m_session->setSelection({});
+        break;
+    }
+    case ToolId::Hand: break;
+    }
+    changed();
+}
+
+void ViewportTools::move(QMouseEvent* e) {
+    if (m_mode == Mode::Idle) return;
+    const QPointF ip = toImage(e->position());
+    if (QLineF(e->position(), m_pressWidget).length() > kDragPx) m_dragged = true;
+    switch (m_mode) {
+    case Mode::Drawing:
+        if (m_tool == ToolId::Rectangle) {
+            m_points[1] = ip;
+        } else {
+            // A new point once the cursor has moved a screen pixel: as fine as the user can see.
+            const QPointF last = m_viewport->imageToWidget(Viewport::A).map(m_points.back());
+            if (QLineF(last, e->position()).length() >= 1.0) m_points.push_back(ip);
+        }
+        break;
+    case Mode::Pen:
+        // A drag while placing a pen point makes it a curved point (the path runs smoothly through it).
+        if ((e->buttons() & Qt::LeftButton) && m_dragged && m_tool == ToolId::Pen &&
+            (m_curved.empty() || m_curved.back() != int(m_points.size()) - 1))
+            m_curved.push_back(int(m_points.size()) - 1);
+        break;
+    case Mode::MovingItems: m_moveDelta = ip - m_pressImage; break;
+    case Mode::MovingPoint: m_pointTo = ip; break;
+    case Mode::RubberBand: {
+        const QRectF band = QRectF(m_pressImage, ip).normalized();
+        QList<ItemRef> sel = m_bandBase;
+        for (const ItemRef& r : m_session->items()) {
+            if (m_session->isHidden(r) || m_session->isLocked(r) || sel.contains(r)) continue;
+            const Geometry g = m_session->geometry(r);
+            bool inside = !g.points.empty();
+            for (const QPointF& q : g.points) inside = inside && band.contains(q);
+            if (inside) sel.push_back(r);
+        }
+        m_session->setSelection(sel);
+        break;
+    }
+    case Mode::Idle: break;
+    }
+    m_lastImage = ip;
+}
+
+void ViewportTools::release(QMouseEvent* e) {
+    const QPointF ip = toImage(e->position());
+    switch (m_mode) {
+    case Mode::Drawing:
+        if (m_tool == ToolId::Rectangle) {
+            m_points[1] = ip;
+            if (!m_dragged) return cancelGesture();  // a click draws no rectangle
+        } else if (m_tool == ToolId::Lasso) {
+            if (m_points.size() < 3) return cancelGesture();
+        } else if (m_points.size() == 1) {
+            m_points.push_back(m_points.front());  // a click paints a dot: a stroke of two equal points
+        }
+        finishCreating();
+        break;
+    case Mode::MovingItems:
+        m_moveDelta = ip - m_pressImage;
+        if (m_dragged) commitMove();
+        m_mode = Mode::Idle;
+        m_moveDelta = {};
+        break;
+    case Mode::MovingPoint:
+        m_pointTo = ip;
+        if (m_dragged) commitMove();
+        m_mode = Mode::Idle;
+        m_pointIndex = -1;
+        break;
+    case Mode::RubberBand: m_mode = Mode::Idle; break;
+    default: break;
+    }
+    changed();
+}
+
+void ViewportTools::doubleClick(QMouseEvent* e) {
+    if (m_mode == Mode::Pen) {
+        // The double-click's first press already placed the last point.
+        finishCreating();
+        return;
+    }
+    if (m_tool == ToolId::Select) {
+        if (auto r = itemAt(e->position())) {
+            const Geometry g = m_session->geometry(*r);
+            if (g.shape == Shape::Polyline || g.shape == Shape::Polygon) insertPointAt(*r, toImage(e->position()));
+        }
+    }
+}
+
+void ViewportTools::finishCreating() {
+    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
+    const ItemKind* k = b ? m_session->kind(b->kind) : nullptr;
+    Gesture g;
+    g.tool = m_tool;
+    g.points = m_points;
+    g.curved = m_curved;
+    g.width = (m_tool == ToolId::Brush || m_tool == ToolId::Erase) ? m_brushWidth : 0.0;
+    const bool enough = m_tool == ToolId::Lasso ? g.points.size() >= 3 : g.points.size() >= 2;
+    m_mode = Mode::Idle;
+    m_points.clear();
+    m_curved.clear();
+    m_polygonByClicks = false;
+    if (k && enough) {
+        json item = k->create(g, m_session->frame());
+        if (item.is_object() && b->itemTemplate.is_object()) {
+            json merged = b->itemTemplate;
+            merged.merge_patch(item);
+            item = merged;
+        }
+        m_session->addItem(k->id, item);
+    }
+    changed();
+}
+
+void ViewportTools::commitMove() {
+    if (m_mode == Mode::MovingPoint) {
+        const ItemKind* k = m_session->kind(m_pointItem.kind);
+        if (!k) return;
+        json item = m_session->item(m_pointItem);
+        k->setGeometry(item, withHandleMoved(m_session->geometry(m_pointItem), m_pointIndex, m_pointTo), m_session->frame());
+        m_session->replaceItem(m_pointItem, item);
+        return;
+    }
+    nudge(m_moveDelta);
+}
+
+void ViewportTools::nudge(QPointF delta) {
+    QList<ItemRef> refs;
+    QList<json> after;
+    for (const ItemRef& r : m_session->selection()) {
+        const ItemKind* k = m_session->kind(r.kind);
+        if (!k || m_session->isLocked(r)) continue;
+        Geometry g = m_session->geometry(r);
+        for (QPointF& q : g.points) q += delta;
+        json item = m_session->item(r);
+        k->setGeometry(item, g, m_session->frame());
+        refs.push_back(r);
+        after.push_back(item);
+    }
+    if (!refs.isEmpty()) m_session->replaceItems(refs, after);
+}
+
+void ViewportTools::insertPointAt(const ItemRef& r, QPointF q) {
+    const ItemKind* k = m_session->kind(r.kind);
+    if (!k) return;
+    Geometry g = m_session->geometry(r);
+    if (g.points.size() < 2) return;
+    const std::size_t n = g.points.size();
+    const std::size_t segments = g.shape == Shape::Polygon ? n : n - 1;
+    std::size_t best = 0;
+    double bestD = 1e300;
+    for (std::size_t i = 0; i < segments; ++i) {
+        const double d = distanceToSegment(q, g.points[i], g.points[(i + 1) % n]);
+        if (d < bestD) bestD = d, best = i;
+    }
+    g.points.insert(g.points.begin() + std::ptrdiff_t(best + 1), q);
+    json item = m_session->item(r);
+    k->setGeometry(item, g, m_session->frame());
+    m_session->replaceItem(r, item);
+    m_session->setSelection({r}, int(best + 1));
+}
+
+void ViewportTools::deleteSelection() {
+    const QList<ItemRef> sel = m_session->selection();
+    if (sel.isEmpty()) return;
+    if (sel.size() == 1 && m_session->selectedPoint() >= 0) {
+        // Delete removes the selected point while the item keeps enough of them to be drawn.
+        const ItemRef r = sel.front();
+        const ItemKind* k = m_session->kind(r.kind);
+        Geometry g = m_session->geometry(r);
+        const std::size_t least = g.shape == Shape::Polygon ? 4 : 3;
+        if (k && g.shape != Shape::Rect && g.points.size() >= least) {
+            g.points.erase(g.points.begin() + m_session->selectedPoint());
+            json item = m_session->item(r);
+            k->setGeometry(item, g, m_session->frame());
+            m_session->replaceItem(r, item);
+            m_session->setSelection({r});
+            return;
+        }
+    }
+    m_session->removeItems(sel);
+}
+
+bool ViewportTools::handleKey(QKeyEvent* e) {
+    const Qt::KeyboardModifiers mods = e->modifiers() & ~Qt::KeypadModifier;
+    const int key = e->key();
+    if (mods == Qt::ControlModifier && key == Qt::Key_A) {
+        QList<ItemRef> all;
+        for (const ItemRef& r : m_session->items())
+            if (!m_session->isHidden(r) && !m_session->isLocked(r)) all.push_back(r);
+        m_session->setSelection(all);
+        return true;
+    }
+    if (mods == Qt::ControlModifier && key == Qt::Key_D) {
+        m_session->setSelection({});
+        return true;
+    }
+    if (mods & ~Qt::ShiftModifier) return false;
+    if (key == Qt::Key_Escape) {
+        if (m_mode != Mode::Idle) cancelGesture();
+        else if (!m_session->selection().isEmpty()) m_session->setSelection({});
+        else return false;
+        return true;
+    }
+    if (m_mode == Mode::Pen) {
+        if (key == Qt::Key_Return || key == Qt::Key_Enter) {
+            finishCreating();
+            return true;
+        }
+        if (key == Qt::Key_Backspace) {
+            m_points.pop_back();
+            if (!m_curved.empty() && m_curved.back() >= int(m_points.size())) m_curved.pop_back();
+            if (m_points.empty()) cancelGesture();
+            changed();
+            return true;
+        }
+    }
+    if (m_mode != Mode::Idle) return true;  // no tool switch or edit in the middle of a gesture
+    if (key == Qt::Key_BracketLeft || key == Qt::Key_BracketRight) {
+        if (m_tool != ToolId::Brush && m_tool != ToolId::Erase) return false;
+        setBrushWidth(key == Qt::Key_BracketRight ? m_brushWidth * 1.25 : m_brushWidth / 1.25);
+        return true;
+    }
+    if ((key == Qt::Key_Delete || key == Qt::Key_Backspace) && !m_session->selection().isEmpty()) {
+        deleteSelection();
+        return true;
+    }
+    if (m_tool == ToolId::Select && !m_session->selection().isEmpty() &&
+        (key == Qt::Key_Left || key == Qt::Key_Right || key == Qt::Key_Up || key == Qt::Key_Down)) {
+        const double step = mods & Qt::ShiftModifier ? 10.0 : 1.0;
+        nudge(QPointF(key == Qt::Key_Left ? -step : key == Qt::Key_Right ? step : 0,
+                      key == Qt::Key_Up ? -step : key == Qt::Key_Down ? step : 0));
+        return true;
+    }
+    if (mods == Qt::NoModifier) {
+        for (ToolId t : availableTools())
+            if (key == toolKey(t).unicode()) return setTool(t), true;
+    }
+    return false;
+}
+
+std::vector<QPointF> ViewportTools::handlesOf(const Geometry& g) const {
+    if (g.shape == Shape::Rect) {
+        const QRectF r = rectOf(g);
+        if (r.isNull() && g.points.size() < 2) return {};
+        return {r.topLeft(), r.topRight(), r.bottomRight(), r.bottomLeft()};
+    }
+    return g.points;
+}
+
+Geometry ViewportTools::withHandleMoved(const Geometry& g, int handle, QPointF to) const {
+    Geometry out = g;
+    if (g.shape == Shape::Rect) {
+        QRectF r = rectOf(g);
+        // Each corner moves its own two edges.
+        if (handle == 0 || handle == 3) r.setLeft(to.x());
+        else r.setRight(to.x());
+        if (handle == 0 || handle == 1) r.setTop(to.y());
+        else r.setBottom(to.y());
+        r = r.normalized();
+        out.points = {r.topLeft(), r.bottomRight()};
+        return out;
+    }
+    if (handle >= 0 && handle < int(out.points.size())) out.points[std::size_t(handle)] = to;
+    return out;
+}
+
+Geometry ViewportTools::shownGeometry(const ItemRef& r) const {
+    Geometry g = m_session->geometry(r);
+    if (m_mode == Mode::MovingItems && m_dragged && m_session->isSelected(r))
+        for (QPointF& q : g.points) q += m_moveDelta;
+    if (m_mode == Mode::MovingPoint && m_dragged && r == m_pointItem) g = withHandleMoved(g, m_pointIndex, m_pointTo);
+    return g;
+}
+
+std::optional<ItemRef> ViewportTools::itemAt(QPointF w) const {
+    const QTransform t = m_viewport->imageToWidget(Viewport::A);
+    const QList<ItemRef> all = m_session->items();
+    for (auto it = all.rbegin(); it != all.rend(); ++it) {  // the last drawn is on top
+        const ItemRef& r = *it;
+        if (m_session->isHidden(r) || m_session->isLocked(r)) continue;
+        const Geometry g = m_session->geometry(r);
+        if (g.points.empty()) continue;
+        std::vector<QPointF> s;
+        for (const QPointF& q : g.points) s.push_back(t.map(q));
+        const double reach = std::max(kHitPx, g.width * t.m11() / 2.0);
+        if (g.shape == Shape::Rect) {
+            if (s.size() >= 2 && QRectF(s[0], s[1]).normalized().adjusted(-kHitPx, -kHitPx, kHitPx, kHitPx).contains(w)) return r;
+            continue;
+        }
+        if (g.shape == Shape::Polygon && s.size() >= 3) {
+            QPolygonF poly(QList<QPointF>(s.begin(), s.end()));
+            if (poly.containsPoint(w, Qt::OddEvenFill)) return r;
+        }
+        if (s.size() == 1 && QLineF(s[0], w).length() <= reach) return r;
+        const std::size_t segments = g.shape == Shape::Polygon ? s.size() : s.size() - 1;
+        for (std::size_t i = 0; i < segments; ++i)
+            if (distanceToSegment(w, s[i], s[(i + 1) % s.size()]) <= reach) return r;
+    }
+    return std::nullopt;
+}
+
+std::optional<std::pair<ItemRef, int>> ViewportTools::handleAt(QPointF w) const {
+    const QTransform t = m_viewport->imageToWidget(Viewport::A);
+    for (const ItemRef& r : m_session->selection()) {
+        if (m_session->isLocked(r)) continue;
+        const std::vector<QPointF> h = handlesOf(m_session->geometry(r));
+        for (std::size_t i = 0; i < h.size(); ++i)
+            if (QLineF(t.map(h[i]), w).length() <= kHitPx) return std::make_pair(r, int(i));
+    }
+    return std::nullopt;
+}
+
+void ViewportTools::paint(QPainter& p, const QTransform& t) {
+    m_drawnHandles.clear();
+    p.setRenderHint(QPainter::Antialiasing);
+    const EditorSpec* spec = m_session->spec();
+    auto drawGeometry = [&](const Geometry& g, QColor c, bool selected, bool dashed) {
+        if (g.points.empty()) return;
+        std::vector<QPointF> s;
+        for (const QPointF& q : g.points) s.push_back(t.map(q));
+        const double screenWidth = g.width * t.m11();
+        // A brush stroke shows its width as a translucent band under a constant-width centre line.
+        if (screenWidth > 2.0 && g.shape == Shape::Polyline) {
+            QColor band = c;
+            band.setAlpha(70);
+            p.setPen(QPen(band, screenWidth, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+            QPainterPath path(s[0]);
+            for (std::size_t i = 1; i < s.size(); ++i) path.lineTo(s[i]);
+            if (s.size() == 1 || (s.size() == 2 && s[0] == s[1])) p.drawPoint(s[0]);
+            else p.drawPath(path);
+        }
+        QPen pen(c, selected ? 2.0 : 1.5, dashed ? Qt::DashLine : Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin);
+        p.setBrush(Qt::NoBrush);
+        // A dark outline under the line keeps it visible on bright images.
+        QPen under(QColor(0, 0, 0, 150), pen.widthF() + 2.0, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin);
+        for (const QPen& each : {under, pen}) {
+            p.setPen(each);
+            if (g.shape == Shape::Rect && s.size() >= 2) p.drawRect(QRectF(s[0], s[1]).normalized());
+            else if (g.shape == Shape::Polygon) p.drawPolygon(QPolygonF(QList<QPointF>(s.begin(), s.end())));
+            else if (s.size() == 1) p.drawEllipse(s[0], 3.0, 3.0);
+            else p.drawPolyline(QPolygonF(QList<QPointF>(s.begin(), s.end())));
+        }
+    };
+    if (spec) {
+        int kindIndex = 0;
+        for (const ItemKind& k : spec->kinds) {
+            const int n = itemCount(k, m_session->project() ? m_session->project()->root() : json());
+            for (int i = 0; i < n; ++i) {
+                const ItemRef r{k.id, i};
+                if (m_session->isHidden(r)) continue;
+                const bool selected = m_session->isSelected(r);
+                QColor c = k.colour ? k.colour(m_session->item(r)) : kindColour(kindIndex);
+                if (m_session->isLocked(r)) c.setAlpha(110);
+                const Geometry g = shownGeometry(r);
+                drawGeometry(g, selected ? c.lighter(130) : c, selected, false);
+                if (!selected) continue;
+                const std::vector<QPointF> h = handlesOf(g);
+                for (std::size_t j = 0; j < h.size(); ++j) {
+                    const QPointF at = t.map(h[j]);
+                    const bool current = m_session->selectedPoint() == int(j);
+                    p.setPen(QPen(QColor(0, 0, 0, 200), 1.0));
+                    p.setBrush(current ? QColor(255, 255, 255) : c);
+                    p.drawRect(QRectF(at.x() - kHandlePx / 2, at.y() - kHandlePx / 2, kHandlePx, kHandlePx));
+                    m_drawnHandles.push_back({r, int(j), at});
+                }
+            }
+            ++kindIndex;
+        }
+    }
+    // The gesture in progress.
+    const QColor live(255, 255, 255);
+    if (m_mode == Mode::Drawing || m_mode == Mode::Pen) {
+        Geometry g;
+        g.points = m_points;
+        g.shape = m_tool == ToolId::Rectangle ? Shape::Rect : m_tool == ToolId::Lasso && m_mode == Mode::Drawing ? Shape::Polygon : Shape::Polyline;
+        g.width = (m_tool == ToolId::Brush || m_tool == ToolId::Erase) ? m_brushWidth : 0.0;
+        if (m_mode == Mode::Pen && m_hover) g.points.push_back(toImage(*m_hover));  // the next segment follows the cursor
+        drawGeometry(g, m_tool == ToolId::Erase ? QColor(255, 120, 120) : live, true, m_mode == Mode::Pen);
+        if (m_mode == Mode::Pen)
+            for (std::size_t i = 0; i < m_points.size(); ++i) {
+                const QPointF at = t.map(m_points[i]);
+                const bool curved = std::find(m_curved.begin(), m_curved.end(), int(i)) != m_curved.end();
+                p.setPen(QPen(QColor(0, 0, 0, 200), 1.0));
+                p.setBrush(live);
+                if (curved) p.drawEllipse(at, kHandlePx / 2, kHandlePx / 2);
+                else p.drawRect(QRectF(at.x() - kHandlePx / 2, at.y() - kHandlePx / 2, kHandlePx, kHandlePx));
+            }
+    }
+    if (m_mode == Mode::RubberBand && m_dragged) {
+        p.setPen(QPen(QColor(200, 220, 255), 1.0, Qt::DashLine));
+        p.setBrush(QColor(120, 160, 255, 40));
+        p.drawRect(QRectF(t.map(m_pressImage), t.map(m_lastImage)).normalized());
+    }
+    // The brush's width as a circle under the cursor.
+    if ((m_tool == ToolId::Brush || m_tool == ToolId::Erase) && m_hover) {
+        const double r = std::max(1.0, m_brushWidth * t.m11() / 2.0);
+        p.setBrush(Qt::NoBrush);
+        p.setPen(QPen(QColor(0, 0, 0, 160), 3.0));
+        p.drawEllipse(*m_hover, r, r);
+        p.setPen(QPen(m_tool == ToolId::Erase ? QColor(255, 120, 120) : QColor(255, 255, 255), 1.2));
+        p.drawEllipse(*m_hover, r, r);
+    }
+}
+
+}  // namespace tl::app::editing

@@ -1,0 +1,120 @@
+#pragma once
+// The tools on the viewport: one active tool per page (V select/move, R rectangle, B brush,
+// E erase, P pen, Q lasso, H hand), the overlay that draws the document's items, the selection,
+// the handles and the gesture in progress over the GL image, and the status line's hint.
+//
+// Tools work in image coordinates at any zoom (the viewport's widgetToImage); lines and handles
+// are drawn at a constant screen size, anti-aliased. A gesture in progress lives here only and
+// never touches the document: it becomes one undo step when it ends (release, Enter,
+// double-click), and Esc drops it. What a creating tool makes is the mode's business: the
+// EditorSpec binds each tool to an item kind (edit_model.h); a tool with no binding is not
+// offered.
+#include <QObject>
+#include <QPointF>
+#include <QRectF>
+
+#include <optional>
+
+#include "app/editing/edit_model.h"
+
+class QKeyEvent;
+class QMouseEvent;
+class QPainter;
+class QTransform;
+
+namespace tl::app {
+class Viewport;
+}
+
+namespace tl::app::editing {
+
+class EditSession;
+
+class ViewportTools : public QObject {
+    Q_OBJECT
+public:
+    ViewportTools(Viewport* viewport, EditSession* session, QObject* parent = nullptr);
+    ~ViewportTools() override;
+
+    ToolId tool() const { return m_tool; }
+    /// The tools this page offers: select and hand always, the creating ones the spec binds.
+    QList<ToolId> availableTools() const;
+    bool setTool(ToolId t);
+    /// The brush's width in image pixels ([ and ] change it by a quarter).
+    double brushWidth() const { return m_brushWidth; }
+    void setBrushWidth(double px);
+    /// The one-line hint of the active tool ("Drag to draw a scribble · [ ] size · Esc cancels").
+    QString hint() const;
+    bool gestureInProgress() const { return m_mode != Mode::Idle; }
+    /// Drop the gesture in progress; the document is untouched.
+    void cancelGesture();
+
+    /// A key for the tools (tool keys, Esc, Enter, Backspace, Delete, arrows, [ ], Ctrl+A/D);
+    /// true when it was used.
+    bool handleKey(QKeyEvent* e);
+
+    /// What the last paint drew, in widget coordinates, for tests that read the overlay back:
+    /// every handle (a control point of a selected item) and every item's outline.
+    struct DrawnHandle {
+        ItemRef item;
+        int point;
+        QPointF at;
+    };
+    const std::vector<DrawnHandle>& drawnHandles() const { return m_drawnHandles; }
+
+signals:
+    void toolChanged(ToolId tool);
+    void hintChanged(const QString& hint);
+
+protected:
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
+private:
+    enum class Mode { Idle, Drawing, Pen, MovingItems, MovingPoint, RubberBand };
+
+    void press(QMouseEvent* e);
+    void move(QMouseEvent* e);
+    void release(QMouseEvent* e);
+    void doubleClick(QMouseEvent* e);
+    void paint(QPainter& p, const QTransform& imageToWidget);
+
+    QPointF toImage(QPointF widgetPoint) const;
+    /// The topmost visible, unlocked item under a widget point.
+    std::optional<ItemRef> itemAt(QPointF widgetPoint) const;
+    /// A handle (control point) of a selected item under a widget point.
+    std::optional<std::pair<ItemRef, int>> handleAt(QPointF widgetPoint) const;
+    /// The control points a user can drag: a rectangle's four corners, else the points.
+    std::vector<QPointF> handlesOf(const Geometry& g) const;
+    Geometry withHandleMoved(const Geometry& g, int handle, QPointF to) const;
+    /// The geometry an item is drawn with now: the document's, or the drag's preview.
+    Geometry shownGeometry(const ItemRef& r) const;
+    void finishCreating();
+    void commitMove();
+    void nudge(QPointF delta);
+    void insertPointAt(const ItemRef& r, QPointF imagePoint);
+    void deleteSelection();
+    void updateCursor();
+    void changed();
+
+    Viewport* m_viewport;
+    EditSession* m_session;
+    int m_overlayId = 0;
+    ToolId m_tool = ToolId::Select;
+    double m_brushWidth = 12.0;
+    Mode m_mode = Mode::Idle;
+    // The gesture in progress.
+    std::vector<QPointF> m_points;        // image points drawn so far
+    std::vector<int> m_curved;            // pen: points placed with a drag
+    bool m_polygonByClicks = false;       // lasso with Alt: click by click
+    QPointF m_pressWidget, m_pressImage, m_lastImage;
+    bool m_dragged = false;
+    QPointF m_moveDelta;                  // moving items: image offset so far
+    ItemRef m_pointItem;                  // moving a point: which item and handle
+    int m_pointIndex = -1;
+    QPointF m_pointTo;
+    QList<ItemRef> m_bandBase;            // rubber band: the selection it adds to
+    std::optional<QPointF> m_hover;       // widget point under the cursor
+    std::vector<DrawnHandle> m_drawnHandles;
+};
+
+}  // namespace tl::app::editing

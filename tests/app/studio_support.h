@@ -1,0 +1,53 @@
+#pragma once
+// The studio window as the tests drive it: prompts that never block, and waiting for its jobs.
+#include <QApplication>
+#include <QTest>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "app/job.h"
+#include "app/main_window.h"
+
+namespace tl::test {
+
+using app::MainWindow;
+
+/// The window with prompts that never block: recovery accepted, unsaved changes discarded,
+/// clips opened on `mode`, errors recorded.
+struct Studio {
+    std::unique_ptr<MainWindow> window = std::make_unique<MainWindow>();
+    QStringList errors;
+    QStringList recoverOffers;
+    explicit Studio(const QString& clipMode = "shutter") {
+        auto& p = window->prompts();
+        p.error = [this](const QString& m) { errors << m; };
+        p.recover = [this](const QString& project, const QString&) { recoverOffers << project; return true; };
+        p.unsaved = [](const QString&) { return MainWindow::Unsaved::Discard; };
+        p.chooseMode = [clipMode](const QString&, const QStringList&) { return clipMode; };
+        window->resize(1280, 760);
+        window->show();
+        EXPECT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+        // Shortcuts go to the active window; Xvfb has no window manager to activate it.
+        QApplication::setActiveWindow(window.get());
+    }
+    ~Studio() {
+        if (window) window->close();
+    }
+};
+
+/// Wait until every job (the preview render a project starts on open) is done.
+inline void settle(MainWindow& w, int timeoutMs = 60000) {
+    EXPECT_TRUE(w.jobs()->wait(timeoutMs));
+    QTest::qWait(50);
+}
+
+inline std::filesystem::path artifactDir() {
+    std::filesystem::path d = std::filesystem::path(TL_BINARY_DIR) / "test-artifacts";
+    std::filesystem::create_directories(d);
+    return d;
+}
+
+}  // namespace tl::test
