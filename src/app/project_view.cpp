@@ -6,6 +6,7 @@
 #include <QCryptographicHash>
 #include <QDir>
 #include <QDoubleSpinBox>
+#include <QFile>
 #include <QFileInfo>
 #include <QKeyEvent>
 #include <QLabel>
@@ -16,6 +17,7 @@
 #include <QToolBar>
 #include <QVBoxLayout>
 
+#include "app/frame_reader.h"
 #include "app/job.h"
 #include "app/modes.h"
 #include "app/preferences.h"
@@ -132,6 +134,10 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     connect(m_viewport, &Viewport::zoomChanged, zoomLabel, [zoomLabel](double z) { zoomLabel->setText(QString("%1%").arg(z * 100, 0, 'f', z < 0.1 ? 1 : 0)); });
     connect(m_timeline, &Timeline::frameChanged, this, &ProjectView::showFrame);
     connect(m_timeline, &Timeline::frameChanged, m_session, [this](int f) { m_session->setFrame(f); });
+    // Scrubbing renders the frame asked for; the newest request wins (a stale one is cancelled).
+    connect(m_timeline, &Timeline::frameChanged, this, [this] {
+        if (canRender() && previewsTimelineFrame()) m_renderDebounce.start();
+    });
     connect(m_tools, &editing::ViewportTools::hintChanged, m_hint, &QLabel::setText);
     connect(m_session, &editing::EditSession::viewStateChanged, this, [this] {
         // Hiding or showing an item changes what the preview renders.
@@ -273,6 +279,7 @@ void ProjectView::keyPressEvent(QKeyEvent* e) {
 }
 
 void ProjectView::openInput() {
+    m_reader.reset();
     m_source.reset();
     m_inputError.clear();
     m_shownFrame = -1;
@@ -301,13 +308,32 @@ void ProjectView::openInput() {
                         .arg(QString::fromStdString(colorSpaceName(m_project->inputColorSpace())))
                         .arg(canRender() ? "<b>Render</b> the " + m_project->mode() + " engine: the document's still, in B"
                                          : "<b>Render</b> the " + m_project->mode() + " engine is not in this build yet"));
-    m_timeline->setClip(info.frameCount, info.fps);
+    // An image sequence states no rate; the project may (a high-frame-rate source's, an output's).
+    double fps = info.fps;
+    if (fps <= 0)
+        for (const char* pointer : {"/source/fps", "/fps", "/output/fps"})
+            if (const auto v = m_project->value(pointer); v.is_number() && v.get<double>() > 0) {
+                fps = v.get<double>();
+                break;
+            }
+    m_timeline->setClip(info.frameCount, fps);
     m_timeline->setVisible(m_page.video || info.frameCount > 1);
+    m_reader.reset();
+    if (info.frameCount > 1) {
+        // Clips decode on the reader thread; a still is read here once.
+        m_reader = std::make_unique<FrameReader>(path, m_project->inputColorSpace(), info.frameCount);
+        connect(m_reader.get(), &FrameReader::frameReady, this, [this](int frame, FramePtr image) {
+            m_shownFrame = frame;
+            m_viewport->setImage(Viewport::A, image, QString("A · input · frame %1").arg(frame));
+        });
+        connect(m_reader.get(), &FrameReader::failed, this, [this](int, const QString& message) { emit errorRaised(message); });
+    }
     showFrame(m_timeline->frame());
 }
 
 void ProjectView::showFrame(int frame) {
     if (!m_source) return;
+    if (m_reader) return m_reader->request(frame, m_timeline->playSpeed());
     const ColorSpace cs = m_project->inputColorSpace();
     auto f = linearFrame(*m_source, frame, cs, PixelType::Float);
     if (!f) {
@@ -320,7 +346,12 @@ void ProjectView::showFrame(int frame) {
 
 void ProjectView::documentChanged(const QString& pointer) {
     if (pointer.isEmpty() || pointer.startsWith("/input")) openInput();
+    m_stillPreview = false;  // the edit may have given the document a clip output
     if (canRender()) m_renderDebounce.start();
+}
+
+bool ProjectView::previewsTimelineFrame() const {
+    return m_page.video && m_timeline->frameCount() > 1 && !m_stillPreview;
 }
 
 bool ProjectView::canRender() const { return findMode(m_project->mode().toStdString()) != nullptr; }
@@ -354,20 +385,34 @@ bool ProjectView::renderPreview() {
     LoadedDocument doc = m_project->loaded();
     doc.root = m_session->previewRoot();  // hidden items are not rendered
     m_lastPreviewRoot = doc.root;
-    const QString out = previewPath();
+    // A clip page renders the output frame at the timeline's frame (a one-frame chunk of an image
+    // sequence, bit-identical to that frame of a full render); a document whose output is a
+    // still (or that has fewer output frames) renders its still.
+    const bool atFrame = previewsTimelineFrame();
+    const int frame = m_timeline->frame();
+    const QString base = previewPath();
+    const QString pattern = base.left(base.size() - 4) + ".%06d.exr";
+    const QString out = atFrame ? QString(pattern).replace("%06d", QString("%1").arg(frame, 6, 10, QChar('0'))) : base;
     const std::string gpu = Preferences::load().gpuChoice();
     m_viewport->setPlaceholder(Viewport::B, "Rendering…");
     m_viewport->setImageLabel(Viewport::B, "B · rendering…");
-    return m_jobs->start("Rendering the preview", [mode, doc, out, gpu](Progress& p) -> Status {
+    return m_jobs->start("Rendering the preview", [mode, doc, target = atFrame ? pattern : base, atFrame, frame, gpu](Progress& p) -> Status {
         RenderOptions o;
         o.quiet = true;
         o.gpu = gpu;
-        return mode->render(RenderJob{doc, out.toStdString(), o}, p);
-    }, [self = QPointer<ProjectView>(this), this, out](const Status& s) {
+        if (atFrame) o.frames = FrameRange{frame, frame};
+        return mode->render(RenderJob{doc, target.toStdString(), o}, p);
+    }, [self = QPointer<ProjectView>(this), this, out, atFrame, frame](const Status& s) {
         if (!self) return;
         m_previewPending = false;
         if (!s) {
             if (s.error().kind == ErrorKind::Cancelled) return;
+            if (atFrame && s.error().kind == ErrorKind::Usage) {
+                // The document renders a still only (or not this frame): show its still.
+                m_stillPreview = true;
+                m_renderDebounce.start();
+                return;
+            }
             m_viewport->setImage(Viewport::B, nullptr);
             m_viewport->setPlaceholder(Viewport::B, "The render failed: " + QString::fromStdString(s.error().message));
             return;
@@ -377,8 +422,12 @@ bool ProjectView::renderPreview() {
             m_viewport->setPlaceholder(Viewport::B, QString::fromStdString(img.error().message));
             return;
         }
+        if (atFrame) QFile::remove(out);  // one file per frame asked for: none is kept
         auto lin = std::make_shared<const Image>(toLinearFloat(img->view(), ColorSpace::linear()));
-        m_viewport->setImage(Viewport::B, lin, m_previewQueued ? "B · rendering…" : "B · render · " + m_project->mode());
+        m_viewport->setImage(Viewport::B, lin,
+                             m_previewQueued ? "B · rendering…"
+                             : atFrame       ? QString("B · render · %1 · frame %2").arg(m_project->mode()).arg(frame)
+                                             : "B · render · " + m_project->mode());
         ++m_shownPreviews;
     });
 }

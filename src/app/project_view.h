@@ -27,6 +27,7 @@ class QScrollArea;
 
 namespace tl::app {
 
+class FrameReader;
 class JobRunner;
 class Project;
 class Timeline;
@@ -61,8 +62,10 @@ public:
     /// The input's frame source (null when it failed to open; inputError() says why).
     FrameSource* source() const { return m_source.get(); }
     QString inputError() const { return m_inputError; }
-    /// The frame of the input shown in slot A.
+    /// The frame of the input shown in slot A (clips arrive from the reader thread: a moment
+    /// after the timeline moved).
     int shownFrame() const { return m_shownFrame; }
+    FrameReader* reader() const { return m_reader.get(); }
 
     /// True when the document's mode has a render engine in this build.
     bool canRender() const;
@@ -91,6 +94,9 @@ private:
     void showFrame(int frame);
     void documentChanged(const QString& pointer);
     QString previewPath() const;
+    /// True when B shows the output frame at the timeline's frame (a clip page whose document
+    /// renders clips), false when it shows the document's still.
+    bool previewsTimelineFrame() const;
 
     std::unique_ptr<Project> m_project;
     const StudioMode& m_page;
@@ -115,10 +121,12 @@ private:
     QDoubleSpinBox* m_gamma;
     QTimer m_renderDebounce;
     std::unique_ptr<FrameSource> m_source;
+    std::unique_ptr<FrameReader> m_reader;
     QString m_inputError;
     int m_shownFrame = -1;
     bool m_previewPending = false;
     bool m_previewQueued = false;
+    bool m_stillPreview = false;
 };
 
 }  // namespace tl::app

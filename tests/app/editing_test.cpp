@@ -32,6 +32,7 @@
 #include "core/document/document.h"
 #include "core/document/mode_registry.h"
 #include "core/geometry/raster.h"
+#include "core/color/transfer.h"
 #include "core/io/image_io.h"
 #include "studio_support.h"
 #include "support/test_support.h"
@@ -575,6 +576,40 @@ TEST(EditingPreview, AStaleRenderIsCancelledAndTheNewestEditIsShown) {
     auto cli = readImage(dir.file("cli.exr"));
     ASSERT_TRUE(cli.ok());
     EXPECT_TRUE(test::imagesNear(cli->view(), b->view(), 0.0f));
+}
+
+TEST(EditingPreview, AClipPageRendersTheFrameOfTheTimeline) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    for (int f = 0; f < 12; ++f) {
+        Image img(48, 32, 3, PixelType::U8);
+        for (int y = 0; y < 32; ++y)
+            for (int x = 0; x < 48; ++x)
+                for (int c = 0; c < 3; ++c) img.at<std::uint8_t>(x, y, c) = std::uint8_t((x * 5 + f * 20 + c * 30) % 256);
+        char name[32];
+        std::snprintf(name, sizeof name, "seq.%04d.png", f);
+        ASSERT_TRUE(writeImage(dir.file(name), img).ok());
+    }
+    ASSERT_TRUE(saveDocument(dir.file("mix.json"), "mix", {{"input", {{"path", "seq.####.png"}}}, {"window", 3}, {"step", 1}}).ok());
+    Studio s;
+    ProjectView* v = s.window->openFile(QString::fromStdString(dir.file("mix.json")));
+    ASSERT_NE(v, nullptr) << s.errors.join("; ").toStdString();
+    settlePreview(v);
+    v->timeline()->setFrame(6);
+    settlePreview(v);
+    EXPECT_TRUE(v->viewport()->label(Viewport::B).contains("frame 6")) << v->viewport()->label(Viewport::B).toStdString();
+    // The command line's one-frame chunk of the same output frame.
+    auto doc = loadDocument(dir.file("mix.json"));
+    ASSERT_TRUE(doc.ok());
+    RenderOptions o;
+    o.frames = FrameRange{6, 6};
+    SilentProgress p;
+    ASSERT_TRUE(findMode("mix")->render(RenderJob{*doc, dir.file("cli.%04d.exr"), o}, p).ok());
+    auto cli = readImage(dir.file("cli.0006.exr"));
+    ASSERT_TRUE(cli.ok());
+    FramePtr b = v->viewport()->image(Viewport::B);
+    ASSERT_TRUE(b);
+    EXPECT_TRUE(test::imagesNear(toLinearFloat(cli->view(), ColorSpace::linear()).view(), b->view(), 0.0f));
 }
 
 TEST(EditingInspector, ListsEveryFieldWithItsDefaultAndTheSelectedItemsFields) {

@@ -10,6 +10,7 @@
 
 #include "app/job.h"
 #include "app/main_window.h"
+#include "app/project_view.h"
 
 namespace tl::test {
 
@@ -42,6 +43,13 @@ struct Studio {
 inline void settle(MainWindow& w, int timeoutMs = 60000) {
     EXPECT_TRUE(w.jobs()->wait(timeoutMs));
     QTest::qWait(50);
+}
+
+/// Wait until slot A shows input frame `frame` (clips arrive from the reader thread).
+inline bool waitShown(app::ProjectView* v, int frame, int timeoutMs = 10000) {
+    for (int waited = 0; waited < timeoutMs && v->shownFrame() != frame; waited += 5) QTest::qWait(5);
+    QTest::qWait(5);
+    return v->shownFrame() == frame;
 }
 
 inline std::filesystem::path artifactDir() {

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "app/frame_reader.h"
 #include "app/job.h"
 #include "app/preferences.h"
 #include "core/cache/frame_cache.h"
@@ -108,7 +109,7 @@ int worstDifference(Viewport* v, const Image& frame, const ColorSpace& cs) {
     int worst = 0;
     for (int y = 0; y < frame.height(); ++y)
         for (int x = 0; x < frame.width(); ++x) {
-            if (ox + x < 0 || oy + y < 0 || ox + x >= shot.width() || oy + y >= shot.height()) return 999;
+            if (ox + x < 0 || oy + y < 0 || ox + x >= shot.width() || oy + y >= shot.height()) { std::fprintf(stderr, "outside: origin %d,%d shot %dx%d\n", ox, oy, shot.width(), shot.height()); return 999; }
             const QRgb px = shot.pixel(ox + x, oy + y);
             const int got[3] = {qRed(px), qGreen(px), qBlue(px)};
             for (int c = 0; c < 3; ++c)
@@ -167,14 +168,15 @@ TEST(Studio, ScrubbingAnH264ClipShowsTheDecodedFrame) {
     ASSERT_NE(v->source(), nullptr);
     EXPECT_EQ(v->timeline()->frameCount(), 24);
     EXPECT_DOUBLE_EQ(v->timeline()->fps(), 24.0);
+    ASSERT_TRUE(test::waitShown(v, 0));
+    settle(*s.window);
     v->viewport()->zoomOneToOne();
     auto reference = openFrameSource(clip);
     ASSERT_TRUE(reference.ok());
     const ColorSpace cs = ColorSpace::rec709();  // a movie's default tag
     for (int k : {17, 0, 5, 23, 6, 12}) {
         v->timeline()->setFrame(k);
-        QTest::qWait(20);
-        EXPECT_EQ(v->shownFrame(), k);
+        EXPECT_TRUE(test::waitShown(v, k));
         auto decoded = (*reference)->read(k);
         ASSERT_TRUE(decoded.ok());
         const int exact = worstDifference(v->viewport(), *decoded, cs);
@@ -187,11 +189,14 @@ TEST(Studio, ScrubbingAnH264ClipShowsTheDecodedFrame) {
     v->timeline()->setFrame(5);
     v->viewport()->setFocus();
     QTest::keyClick(v->viewport(), Qt::Key_Right);
-    EXPECT_EQ(v->shownFrame(), 6);
+    EXPECT_TRUE(test::waitShown(v, 6));
     QTest::keyClick(v->viewport(), Qt::Key_End);
-    EXPECT_EQ(v->shownFrame(), 23);
+    EXPECT_TRUE(test::waitShown(v, 23));
     QTest::keyClick(v->viewport(), Qt::Key_Home);
-    EXPECT_EQ(v->shownFrame(), 0);
+    EXPECT_TRUE(test::waitShown(v, 0));
+    // Frames are decoded off the GUI thread, and playing forward reads ahead.
+    ASSERT_NE(v->reader(), nullptr);
+    EXPECT_TRUE(v->reader()->decodesOffThread());
     EXPECT_EQ(v->timeline()->timecode(23), "00:00:00:23");
     EXPECT_EQ(v->timeline()->timecode(49), "00:00:02:01");
     // Playback moves on and counts what it drops.
@@ -201,6 +206,7 @@ TEST(Studio, ScrubbingAnH264ClipShowsTheDecodedFrame) {
     QTest::keyClick(v->viewport(), Qt::Key_Space);
     EXPECT_FALSE(v->timeline()->isPlaying());
     EXPECT_GT(v->shownFrame() + v->timeline()->droppedFrames(), 2);
+    EXPECT_GT(v->reader()->readAheadCount(), 0) << "playing forward reads the next frames ahead";
 }
 
 TEST(Studio, WheelZoomKeepsThePointUnderTheCursor) {

@@ -68,8 +68,8 @@ Inspector::Inspector(Project* project, EditSession* session, QWidget* parent)
     m_layout->setContentsMargins(8, 8, 8, 8);
     const ModeInfo* mode = findMode(project->mode().toStdString());
     m_schema = mode && mode->schema ? mode->schema() : schemaFromJson(project->root());
-    connect(project, &Project::changed, this, [this] {
-        if (!m_pushing) scheduleRebuild();
+    connect(project, &Project::changed, this, [this](const QString& pointer) {
+        if (!m_pushing && !refreshInPlace(pointer.toStdString())) scheduleRebuild();
     });
     if (session) connect(session, &EditSession::selectionChanged, this, &Inspector::scheduleRebuild);
     rebuild();
@@ -78,6 +78,33 @@ Inspector::Inspector(Project* project, EditSession* session, QWidget* parent)
 QWidget* Inspector::editorFor(const std::string& pointer) const {
     auto it = m_editors.find(pointer);
     return it == m_editors.end() ? nullptr : it->second;
+}
+
+bool Inspector::refreshInPlace(const std::string& pointer) {
+    // A value edited from outside (undo, redo) of a field shown with a plain widget is updated
+    // where it is, so a widget the user holds stays; anything else rebuilds the panel.
+    auto it = m_editors.find(pointer);
+    if (it == m_editors.end()) return false;
+    QWidget* w = it->second;
+    const json v = m_project->value(pointer);
+    if (auto* box = m_editors.count(pointer + "#box") ? m_editors[pointer + "#box"] : nullptr) w = box;
+    const QSignalBlocker block(w);
+    if (auto* c = qobject_cast<QCheckBox*>(w); c && v.is_boolean()) c->setChecked(v.get<bool>());
+    else if (auto* s = qobject_cast<QSpinBox*>(w); s && v.is_number_integer()) s->setValue(v.get<int>());
+    else if (auto* d = qobject_cast<QDoubleSpinBox*>(w); d && v.is_number()) {
+        d->setValue(v.get<double>());
+        if (auto* slider = it->second->findChild<QSlider*>("slider")) {
+            const QSignalBlocker b(slider);
+            slider->setValue(int(std::lround((d->value() - d->minimum()) / std::max(1e-300, d->maximum() - d->minimum()) * 1000)));
+        }
+    } else if (auto* e = qobject_cast<QLineEdit*>(w); e && (v.is_string() || v.is_array())) {
+        QStringList parts;
+        if (v.is_array())
+            for (const json& x : v) parts << (x.is_number() ? QString::number(x.get<double>(), 'g', 7) : QString());
+        e->setText(v.is_string() ? QString::fromStdString(v.get<std::string>()) : parts.join(", "));
+        e->setStyleSheet("");
+    } else return false;
+    return true;
 }
 
 void Inspector::scheduleRebuild() {

@@ -37,6 +37,7 @@ public:
 private:
     void rebuild();
     void scheduleRebuild();
+    bool refreshInPlace(const std::string& pointer);
     void addFields(QFormLayout* form, const std::string& prefix, const nlohmann::json& fields, int depth);
     QWidget* makeEditor(const std::string& pointer, const nlohmann::json& field);
     void push(const std::string& pointer, const nlohmann::json& after, int gesture);

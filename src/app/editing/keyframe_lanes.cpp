@@ -18,8 +18,7 @@ namespace tl::app::editing {
 using nlohmann::json;
 
 namespace {
-constexpr double kDiamond = 5.5;   // half the diagonal, px
-constexpr int kLabelWidth = 0;     // the lane's name is drawn over its left end
+constexpr double kDiamond = 5.5;  // half the diagonal, px
 }  // namespace
 
 KeyframeLanes::KeyframeLanes(EditSession* session, Timeline* timeline, QWidget* parent)
@@ -80,11 +79,11 @@ void KeyframeLanes::paintEvent(QPaintEvent*) {
     QFont f = font();
     f.setPointSizeF(8);
     p.setFont(f);
-    p.drawText(QRectF(kLabelWidth + 4, 0, 200, height()), Qt::AlignVCenter | Qt::AlignLeft, m_session->name(*r) + " · " + k->keyed->title);
-    // The current frame, as on the ruler.
-    const double x = m_timeline->xOfFrame(m_timeline->frame(), width());
-    p.setPen(QPen(QColor(255, 90, 70), 1));
-    p.drawLine(QPointF(x, 0), QPointF(x, height()));
+    // The lane's name at its right end, where it hides no key of a clip's start.
+    p.drawText(QRectF(0, 0, width() - 12, height()), Qt::AlignVCenter | Qt::AlignRight, m_session->name(*r) + " · " + k->keyed->title);
+    // The current frame's cell, as on the ruler.
+    const double x0 = m_timeline->xOfFrame(m_timeline->frame() - 0.5, width()), x1 = m_timeline->xOfFrame(m_timeline->frame() + 0.5, width());
+    p.fillRect(QRectF(x0, 0, std::max(2.0, x1 - x0), height()), QColor(230, 160, 60, 50));
     const json item = m_session->item(*r);
     const json keys = item.value(k->keyed->keysKey, json::array());
     const int n = int(times().size());
