@@ -121,6 +121,28 @@ const bool kSpec = [] {
     return true;
 }();
 
+/// A second test mode whose marks live inside groups ("/groups/*/marks"): a nested kind.
+const ModeRegistrar kGroupsRegistrar(ModeInfo{"testgroups", "groups of marks (the editing toolkit's tests)",
+                                              [](const RenderJob& job, Progress&) -> Status {
+                                                  return writeImage(job.output, Image(kW, kH, 3, PixelType::Float));
+                                              },
+                                              [](const fs::path&, Progress&) -> Expected<std::vector<DemoProject>> {
+                                                  return std::vector<DemoProject>{};
+                                              },
+                                              {}, "/input"});
+const bool kGroupsSpec = [] {
+    EditorSpec spec;
+    spec.page = "motionblur";
+    ItemKind group = rectKind("group", "Groups", "/groups", "box");
+    group.nameKey = "id";
+    spec.kinds.push_back(group);
+    spec.kinds.push_back(pointListKind("mark", "Marks", "/groups/*/marks"));
+    spec.tools = {{ToolId::Rectangle, "group", {{"id", "g"}}, "Drag to draw a group"},
+                  {ToolId::Brush, "mark", json::object(), "Drag to mark inside the selected group"}};
+    registerEditorSpec("testgroups", spec);
+    return true;
+}();
+
 Image grey(int w, int h) {
     Image img(w, h, 3, PixelType::U8);
     for (int y = 0; y < h; ++y)
@@ -420,6 +442,48 @@ TEST(EditingTools, LassoFreehandMakesAPolygon) {
     ASSERT_TRUE(b);
     EXPECT_FLOAT_EQ(b->at<float>(100, 60, 0), 1.0f) << "the lasso's inside is filled in the preview";
     EXPECT_FLOAT_EQ(b->at<float>(100, 5, 0), 0.0f);
+}
+
+TEST(EditingTools, ANestedItemGoesIntoTheSelectedParent) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    ASSERT_TRUE(writeImage(dir.file("bg.png"), grey(kW, kH)).ok());
+    ASSERT_TRUE(saveDocument(dir.file("groups.json"), "testgroups",
+                             {{"input", {{"path", "bg.png"}}},
+                              {"groups", {{{"id", "a"}, {"box", {10, 10, 60, 60}}}, {{"id", "b"}, {"box", {100, 10, 180, 60}}}}}})
+                    .ok());
+    Page page(dir.file("groups.json"));
+    ASSERT_NE(page.view, nullptr);
+    EditSession* session = page.view->session();
+    // With nothing selected and two groups, a mark has no group to go in: nothing changes.
+    page.key(Qt::Key_B);
+    const std::string before = page.root().dump();
+    drag(page.vp(), {QPointF(spot(page.vp(), QPointF(20, 30)).widget), QPointF(spot(page.vp(), QPointF(50, 30)).widget)});
+    EXPECT_EQ(page.root().dump(), before);
+    EXPECT_TRUE(page.view->findChild<QLabel*>("toolHint")->text().contains("belongs to first"));
+    // Select group b (select tool), then brush: the mark lands in b.
+    page.key(Qt::Key_V);
+    QTest::mouseClick(page.vp(), Qt::LeftButton, {}, spot(page.vp(), QPointF(140, 30)).widget);
+    ASSERT_EQ(session->selection().size(), 1);
+    page.key(Qt::Key_B);
+    drag(page.vp(), {QPointF(spot(page.vp(), QPointF(110, 40)).widget), QPointF(spot(page.vp(), QPointF(170, 40)).widget)});
+    ASSERT_TRUE(page.root()["groups"][1].contains("marks"));
+    EXPECT_EQ(page.root()["groups"][1]["marks"].size(), 1u);
+    EXPECT_FALSE(page.root()["groups"][0].contains("marks"));
+    ASSERT_EQ(session->selection().size(), 1);
+    EXPECT_EQ(session->selection()[0], (ItemRef{"mark", 0, 1}));
+    EXPECT_EQ(session->name(session->selection()[0]), "b › Mark 1");
+    // A second mark goes into the same group (the selected mark's parent).
+    drag(page.vp(), {QPointF(spot(page.vp(), QPointF(110, 50)).widget), QPointF(spot(page.vp(), QPointF(170, 50)).widget)});
+    EXPECT_EQ(page.root()["groups"][1]["marks"].size(), 2u);
+    EXPECT_NE(page.view->outliner()->rowOf({"mark", 1, 1}), nullptr);
+    // Rectangles stored as whole-pixel [x, y, w, h] round the dragged corners.
+    const ItemKind k = rectKind("r", "R", "/r", "", true, true, true);
+    Gesture g;
+    g.tool = ToolId::Rectangle;
+    g.points = {QPointF(10.4, 20.6), QPointF(30.2, 25.1)};
+    EXPECT_EQ(k.create(g, 0), json({10, 21, 20, 4}));
+    EXPECT_EQ(k.geometry(json({10, 21, 20, 4}), 0).points[1], QPointF(30, 25));
 }
 
 TEST(EditingKeyframes, KeysAtTwoFramesInterpolateInTheOverlayAndMoveByDrag) {

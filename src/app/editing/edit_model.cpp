@@ -60,15 +60,47 @@ const EditorSpec* editorSpec(const QString& mode) {
     return it == specs().end() ? nullptr : &it->second;
 }
 
-int itemCount(const ItemKind& k, const json& root) {
-    const json* v = at(root, k.pointer);
+bool isNested(const ItemKind& k) { return k.pointer.find("/*") != std::string::npos; }
+
+std::string parentListPointer(const ItemKind& k) {
+    const std::size_t star = k.pointer.find("/*");
+    return star == std::string::npos ? std::string() : k.pointer.substr(0, star);
+}
+
+int parentCount(const ItemKind& k, const json& root) {
+    if (!isNested(k)) return 1;
+    const json* v = at(root, parentListPointer(k));
+    return v && v->is_array() ? int(v->size()) : 0;
+}
+
+std::string listPointer(const ItemKind& k, int parent) {
+    const std::size_t star = k.pointer.find("/*");
+    if (star == std::string::npos) return k.pointer;
+    return k.pointer.substr(0, star) + "/" + std::to_string(std::max(parent, 0)) + k.pointer.substr(star + 2);
+}
+
+int itemCount(const ItemKind& k, const json& root, int parent) {
+    if (isNested(k) && (parent < 0 || parent >= parentCount(k, root))) return 0;
+    const json* v = at(root, listPointer(k, parent));
     if (!v || v->is_null()) return 0;
     if (k.single) return 1;
     return v->is_array() ? int(v->size()) : 0;
 }
 
-std::string itemPointer(const ItemKind& k, int index) {
-    return k.single ? k.pointer : k.pointer + "/" + std::to_string(index);
+QList<ItemRef> itemsOf(const ItemKind& k, const json& root) {
+    QList<ItemRef> out;
+    if (!isNested(k)) {
+        for (int i = 0, n = itemCount(k, root); i < n; ++i) out.push_back({k.id, i, -1});
+        return out;
+    }
+    for (int p = 0, np = parentCount(k, root); p < np; ++p)
+        for (int i = 0, n = itemCount(k, root, p); i < n; ++i) out.push_back({k.id, i, p});
+    return out;
+}
+
+std::string itemPointer(const ItemKind& k, int index, int parent) {
+    const std::string list = listPointer(k, parent);
+    return k.single ? list : list + "/" + std::to_string(index);
 }
 
 QString itemName(const ItemKind& k, const json& item, int index) {
@@ -159,29 +191,37 @@ ItemKind pointObjectListKind(QString id, QString title, std::string pointer, std
     return k;
 }
 
-ItemKind rectKind(QString id, QString title, std::string pointer, std::string rectKey, bool single) {
+ItemKind rectKind(QString id, QString title, std::string pointer, std::string rectKey, bool single, bool xywh,
+                  bool integers) {
     ItemKind k;
     k.id = std::move(id);
     k.title = std::move(title);
     k.pointer = std::move(pointer);
     k.single = single;
     k.ordered = !single;
-    k.geometry = [rectKey](const json& item, double) {
+    k.geometry = [rectKey, xywh](const json& item, double) {
         Geometry g;
         g.shape = Shape::Rect;
         const json& r = rectKey.empty() ? item : (item.is_object() ? item.value(rectKey, json()) : json());
         if (r.is_array() && r.size() == 4) {
             bool numbers = true;
             for (const json& v : r) numbers = numbers && v.is_number();
-            if (numbers) g.points = {QPointF(r[0].get<double>(), r[1].get<double>()), QPointF(r[2].get<double>(), r[3].get<double>())};
+            const double x = numbers ? r[0].get<double>() : 0, y = numbers ? r[1].get<double>() : 0;
+            const double u = numbers ? r[2].get<double>() : 0, v = numbers ? r[3].get<double>() : 0;
+            if (numbers) g.points = {QPointF(x, y), xywh ? QPointF(x + u, y + v) : QPointF(u, v)};
         }
         return g;
     };
-    auto toJson = [](const Geometry& g) {
+    auto toJson = [xywh, integers](const Geometry& g) {
         if (g.points.size() < 2) return json::array();
         const QPointF a = g.points[0], b = g.points[1];
-        return json{round3(std::min(a.x(), b.x())), round3(std::min(a.y(), b.y())), round3(std::max(a.x(), b.x())),
-                    round3(std::max(a.y(), b.y()))};
+        double x0 = std::min(a.x(), b.x()), y0 = std::min(a.y(), b.y()), x1 = std::max(a.x(), b.x()), y1 = std::max(a.y(), b.y());
+        if (integers) {
+            x0 = std::round(x0), y0 = std::round(y0), x1 = std::max(x0 + 1, std::round(x1)), y1 = std::max(y0 + 1, std::round(y1));
+            return xywh ? json{std::int64_t(x0), std::int64_t(y0), std::int64_t(x1 - x0), std::int64_t(y1 - y0)}
+                        : json{std::int64_t(x0), std::int64_t(y0), std::int64_t(x1), std::int64_t(y1)};
+        }
+        return xywh ? json{round3(x0), round3(y0), round3(x1 - x0), round3(y1 - y0)} : json{round3(x0), round3(y0), round3(x1), round3(y1)};
     };
     k.setGeometry = [rectKey, toJson](json& item, const Geometry& g, double) {
         if (rectKey.empty()) item = toJson(g);

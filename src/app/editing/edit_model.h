@@ -100,19 +100,33 @@ struct EditorSpec {
 void registerEditorSpec(const QString& mode, EditorSpec spec);
 const EditorSpec* editorSpec(const QString& mode);
 
-/// One item of a document: which kind, and its index in the kind's list (0 for a single item).
+/// One item of a document: which kind, its index in the kind's list (0 for a single item) and,
+/// for a kind nested in another's items, the index of the item it belongs to.
 struct ItemRef {
     QString kind;
     int index = 0;
+    int parent = -1;
     bool operator==(const ItemRef&) const = default;
     auto operator<=>(const ItemRef&) const = default;
 };
-inline size_t qHash(const ItemRef& r, size_t seed = 0) { return qHashMulti(seed, r.kind, r.index); }
+inline size_t qHash(const ItemRef& r, size_t seed = 0) { return qHashMulti(seed, r.kind, r.index, r.parent); }
 
-/// The items of a kind present in a document root, in list order.
-int itemCount(const ItemKind& k, const nlohmann::json& root);
+// A kind's pointer may hold one "*": the kind then lives in every item of a list, e.g.
+// "/objects/*/scribbles" (each object's scribbles) or "/objects/*/rect" (a single rectangle per
+// object); "*" stands for the parent item's index.
+bool isNested(const ItemKind& k);
+/// The list the parents are items of ("/objects"); "" for a kind that is not nested.
+std::string parentListPointer(const ItemKind& k);
+/// How many parents a nested kind has in the document (1 for a kind that is not nested).
+int parentCount(const ItemKind& k, const nlohmann::json& root);
+/// The pointer of the kind's list (or single item) in one parent ("/objects/2/scribbles").
+std::string listPointer(const ItemKind& k, int parent = -1);
+/// The items of a kind present in a document root, in list order (of one parent when nested).
+int itemCount(const ItemKind& k, const nlohmann::json& root, int parent = -1);
+/// Every item of a kind, parent by parent.
+QList<ItemRef> itemsOf(const ItemKind& k, const nlohmann::json& root);
 /// The JSON pointer of an item ("/scribbles/3", or the kind's pointer for a single item).
-std::string itemPointer(const ItemKind& k, int index);
+std::string itemPointer(const ItemKind& k, int index, int parent = -1);
 /// The item's name: its `nameKey` field, or the kind's title in the singular and its number.
 QString itemName(const ItemKind& k, const nlohmann::json& item, int index);
 
@@ -132,7 +146,10 @@ ItemKind pointListKind(QString id, QString title, std::string pointer, std::stri
 ItemKind pointObjectListKind(QString id, QString title, std::string pointer, std::string pointsKey = "points");
 /// Rectangles `[x0, y0, x1, y1]`, under `rectKey` of each list item, or the item itself when
 /// rectKey is "" (and `single`: one rectangle at `pointer`).
-ItemKind rectKind(QString id, QString title, std::string pointer, std::string rectKey = "", bool single = false);
+/// `xywh`: stored as [x, y, w, h] instead; `integers`: whole pixels (rounded), for documents
+/// that read them as whole numbers.
+ItemKind rectKind(QString id, QString title, std::string pointer, std::string rectKey = "", bool single = false,
+                  bool xywh = false, bool integers = false);
 /// Items keyed in time: `{"keys": [{"t": frame, "points": [[x, y], ...], "interp": "linear"}, ...]}`.
 /// The shape at a frame interpolates the keys point by point (core/keyframes, a Shape track);
 /// writing a geometry at a frame sets the key there, inserting one (from the shown shape) when

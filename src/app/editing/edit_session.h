@@ -56,8 +56,13 @@ public:
     void replaceItem(const ItemRef& r, const nlohmann::json& after, int gesture = 0);
     /// Replace several items of possibly different kinds at once (a multi-selection move).
     void replaceItems(const QList<ItemRef>& refs, const QList<nlohmann::json>& after, int gesture = 0);
-    /// Append a new item of a kind (a single kind's item replaces it); selects it.
-    ItemRef addItem(const QString& kind, const nlohmann::json& item);
+    /// Append a new item of a kind (a single kind's item replaces it); selects it. A nested kind
+    /// goes into `parent` (ItemRef::parent); see activeParent.
+    ItemRef addItem(const QString& kind, const nlohmann::json& item, int parent = -1);
+    /// The parent a new item of a nested kind goes into: the selected item's (the selected
+    /// parent itself, or the parent of a selected sibling), else the last one selected, else
+    /// the only one; −1 when there is none to choose (the tool then asks for a selection).
+    int activeParent(const ItemKind& k) const;
     void removeItems(const QList<ItemRef>& refs);
     ItemRef duplicate(const ItemRef& r);
     /// Move an item to another place in its kind's list (order matters: back to front).
@@ -76,19 +81,22 @@ signals:
     void frameChanged(double frame);
 
 private:
-    nlohmann::json list(const ItemKind& k) const;
-    void setList(const ItemKind& k, const nlohmann::json& after, const QString& text, int gesture = 0);
+    nlohmann::json list(const ItemKind& k, int parent) const;
+    void setList(const ItemKind& k, int parent, const nlohmann::json& after, const QString& text, int gesture = 0);
     void documentChanged();
-    /// Index bookkeeping of the view state after an item of `kind` went from index `from` to
-    /// `to` (-1: removed / inserted).
-    void remap(const QString& kind, const std::function<int(int)>& map);
+    /// Index bookkeeping of the view state after items of one list moved: `map` gives an old
+    /// index's new one (−1: removed).
+    void remap(const QString& kind, int parent, const std::function<int(int)>& map);
+    /// Items per list, to notice edits from outside (undo) that change a list's length.
+    std::map<QString, int> counts() const;
 
     Project* m_project;
     const EditorSpec* m_spec;
     QList<ItemRef> m_selection;
     int m_point = -1;
     QSet<ItemRef> m_hidden, m_locked;
-    std::map<QString, int> m_counts;  // items per kind, to notice edits from outside (undo)
+    std::map<QString, int> m_counts;
+    std::map<QString, int> m_lastParent;  // the parent last selected, per parent list
     double m_frame = 0.0;
 };
 

@@ -137,7 +137,7 @@ void Inspector::rebuild() {
     if (m_session && m_session->selection().size() == 1) {
         const ItemRef r = m_session->selection().front();
         if (const ItemKind* k = m_session->kind(r.kind)) {
-            m_base = itemPointer(*k, r.index);
+            m_base = itemPointer(*k, r.index, r.parent);
             fields = schemaFieldsAt(m_schema, m_base);
             if (fields.is_null()) fields = schemaFromJson(m_session->item(r));
             heading = "<b>" + m_session->name(r).toHtmlEscaped() + "</b>";

@@ -56,7 +56,7 @@ Outliner::Outliner(EditSession* session, QWidget* parent) : QTreeWidget(parent),
 ItemRef Outliner::refOf(const QTreeWidgetItem* row) {
     const QString v = row ? row->data(NameColumn, kRefRole).toString() : QString();
     if (v.isEmpty()) return {};
-    return {v.section('|', 0, 0), v.section('|', 1, 1).toInt()};
+    return {v.section('|', 0, 0), v.section('|', 1, 1).toInt(), v.section('|', 2, 2).toInt()};
 }
 
 QTreeWidgetItem* Outliner::rowOf(const ItemRef& r) const {
@@ -83,11 +83,9 @@ void Outliner::rebuild() {
             QFont f = branch->font(NameColumn);
             f.setBold(true);
             branch->setFont(NameColumn, f);
-            const int n = itemCount(k, m_session->project()->root());
-            for (int i = 0; i < n; ++i) {
-                const ItemRef r{k.id, i};
+            for (const ItemRef& r : itemsOf(k, m_session->project()->root())) {
                 auto* row = new QTreeWidgetItem(branch, {m_session->name(r)});
-                row->setData(NameColumn, kRefRole, QString("%1|%2").arg(k.id).arg(i));
+                row->setData(NameColumn, kRefRole, QString("%1|%2|%3").arg(k.id).arg(r.index).arg(r.parent));
                 row->setIcon(NameColumn, swatch(k.colour ? k.colour(m_session->item(r)) : defaultColour(kindIndex)));
                 Qt::ItemFlags flags = Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsUserCheckable;
                 if (!k.nameKey.empty()) flags |= Qt::ItemIsEditable;
@@ -95,7 +93,7 @@ void Outliner::rebuild() {
                 row->setFlags(flags);
                 row->setCheckState(VisibleColumn, m_session->isHidden(r) ? Qt::Unchecked : Qt::Checked);
                 row->setCheckState(LockColumn, m_session->isLocked(r) ? Qt::Checked : Qt::Unchecked);
-                row->setToolTip(NameColumn, QString::fromStdString(itemPointer(k, i)));
+                row->setToolTip(NameColumn, QString::fromStdString(itemPointer(k, r.index, r.parent)));
             }
             branch->setExpanded(true);
             ++kindIndex;
@@ -150,12 +148,12 @@ void Outliner::dropEvent(QDropEvent* e) {
     if (r.kind.isEmpty() || !target) return;
     int to = -1;
     const ItemRef t = refOf(target);
-    if (!t.kind.isEmpty() && t.kind == r.kind) {
+    if (!t.kind.isEmpty() && t.kind == r.kind && t.parent == r.parent) {
         to = t.index;
         const QRect rect = visualItemRect(target);
         if (e->position().y() > rect.center().y() && t.index < r.index) ++to;
         if (e->position().y() < rect.center().y() && t.index > r.index) --to;
-    } else if (target->data(NameColumn, kKindRole).toString() == r.kind) {
+    } else if (target->data(NameColumn, kKindRole).toString() == r.kind && r.parent < 0) {
         to = target->childCount() - 1;
     }
     if (to >= 0 && to != r.index) m_session->moveItem(r, to);
@@ -169,7 +167,7 @@ void Outliner::contextMenuEvent(QContextMenuEvent* e) {
     if (k && !k->nameKey.empty()) menu.addAction("Rename", this, [this, r] { editItem(rowOf(r), NameColumn); });
     if (k && !k->single) menu.addAction("Duplicate", this, [this, r] { m_session->duplicate(r); });
     if (k && k->ordered && !k->single) {
-        menu.addAction("Move up", this, [this, r] { m_session->moveItem(r, r.index - 1); });
+        menu.addAction("Move up", this, [this, r] { m_session->moveItem(r, std::max(0, r.index - 1)); });
         menu.addAction("Move down", this, [this, r] { m_session->moveItem(r, r.index + 1); });
     }
     menu.addSeparator();

@@ -338,7 +338,14 @@ void ViewportTools::finishCreating() {
             merged.merge_patch(item);
             item = merged;
         }
-        m_session->addItem(k->id, item);
+        const int parent = m_session->activeParent(*k);
+        if (isNested(*k) && parent < 0) {
+            // A nested item needs its parent: the user picks it first (the hint says so).
+            emit hintChanged("Select the item this " + itemName(*k, json(), -1).section(' ', 0, 0).toLower() +
+                             " belongs to first · Esc cancels");
+        } else {
+            m_session->addItem(k->id, item, parent);
+        }
     }
     changed();
 }
@@ -576,9 +583,7 @@ void ViewportTools::paint(QPainter& p, const QTransform& t) {
     if (spec) {
         int kindIndex = 0;
         for (const ItemKind& k : spec->kinds) {
-            const int n = itemCount(k, m_session->project() ? m_session->project()->root() : json());
-            for (int i = 0; i < n; ++i) {
-                const ItemRef r{k.id, i};
+            for (const ItemRef& r : itemsOf(k, m_session->project()->root())) {
                 if (m_session->isHidden(r)) continue;
                 const bool selected = m_session->isSelected(r);
                 QColor c = k.colour ? k.colour(m_session->item(r)) : kindColour(kindIndex);
