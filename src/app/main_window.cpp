@@ -77,6 +77,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
         return ok ? modes[titles.indexOf(t)] : QString();
     };
     m_prompts.error = [this](const QString& message) { QMessageBox::critical(this, "timelight", message); };
+    m_prompts.saveFileName = [this](const QString& title, const QString& proposed, const QString& filter) {
+        return QFileDialog::getSaveFileName(this, title, proposed, filter);
+    };
 
     m_jobs = new JobRunner(this);
     m_undoGroup = new QUndoGroup(this);
@@ -141,7 +144,8 @@ void MainWindow::buildMenus() {
     rebuildRecentMenu();
     file->addSeparator();
     file->addAction("&Save", QKeySequence::Save, this, [this] { if (currentView()) save(currentView()); });
-    file->addAction("Save &As…", QKeySequence::SaveAs, this, &MainWindow::saveAsFromDialog);
+    // Not QKeySequence::SaveAs: it is empty outside GNOME and macOS (plain X11, KDE).
+    file->addAction("Save &As…", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this, &MainWindow::saveAsFromDialog);
     file->addAction("Render to &File…", QKeySequence("Ctrl+Shift+R"), this, &MainWindow::renderToFileFromDialog);
     file->addAction("&Close", QKeySequence::Close, this, [this] { if (currentView()) closeProject(currentView()); });
     file->addSeparator();
@@ -260,8 +264,8 @@ bool MainWindow::save(ProjectView* view, const QString& path) {
     Project* p = view->project();
     QString target = path.isEmpty() ? p->path() : path;
     if (target.isEmpty()) {
-        target = QFileDialog::getSaveFileName(this, "Save " + p->displayName(), QDir::homePath() + "/" + p->mode() + ".json",
-                                              "timelight projects (*.json)");
+        target = m_prompts.saveFileName("Save " + p->displayName(), QDir::homePath() + "/" + p->mode() + ".json",
+                                        "timelight projects (*.json)");
         if (target.isEmpty()) return false;
         if (QFileInfo(target).suffix().isEmpty()) target += ".json";
     }
@@ -285,6 +289,7 @@ bool MainWindow::closeProject(ProjectView* view) {
     }
     p->removeAutosave();
     if (view->previewPending()) m_jobs->cancel();  // its preview is of no use any more
+    if (const QString data = p->untitledDataFolder(); !data.isEmpty()) removeWhenIdle(data);
     m_undoGroup->removeStack(p->undoStack());
     for (ModePage* pg : m_pageList)
         if (pg->views().contains(view)) pg->removeView(view);
@@ -305,8 +310,10 @@ void MainWindow::offerOrphanedAutosaves() {
     QDirIterator it(untitledAutosaveFolder(), {"untitled-*.json"}, QDir::Files);
     while (it.hasNext()) {
         const QString f = it.next();
+        const QString id = QFileInfo(f).completeBaseName().mid(QStringLiteral("untitled-").size());
         if (!m_prompts.recover("an untitled project", f)) {
             QFile::remove(f);
+            if (!id.isEmpty()) QDir(untitledDataFolder(id)).removeRecursively();
             continue;
         }
         auto doc = Project::open(f);
@@ -314,11 +321,22 @@ void MainWindow::offerOrphanedAutosaves() {
             showError(QString::fromStdString(doc.error().message));
             continue;
         }
-        auto project = Project::create((*doc)->mode(), (*doc)->inputPath());
+        // The same id: the project finds the derived data it had made (a prepared capture).
+        auto project = Project::create((*doc)->mode(), (*doc)->inputPath(), id);
         if (Status s = project->recoverFrom(f); s) {
             QFile::remove(f);
             place(std::move(project));
         }
+    }
+}
+
+void MainWindow::removeWhenIdle(const QString& folder) {
+    auto remove = [folder] { QDir(folder).removeRecursively(); };
+    if (m_jobs->isRunning()) {
+        // A job (this project's cancelled preview, a render to a file) may still be writing there.
+        connect(m_jobs, &JobRunner::finished, m_jobs, remove, Qt::SingleShotConnection);
+    } else {
+        remove();
     }
 }
 
@@ -352,6 +370,17 @@ QString mediaFilter(bool video) {
 }
 }  // namespace
 
+namespace {
+/// Whether Render to File should propose a movie: a project of a clip (its page works on clips,
+/// or its input has several frames) renders one — but a light painting without an animation
+/// renders its long exposure, a still (its engine refuses a movie).
+bool rendersMovie(const ProjectView& v, const ModePage* page) {
+    const Project& p = *v.project();
+    if (p.mode() == "lightpaint" && p.value("/animation").is_null()) return false;
+    return (page && page->mode().video) || (v.source() && v.source()->info().frameCount > 1);
+}
+}  // namespace
+
 void MainWindow::newFromDialog(const QString& mode) {
     const StudioMode* m = studioMode(mode);
     QString media = QFileDialog::getOpenFileName(this, "New " + m->title.toLower() + " project: choose its " + (m->video ? "clip" : "photo"),
@@ -369,8 +398,8 @@ void MainWindow::openFromDialog() {
 void MainWindow::saveAsFromDialog() {
     ProjectView* v = currentView();
     if (!v) return;
-    QString f = QFileDialog::getSaveFileName(this, "Save As", v->project()->path().isEmpty() ? QDir::homePath() : v->project()->path(),
-                                             "timelight projects (*.json)");
+    QString f = m_prompts.saveFileName("Save As", v->project()->path().isEmpty() ? QDir::homePath() : v->project()->path(),
+                                       "timelight projects (*.json)");
     if (f.isEmpty()) return;
     if (QFileInfo(f).suffix().isEmpty()) f += ".json";
     save(v, f);
@@ -389,8 +418,10 @@ void MainWindow::renderToFileFromDialog() {
     }
     const Preferences prefs = Preferences::load();
     const QString base = v->project()->path().isEmpty() ? QDir::homePath() + "/render" : v->project()->path().chopped(5);
-    QString f = QFileDialog::getSaveFileName(this, "Render to File", base + "." + prefs.stillFormat,
-                                             "Images (*.exr *.png *.tif *.jpg);;Movies (*.mp4 *.mov *.mkv);;Sequences (*)");
+    const bool movie = rendersMovie(*v, page(pageForDocumentMode(v->project()->mode())));
+    const QString images = "Images (*.exr *.png *.tif *.jpg)", movies = "Movies (*.mp4 *.mov *.mkv)";
+    QString f = m_prompts.saveFileName("Render to File", base + "." + (movie ? prefs.movieFormat : prefs.stillFormat),
+                                       (movie ? movies + ";;" + images : images + ";;" + movies) + ";;Sequences (*)");
     if (f.isEmpty()) return;
     v->renderTo(f, [this, f](const Status& s) { if (s) statusBar()->showMessage("Wrote " + f, 6000); });
 }

@@ -36,6 +36,9 @@ public:
         std::function<QString(const QString& media, const QStringList& modes)> chooseMode;
         /// An error for the user.
         std::function<void(const QString& message)> error;
+        /// A file to write (Save, Save As, Render to File): `proposed` is the name the dialog
+        /// offers, `filter` its file types; empty: cancelled.
+        std::function<QString(const QString& title, const QString& proposed, const QString& filter)> saveFileName;
     };
 
     explicit MainWindow(QWidget* parent = nullptr);
@@ -84,6 +87,8 @@ private:
     void currentViewChanged();
     void showError(const QString& message);
     void offerOrphanedAutosaves();
+    /// Remove a closed untitled project's derived data, once no job can be writing there.
+    void removeWhenIdle(const QString& folder);
     ProjectView* place(std::unique_ptr<Project> project);
 
     Prompts m_prompts;

@@ -31,8 +31,9 @@ ModePage::ModePage(const StudioMode& mode, JobRunner* jobs, QWidget* parent)
     title->setObjectName("emptyTitle");
     title->setAlignment(Qt::AlignCenter);
     column->addWidget(title);
-    auto* summary = new QLabel(mode.summary + "\n\nDrop a project, a " + (mode.video ? "clip" : "photo") +
-                               " or an image sequence here, or:");
+    // A photo mode takes one photo: a sequence is a clip, which opens on a clip page.
+    auto* summary = new QLabel(mode.summary + "\n\n" +
+                               (mode.video ? "Drop a project, a clip or an image sequence here, or:" : "Drop a project or a photo here, or:"));
     summary->setAlignment(Qt::AlignCenter);
     summary->setWordWrap(true);
     summary->setObjectName("emptySummary");

@@ -2,6 +2,7 @@
 
 #include <functional>
 
+#include "core/cache/disk_cache.h"
 #include "core/document/mode_registry.h"
 
 #include <QDir>
@@ -26,10 +27,10 @@ Expected<std::unique_ptr<Project>> Project::open(const QString& path) {
     return p;
 }
 
-std::unique_ptr<Project> Project::create(const QString& mode, const QString& inputPath) {
+std::unique_ptr<Project> Project::create(const QString& mode, const QString& inputPath, const QString& untitledId) {
     std::unique_ptr<Project> p(new Project());
     p->m_mode = mode;
-    p->m_untitledId = QUuid::createUuid().toString(QUuid::WithoutBraces).left(8);
+    p->m_untitledId = untitledId.isEmpty() ? QUuid::createUuid().toString(QUuid::WithoutBraces).left(8) : untitledId;
     p->m_root = {{"timelight", kFormatVersion}, {"mode", mode.toStdString()}};
     p->m_root[nlohmann::json::json_pointer(p->inputPointer() + "/path")] = QFileInfo(inputPath).absoluteFilePath().toStdString();
     connect(&p->m_undo, &QUndoStack::cleanChanged, p.get(), [raw = p.get()] { emit raw->modifiedChanged(raw->isModified()); });
@@ -46,10 +47,17 @@ QString Project::displayName() const { return m_path.isEmpty() ? "Untitled " + m
 LoadedDocument Project::loaded() const {
     LoadedDocument d;
     d.path = m_path.isEmpty() ? displayName().toStdString() : m_path.toStdString();
-    d.folder = m_path.isEmpty() ? fs::current_path() : fs::path(QFileInfo(m_path).absolutePath().toStdString());
+    // Untitled: a folder of its own, never the working directory (whose caches nobody would
+    // find or remove). Its media paths are absolute (create, setValue), so the folder resolves
+    // none of them.
+    d.folder = fs::path((m_path.isEmpty() ? untitledDataFolder() : QFileInfo(m_path).absolutePath()).toStdString());
     d.mode = m_mode.toStdString();
     d.root = m_root;
     return d;
+}
+
+QString Project::untitledDataFolder() const {
+    return m_untitledId.isEmpty() ? QString() : tl::app::untitledDataFolder(m_untitledId);
 }
 
 QString Project::resolve(const QString& mediaPath) const {
@@ -79,6 +87,21 @@ nlohmann::json Project::value(const std::string& pointer) const {
     return m_root.contains(ptr) ? m_root.at(ptr) : nlohmann::json();
 }
 
+namespace {
+/// Every string under a key "path" in `j` made absolute against the working directory.
+void absoluteMediaPaths(nlohmann::json& j, bool underPath) {
+    if (j.is_string()) {
+        const QString p = QString::fromStdString(j.get<std::string>());
+        if (underPath && !p.isEmpty() && QDir::isRelativePath(p))
+            j = QDir::cleanPath(QDir::current().absoluteFilePath(p)).toStdString();
+    } else if (j.is_array()) {
+        for (auto& e : j) absoluteMediaPaths(e, underPath);
+    } else if (j.is_object()) {
+        for (auto it = j.begin(); it != j.end(); ++it) absoluteMediaPaths(*it, underPath || it.key() == "path");
+    }
+}
+}  // namespace
+
 void Project::setValue(const std::string& pointer, const nlohmann::json& v) {
     nlohmann::json::json_pointer ptr(pointer);
     if (v.is_null()) {
@@ -86,6 +109,14 @@ void Project::setValue(const std::string& pointer, const nlohmann::json& v) {
             auto parent = ptr.parent_pointer();
             m_root.at(parent).erase(ptr.back());
         }
+    } else if (m_path.isEmpty()) {
+        // A relative path means "from the project's folder", and an untitled project has none:
+        // resolved later (a recovery after a restart elsewhere) it would name another file.
+        bool underPath = false;
+        for (auto p = ptr; !p.empty(); p.pop_back()) underPath = underPath || p.back() == "path";
+        nlohmann::json value = v;
+        absoluteMediaPaths(value, underPath);
+        m_root[ptr] = std::move(value);
     } else {
         m_root[ptr] = v;
     }
@@ -104,6 +135,7 @@ nlohmann::json fieldsOf(const nlohmann::json& root) {
 
 Status Project::save(const QString& path) {
     const QString target = QFileInfo(path).absoluteFilePath();
+    const fs::path oldCache = documentCacheFolder(loaded());
     nlohmann::json root = m_root;
     if (target != m_path) {
         // Save As: keep every media path (each string under a key "path") pointing at the same
@@ -127,6 +159,10 @@ Status Project::save(const QString& path) {
     if (Status s = saveDocument(target.toStdString(), m_mode.toStdString(), fieldsOf(root)); !s) return s;
     removeAutosave();
     const bool renamed = target != m_path;
+    // The derived data was made from the same document and media: the new name keeps it (a
+    // capture prepared while untitled, or before a Save As, is not prepared again). Hard links,
+    // so the old project keeps its own. Best effort: a cache can always be rebuilt.
+    if (renamed) (void)shareCacheEntries(oldCache, projectCacheFolder(target.toStdString()));
     m_root = root;
     m_path = target;
     m_recovered = false;
@@ -139,6 +175,10 @@ Status Project::save(const QString& path) {
 
 QString untitledAutosaveFolder() {
     return QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/autosave";
+}
+
+QString untitledDataFolder(const QString& id) {
+    return QStandardPaths::writableLocation(QStandardPaths::CacheLocation) + "/untitled/" + id;
 }
 
 QString Project::autosavePath() const {

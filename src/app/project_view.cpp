@@ -23,6 +23,7 @@
 #include "app/preferences.h"
 #include "app/project.h"
 #include "app/editing/edit_session.h"
+#include "app/editors/editors.h"
 #include "app/editing/inspector.h"
 #include "app/editing/keyframe_lanes.h"
 #include "app/editing/outliner.h"
@@ -55,6 +56,7 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     m_timeline = new Timeline;
     centreColumn->addWidget(m_timeline);
     split->addWidget(centre);
+    editors::registerModeEditors();
     m_session = new editing::EditSession(m_project.get(), this);
     m_tools = new editing::ViewportTools(m_viewport, m_session, this);
     m_lanes = new editing::KeyframeLanes(m_session, m_timeline);

@@ -270,7 +270,8 @@ void Timeline::tick() {
 
 void Timeline::updateLabels() {
     m_timecode->setText(timecode(m_frame) + (m_fpsKnown ? QString("  @ %1 fps").arg(m_fps, 0, 'g', 5) : "  @ 24 fps (assumed)"));
-    m_range->setText(QString("in %1   out %2   (%3 frames)").arg(m_in).arg(m_out).arg(m_out - m_in + 1));
+    const int n = m_out - m_in + 1;
+    m_range->setText(QString("in %1   out %2   (%3 frame%4)").arg(m_in).arg(m_out).arg(n).arg(n == 1 ? "" : "s"));
     QString s;
     if (isPlaying()) s = QString("playing %1%2×").arg(m_speed < 0 ? "◀ " : "▶ ").arg(std::abs(m_speed));
     if (m_dropped > 0 || isPlaying()) s += QString("   dropped %1").arg(m_dropped);

@@ -48,7 +48,15 @@ PrepareParams paramsFor(const LightpaintDocument& d) {
     return p;
 }
 
+constexpr const char* kCaptureKind = "lightpaint-capture";
+
 }  // namespace
+
+CacheKey captureCacheKey(const LoadedDocument& doc, const LightpaintDocument& d) {
+    CacheKey key;
+    key.add(std::string_view(prepareKeyText(videoPaths(doc, d), paramsFor(d))));
+    return key;
+}
 
 Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, const LightpaintDocument& d,
                                                     bool noPrepare, Progress& progress) {
@@ -62,13 +70,21 @@ Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, c
         if (!fs::exists(videos[i]))
             return doc.at("/capture/videos/" + std::to_string(i) + "/path").error("names " + quoted(videos[i]) + ", which does not exist.");
     const PrepareParams params = paramsFor(d);
-    CacheKey key;
-    key.add(std::string_view(prepareKeyText(videos, params)));
-    const fs::path cache = projectCacheFolder(doc.path);
-    if (auto found = findCacheEntry(cache, "lightpaint-capture", key)) {
+    const CacheKey key = captureCacheKey(doc, d);
+    const fs::path cache = documentCacheFolder(doc);
+    if (auto found = findCacheEntry(cache, kCaptureKind, key)) {
         auto b = CaptureBundle::open(*found);
         if (b) return *b;
         // A damaged or older entry: rebuilt below.
+    }
+    // The preparation depends on the videos and the parameters alone: another project beside
+    // this one (a Save As copy, a second painting on the same capture) may have made it. It
+    // becomes this project's entry too (hard links), so either project's cache can go.
+    if (auto other = findCacheEntryBeside(cache, kCaptureKind, key)) {
+        if (auto adopted = adoptCacheEntry(*other, cache)) {
+            auto b = CaptureBundle::open(*adopted);
+            if (b) return *b;
+        }
     }
     if (noPrepare) {
         std::string cmd = "timelight lightpaint prepare";
@@ -76,7 +92,7 @@ Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, c
         return Error::badInput(quoted(doc.path) + ": the capture is not prepared (--no-prepare); run `" + cmd +
                                " -o DIR` and set \"capture\": {\"bundle\": \"DIR\"}, or render without --no-prepare.");
     }
-    auto writer = CacheEntryWriter::begin(cache, "lightpaint-capture", key);
+    auto writer = CacheEntryWriter::begin(cache, kCaptureKind, key);
     if (!writer) return writer.error();
     if (Status s = prepareCapture(videos, params, writer->dir(), progress); !s) return s.error();
     auto entry = writer->commit({{"videos", videos}});

@@ -13,6 +13,7 @@
 // from an exported bundle folder.
 #include <memory>
 
+#include "core/cache/disk_cache.h"
 #include "core/document/mode_registry.h"
 #include "lightpaint/accumulate.h"
 #include "lightpaint/document.h"
@@ -20,8 +21,15 @@
 
 namespace tl::lightpaint {
 
-/// The capture a document paints with: its cache entry (prepared now when missing, unless
-/// noPrepare) or its exported bundle.
+/// The cache key of a document's capture preparation: the videos' identities (resolved path —
+/// symbolic links and ".." resolved —, size, modification time) and the preparation parameters.
+/// Nothing of the project file: a copy of the project anywhere has the same key.
+CacheKey captureCacheKey(const LoadedDocument& doc, const LightpaintDocument& d);
+
+/// The capture a document paints with: its exported bundle, or the preparation of its videos in
+/// its cache folder (documentCacheFolder: "NAME.cache/lightpaint-capture"), else the same
+/// preparation adopted from another project's cache folder beside it (hard links), else
+/// prepared now (unless noPrepare: an error naming the command).
 Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, const LightpaintDocument& d,
                                                     bool noPrepare, Progress& progress);
 

@@ -51,7 +51,7 @@ Expected<PreparedClip> prepareFullExposure(const LoadedDocument& doc, const Shut
     CacheKey key;
     key.add("shutter-full-exposure/1").addMedia(input).add(static_cast<std::int64_t>(k));
     key.add(colorSpaceName(out.colorSpace)).addJson(writeFields(d.source.interpolate));
-    const fs::path cacheFolder = projectCacheFolder(doc.path);
+    const fs::path cacheFolder = documentCacheFolder(doc);
     const std::string pattern = "frame.%06d.exr";
     if (auto entry = findCacheEntry(cacheFolder, "shutter-full-exposure", key)) {
         out.path = (*entry / pattern).string();

@@ -200,7 +200,7 @@ Spot spot(Viewport* v, QPointF image) {
 struct Page {
     Studio studio;
     ProjectView* view = nullptr;
-    explicit Page(const std::string& project) : studio("shutter") {
+    explicit Page(const std::string& project, const QString& clipMode = "shutter") : studio(clipMode) {
         view = studio.window->openFile(QString::fromStdString(project));
         EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
         if (view) settle(*studio.window);
@@ -674,6 +674,97 @@ TEST(EditingPreview, AClipPageRendersTheFrameOfTheTimeline) {
     FramePtr b = v->viewport()->image(Viewport::B);
     ASSERT_TRUE(b);
     EXPECT_TRUE(test::imagesNear(toLinearFloat(cli->view(), ColorSpace::linear()).view(), b->view(), 0.0f));
+}
+
+/// A photo of a bright square on a dark ground, or a clip of it moving right 2 px a frame.
+Image squareFrame(int f) {
+    Image img(96, 64, 3, PixelType::U8);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 96; ++x) {
+            const bool in = x >= 30 + 2 * f && x < 54 + 2 * f && y >= 20 && y < 44;
+            for (int c = 0; c < 3; ++c) img.at<std::uint8_t>(x, y, c) = in ? std::uint8_t(220 - c * 40) : std::uint8_t(30 + (x + y) % 7);
+        }
+    return img;
+}
+
+/// Saving the page's project and rendering the file as the command line does gives B exactly.
+void expectPreviewEqualsRenderOfTheSavedFile(Page& page, const std::string& path, bool atFrame) {
+    ASSERT_TRUE(page.studio.window->save(page.view, QString::fromStdString(path)));
+    settlePreview(page.view);
+    auto doc = loadDocument(path);
+    ASSERT_TRUE(doc.ok()) << doc.error().message;
+    RenderOptions o;
+    const std::string out = path + (atFrame ? ".%04d.exr" : ".exr");
+    if (atFrame) o.frames = FrameRange{page.view->timeline()->frame(), page.view->timeline()->frame()};
+    SilentProgress p;
+    Status s = findMode(doc->mode)->render(RenderJob{*doc, out, o}, p);
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    char name[64];
+    std::snprintf(name, sizeof name, ".%04d.exr", page.view->timeline()->frame());
+    auto cli = readImage(atFrame ? path + name : out);
+    ASSERT_TRUE(cli.ok());
+    FramePtr b = page.vp()->image(Viewport::B);
+    ASSERT_TRUE(b) << page.vp()->label(Viewport::B).toStdString();
+    EXPECT_TRUE(test::imagesNear(toLinearFloat(cli->view(), ColorSpace::linear()).view(), b->view(), 0.0f));
+}
+
+TEST(EditingModes, TheMotionBlurPagesToolsDrawWhatItsEngineReads) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    ASSERT_TRUE(writeImage(dir.file("square.png"), squareFrame(0)).ok());
+    Page page(dir.file("square.png"));  // a photo opens as a new motion blur project
+    ASSERT_NE(page.view, nullptr);
+    ASSERT_EQ(page.view->project()->mode(), "motionblur");
+    page.key(Qt::Key_R);
+    drag(page.vp(), {QPointF(spot(page.vp(), QPointF(22, 12)).widget), QPointF(spot(page.vp(), QPointF(40, 30)).widget),
+                     QPointF(spot(page.vp(), QPointF(62, 52)).widget)});
+    page.key(Qt::Key_B);
+    drag(page.vp(), {QPointF(spot(page.vp(), QPointF(36, 32)).widget), QPointF(spot(page.vp(), QPointF(48, 32)).widget)});
+    page.key(Qt::Key_E);
+    drag(page.vp(), {QPointF(spot(page.vp(), QPointF(24, 14)).widget), QPointF(spot(page.vp(), QPointF(60, 14)).widget)});
+    const json root = page.root();
+    ASSERT_TRUE(root["rect"].is_array());
+    EXPECT_EQ(root["rect"].size(), 4u);
+    ASSERT_EQ(root["scribbles"].size(), 2u);
+    EXPECT_EQ(root["scribbles"][0]["label"], "layer1");
+    EXPECT_EQ(root["scribbles"][1]["label"], "background");
+    EXPECT_EQ(page.undo()->count(), 3);
+    page.shot("motionblur-page");
+    expectPreviewEqualsRenderOfTheSavedFile(page, dir.file("mb.json"), false);
+}
+
+TEST(EditingModes, TheRetimePagesBoxMakesAnObjectAndItsBrushScribblesInIt) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    for (int f = 0; f < 8; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "clip.%04d.png", f);
+        ASSERT_TRUE(writeImage(dir.file(name), squareFrame(f)).ok());
+    }
+    Page page(dir.file("clip.####.png"), "retime");
+    ProjectView* v = page.view;
+    ASSERT_NE(v, nullptr);
+    ASSERT_EQ(v->project()->mode(), "retime");
+    settlePreview(v);
+    auto key = [&](int k) { QTest::keyClick(v->viewport(), Qt::Key(k)); };
+    key(Qt::Key_R);
+    drag(v->viewport(), {QPointF(spot(v->viewport(), QPointF(26.4, 16.2)).widget), QPointF(spot(v->viewport(), QPointF(40, 30)).widget),
+                         QPointF(spot(v->viewport(), QPointF(58.6, 48.3)).widget)});
+    key(Qt::Key_B);
+    drag(v->viewport(), {QPointF(spot(v->viewport(), QPointF(36, 32)).widget), QPointF(spot(v->viewport(), QPointF(48, 32)).widget)});
+    const json o = v->project()->root()["objects"][0];
+    EXPECT_EQ(o["id"], "obj");
+    EXPECT_EQ(o["start_frame"], 0);
+    ASSERT_EQ(o["rect"].size(), 4u);
+    EXPECT_TRUE(o["rect"][0].is_number_integer()) << "the object's box is stored in whole pixels";
+    ASSERT_EQ(o["scribbles"].size(), 1u) << "the brush scribbles in the selected object";
+    EXPECT_EQ(o["scribbles"][0]["erase"], false);
+    // A second box is a second object, with an id of its own.
+    key(Qt::Key_R);
+    drag(v->viewport(), {QPointF(spot(v->viewport(), QPointF(2, 2)).widget), QPointF(spot(v->viewport(), QPointF(12, 12)).widget)});
+    EXPECT_EQ(v->project()->root()["objects"][1]["id"], "obj-2");
+    v->project()->undoStack()->undo();
+    expectPreviewEqualsRenderOfTheSavedFile(page, dir.file("retime.json"), true);
 }
 
 TEST(EditingInspector, ListsEveryFieldWithItsDefaultAndTheSelectedItemsFields) {

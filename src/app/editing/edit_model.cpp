@@ -47,6 +47,9 @@ std::map<QString, EditorSpec>& specs() {
 
 double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
+/// A key time as documents store it: a whole frame as a whole number (read as int or double alike).
+json timeJson(double t) { return t == std::floor(t) && std::abs(t) < 1e15 ? json(std::int64_t(t)) : json(t); }
+
 const json* at(const json& root, const std::string& pointer) {
     const json::json_pointer p(pointer);
     return root.contains(p) ? &root.at(p) : nullptr;
@@ -279,12 +282,12 @@ ItemKind keyedShapeKind(QString id, QString title, std::string pointer, Shape sh
             keys[i][pointsKey] = pointsToJson(g.points);
             return;
         }
-        json key = {{timeKey, frame}, {pointsKey, pointsToJson(g.points)}};
+        json key = {{timeKey, timeJson(frame)}, {pointsKey, pointsToJson(g.points)}};
         if (!interpKey.empty()) key[interpKey] = i > 0 && keys[i - 1].is_object() ? keys[i - 1].value(interpKey, "linear") : "linear";
         keys.insert(keys.begin() + std::ptrdiff_t(i), std::move(key));
     };
     k.create = [=](const Gesture& g, double frame) {
-        json key = {{timeKey, frame}, {pointsKey, pointsToJson(g.points)}};
+        json key = {{timeKey, timeJson(frame)}, {pointsKey, pointsToJson(g.points)}};
         if (!interpKey.empty()) key[interpKey] = "linear";
         return json{{keysKey, json::array({key})}};
     };

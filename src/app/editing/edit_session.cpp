@@ -166,12 +166,21 @@ ItemRef EditSession::addItem(const QString& kindId, const json& item, int parent
     if (!isNested(*k)) parent = -1;
     ItemRef r{kindId, 0, parent};
     json l = list(*k, parent);
+    json fresh = item;
+    if (!k->nameKey.empty() && fresh.is_object() && fresh.contains(k->nameKey) && fresh[k->nameKey].is_string() && l.is_array()) {
+        // Names are ids: a new item's must be free in its list ("obj" → "obj-2").
+        std::set<std::string> taken;
+        for (const json& e : l)
+            if (e.is_object() && e.contains(k->nameKey) && e[k->nameKey].is_string()) taken.insert(e[k->nameKey].get<std::string>());
+        const std::string base = fresh[k->nameKey].get<std::string>();
+        for (int n = 2; taken.count(fresh[k->nameKey].get<std::string>()); ++n) fresh[k->nameKey] = base + "-" + std::to_string(n);
+    }
     if (k->single) {
-        l = item;
+        l = fresh;
     } else {
         if (!l.is_array()) l = json::array();
         r.index = int(l.size());
-        l.push_back(item);
+        l.push_back(fresh);
     }
     QString singular = itemName(*k, json(), -1).section(' ', 0, 0);
     m_counts[listKey(kindId, parent)] = k->single ? 1 : int(l.size());

@@ -2,15 +2,19 @@
 // "manifest.json" ({"kind", "key", "info"}), which is written last.
 #include "core/cache/disk_cache.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include <unistd.h>
 
+#include "core/document/document.h"
 #include "core/io/atomic_file.h"
 #include "core/io/frame_source.h"
 
@@ -21,6 +25,42 @@ namespace fs = std::filesystem;
 namespace {
 constexpr const char* kManifest = "manifest.json";
 std::atomic<int> g_serial{0};
+
+fs::path temporaryEntryFolder(const fs::path& cacheFolder, const std::string& kind) {
+    return cacheFolder / ("." + kind + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(g_serial++));
+}
+
+/// Rename a complete temporary entry folder (manifest written) into place as `kind`.
+Expected<fs::path> placeEntry(const fs::path& cacheFolder, const std::string& kind, const fs::path& tmp) {
+    const fs::path final = cacheFolder / kind;
+    std::error_code ec;
+    // Move the old entry aside first so the rename below never meets a non-empty folder.
+    const fs::path old = cacheFolder / ("." + kind + ".old-" + std::to_string(::getpid()) + "-" + std::to_string(g_serial++));
+    if (fs::exists(final, ec)) fs::rename(final, old, ec);
+    if (ec) return Error::badInput(quoted(final.string()) + ": cannot replace the old cache entry (" + ec.message() + ").");
+    fs::rename(tmp, final, ec);
+    if (ec) return Error::badInput(quoted(final.string()) + ": cannot store the cache entry (" + ec.message() + ").");
+    fs::remove_all(old, ec);
+    return final;
+}
+
+/// The same folder, however it is written (relative, "..", symbolic links).
+bool sameFolder(const fs::path& a, const fs::path& b) {
+    std::error_code ec;
+    if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+    return fs::absolute(a, ec).lexically_normal() == fs::absolute(b, ec).lexically_normal();
+}
+
+/// The manifest's kind and key when `entry` is a complete entry named after its kind.
+std::optional<std::pair<std::string, std::string>> entryIdentity(const fs::path& entry) {
+    std::error_code ec;
+    if (!fs::is_directory(entry, ec)) return std::nullopt;
+    Expected<nlohmann::json> m = readCacheManifest(entry);
+    if (!m || !m->is_object()) return std::nullopt;
+    std::string kind = m->value("kind", ""), key = m->value("key", "");
+    if (kind.empty() || key.empty() || entry.filename() != kind) return std::nullopt;
+    return std::make_pair(kind, key);
+}
 }  // namespace
 
 CacheKey& CacheKey::add(std::string_view bytes) {
@@ -60,6 +100,12 @@ fs::path projectCacheFolder(const fs::path& projectFile) {
     return p;
 }
 
+fs::path documentCacheFolder(const LoadedDocument& doc) {
+    const fs::path file(doc.path);
+    if (doc.folder.empty() || file.is_absolute()) return projectCacheFolder(file);
+    return projectCacheFolder(doc.folder / file.filename());
+}
+
 Expected<nlohmann::json> readCacheManifest(const fs::path& entry) {
     const fs::path file = entry / kManifest;
     std::ifstream in(file);
@@ -91,7 +137,7 @@ Expected<CacheEntryWriter> CacheEntryWriter::begin(const fs::path& cacheFolder, 
     w.m_folder = cacheFolder;
     w.m_kind = kind;
     w.m_key = key.hex();
-    w.m_tmp = cacheFolder / ("." + kind + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(g_serial++));
+    w.m_tmp = temporaryEntryFolder(cacheFolder, kind);
     fs::remove_all(w.m_tmp, ec);
     fs::create_directories(w.m_tmp, ec);
     if (ec) return Error::badInput(quoted(w.m_tmp.string()) + ": cannot create a cache entry (" + ec.message() + ").");
@@ -113,17 +159,89 @@ Expected<fs::path> CacheEntryWriter::commit(nlohmann::json info) {
     if (m_tmp.empty()) return Error::internal("cache entry committed twice");
     nlohmann::json manifest = {{"kind", m_kind}, {"key", m_key}, {"info", std::move(info)}};
     if (Status s = writeFileAtomically((m_tmp / kManifest).string(), manifest.dump(2) + "\n"); !s) return s.error();
-    const fs::path final = m_folder / m_kind;
-    std::error_code ec;
-    // Move the old entry aside first so the rename below never meets a non-empty folder.
-    const fs::path old = m_folder / ("." + m_kind + ".old-" + std::to_string(::getpid()) + "-" + std::to_string(g_serial++));
-    if (fs::exists(final, ec)) fs::rename(final, old, ec);
-    if (ec) return Error::badInput(quoted(final.string()) + ": cannot replace the old cache entry (" + ec.message() + ").");
-    fs::rename(m_tmp, final, ec);
-    if (ec) return Error::badInput(quoted(final.string()) + ": cannot store the cache entry (" + ec.message() + ").");
-    m_tmp.clear();
-    fs::remove_all(old, ec);
+    auto final = placeEntry(m_folder, m_kind, m_tmp);
+    if (final) m_tmp.clear();
     return final;
+}
+
+std::optional<fs::path> findCacheEntryBeside(const fs::path& cacheFolder, const std::string& kind, const CacheKey& key) {
+    const fs::path parent = cacheFolder.parent_path().empty() ? fs::path(".") : cacheFolder.parent_path();
+    std::vector<fs::path> others;
+    std::error_code ec;
+    for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+        const fs::path& p = it->path();
+        std::error_code dirEc;
+        if (p.extension() == ".cache" && p.filename() != cacheFolder.filename() && it->is_directory(dirEc))
+            others.push_back(p);
+    }
+    std::sort(others.begin(), others.end());
+    for (const fs::path& other : others)
+        if (auto found = findCacheEntry(other, kind, key)) return found;
+    return std::nullopt;
+}
+
+Expected<fs::path> adoptCacheEntry(const fs::path& entry, const fs::path& cacheFolder) {
+    auto manifest = readCacheManifest(entry);
+    if (!manifest) return manifest.error();
+    const auto id = entryIdentity(entry);
+    if (!id) return Error::badInput(quoted(entry.string()) + ": is not a complete cache entry.");
+    const std::string& kind = id->first;
+    std::error_code ec;
+    fs::create_directories(cacheFolder, ec);
+    if (ec)
+        return Error::badInput(quoted(cacheFolder.string()) + ": cannot create the cache folder (" + ec.message() + ").");
+    const fs::path tmp = temporaryEntryFolder(cacheFolder, kind);
+    fs::remove_all(tmp, ec);
+    fs::create_directories(tmp, ec);
+    if (ec) return Error::badInput(quoted(tmp.string()) + ": cannot create a cache entry (" + ec.message() + ").");
+    struct RemoveUnlessPlaced {
+        fs::path dir;
+        ~RemoveUnlessPlaced() {
+            std::error_code e;
+            if (!dir.empty()) fs::remove_all(dir, e);
+        }
+    } guard{tmp};
+    // Entries are written once and replaced by renaming, never edited in place: a hard link is
+    // as good as a copy.
+    for (fs::recursive_directory_iterator it(entry, ec), end; !ec && it != end; it.increment(ec)) {
+        const fs::path rel = it->path().lexically_relative(entry);
+        const fs::path target = tmp / rel;
+        std::error_code fileEc;
+        if (it->is_directory(fileEc)) {
+            fs::create_directories(target, fileEc);
+        } else if (rel != kManifest) {
+            fs::create_hard_link(it->path(), target, fileEc);
+            if (fileEc) {
+                fileEc.clear();
+                fs::copy_file(it->path(), target, fs::copy_options::overwrite_existing, fileEc);
+            }
+        }
+        if (fileEc)
+            return Error::badInput(quoted(target.string()) + ": cannot store the cache entry (" + fileEc.message() + ").");
+    }
+    if (ec) return Error::badInput(quoted(entry.string()) + ": cannot read the cache entry (" + ec.message() + ").");
+    // The manifest last, as a commit writes it: until it is there the entry is incomplete.
+    if (Status s = writeFileAtomically((tmp / kManifest).string(), manifest->dump(2) + "\n"); !s) return s.error();
+    auto final = placeEntry(cacheFolder, kind, tmp);
+    if (final) guard.dir.clear();
+    return final;
+}
+
+Status shareCacheEntries(const fs::path& from, const fs::path& to) {
+    std::error_code ec;
+    if (!fs::is_directory(from, ec) || sameFolder(from, to)) return {};
+    std::vector<fs::path> entries;
+    for (fs::directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec))
+        if (it->path().filename().string().rfind(".", 0) != 0) entries.push_back(it->path());  // not a temporary
+    std::sort(entries.begin(), entries.end());
+    for (const fs::path& e : entries) {
+        const auto id = entryIdentity(e);
+        if (!id) continue;
+        const auto there = entryIdentity(to / id->first);
+        if (there && there->second == id->second) continue;
+        if (auto adopted = adoptCacheEntry(e, to); !adopted) return adopted.error();
+    }
+    return {};
 }
 
 }  // namespace tl

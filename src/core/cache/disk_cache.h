@@ -4,7 +4,10 @@
 // "shot.retime.cache/"), one entry folder per kind of data, keyed by a hash of everything the data
 // was made from. An entry is written into a temporary folder and renamed into place only when
 // complete, with a manifest that repeats its key: a half-written entry, or one copied in from
-// another project or made by other settings, is never found, so it is rebuilt, never used.
+// another project or made by other settings, is never found, so it is rebuilt, never used. An
+// entry with the same key is the same data wherever it was made: a project saved under another
+// name takes its entries along (shareCacheEntries, hard links), and data that depends on its
+// media alone is found in another project's cache beside it (findCacheEntryBeside).
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -16,6 +19,8 @@
 #include "core/error.h"
 
 namespace tl {
+
+struct LoadedDocument;
 
 /// A 64-bit FNV-1a hash built from the inputs of some derived data; hex() names the entry.
 class CacheKey {
@@ -35,6 +40,12 @@ private:
 
 /// The cache folder for a project file: its path without ".json", plus ".cache".
 std::filesystem::path projectCacheFolder(const std::filesystem::path& projectFile);
+
+/// The cache folder of a loaded document: projectCacheFolder of its file inside doc.folder. A
+/// document known only by a name (the studio's untitled projects: path "Untitled 1a2b3c4d",
+/// folder their own folder in the user's cache) keeps its cache in that folder, never in the
+/// working directory.
+std::filesystem::path documentCacheFolder(const LoadedDocument& doc);
 
 /// The complete entry `kind` with this key in `cacheFolder`, or nullopt when it is missing,
 /// incomplete or was made from other inputs.
@@ -64,5 +75,24 @@ private:
 
 /// The manifest of a complete entry (what commit() was given), or an error naming the file.
 Expected<nlohmann::json> readCacheManifest(const std::filesystem::path& entry);
+
+/// A complete entry `kind` with this key in another cache folder beside `cacheFolder` (the other
+/// "*.cache" folders of its parent, in name order), or nullopt. Only for data made from its key's
+/// inputs alone, nothing of the project's own: a second project on the same media (a Save As
+/// copy) finds what the first one made.
+std::optional<std::filesystem::path> findCacheEntryBeside(const std::filesystem::path& cacheFolder,
+                                                          const std::string& kind, const CacheKey& key);
+
+/// Make a complete entry of another cache folder the entry of its kind in `cacheFolder`, with its
+/// key and manifest: hard links to its files where the file system allows (no space, no time),
+/// copies elsewhere; complete-or-absent like a commit, and it replaces an older entry of the kind.
+/// Returns the new entry.
+Expected<std::filesystem::path> adoptCacheEntry(const std::filesystem::path& entry,
+                                                const std::filesystem::path& cacheFolder);
+
+/// Give `to` every complete entry of `from` that `to` does not hold with the same key (each by
+/// adoptCacheEntry): a project saved under another name or in another folder keeps its derived
+/// data. Temporary and incomplete entries are left behind. A missing `from` is nothing to do.
+Status shareCacheEntries(const std::filesystem::path& from, const std::filesystem::path& to);
 
 }  // namespace tl

@@ -19,7 +19,13 @@ namespace fs = std::filesystem;
 std::string prepareKeyText(const std::vector<std::string>& videos, const PrepareParams& params) {
     CacheKey k;
     k.add(std::string_view("lightpaint-capture-v")).add(static_cast<std::int64_t>(kBundleVersion));
-    for (const std::string& v : videos) k.addMedia(v);
+    for (const std::string& v : videos) {
+        // The file itself, however the project names it: the same video reached through a
+        // symbolic link or "..", from a project anywhere, is the same preparation.
+        std::error_code ec;
+        const fs::path real = fs::weakly_canonical(fs::absolute(v, ec), ec);
+        k.addMedia(ec || real.empty() ? v : real.string());
+    }
     k.addJson(writeFields(params));
     return k.hex();
 }

@@ -58,7 +58,8 @@ void visitFields(V& v, Self& p) {
     v.field("min_light_frames", p.minLightFrames, Range{1, 100000}, "Fewest tracked frames a capture needs");
 }
 
-/// The cache key of a preparation: the videos' identities and the parameters.
+/// The cache key of a preparation: the videos' identities (mediaIdentity of each resolved file —
+/// symbolic links and ".." resolved —: path, size, modification time) and the parameters.
 std::string prepareKeyText(const std::vector<std::string>& videos, const PrepareParams& params);
 
 /// Prepare the videos into `folder` (which must exist and be empty; the caller makes it appear

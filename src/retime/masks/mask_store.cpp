@@ -150,7 +150,7 @@ Status propagateObject(RetimeClip& clip, const RetimeDocument& d, const RetimeOb
 
 Expected<int> segmentObjects(const LoadedDocument& doc, const RetimeDocument& d, RetimeClip& clip, bool force,
                              Progress& progress) {
-    const fs::path cache = projectCacheFolder(doc.path);
+    const fs::path cache = documentCacheFolder(doc);
     int count = 0;
     for (const RetimeObject& o : d.objects) {
         if (o.masks || !o.source.empty()) continue;
@@ -167,7 +167,7 @@ Expected<MaskSet> MaskSet::open(const LoadedDocument& doc, const RetimeDocument&
     set.m_width = clip.info().width;
     set.m_height = clip.info().height;
     set.m_empty = std::make_shared<const Image>(set.m_width, set.m_height, 1, PixelType::U8);
-    const fs::path cache = projectCacheFolder(doc.path);
+    const fs::path cache = documentCacheFolder(doc);
     const int n = clip.info().frameCount;
     std::vector<Source> own(d.objects.size());
     for (std::size_t i = 0; i < d.objects.size(); ++i) {
