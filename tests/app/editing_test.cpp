@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <thread>
 
+#include "app/editing/bar_graph_editor.h"
 #include "app/editing/edit_session.h"
 #include "app/editing/inspector.h"
 #include "app/editing/keyframe_lanes.h"
@@ -796,6 +797,41 @@ TEST(EditingInspector, ListsEveryFieldWithItsDefaultAndTheSelectedItemsFields) {
     v->project()->undoStack()->undo();
     EXPECT_TRUE(v->project()->value("/edge_grow_px").is_null()) << "undo leaves the field absent again";
     settle(*s.window);
+}
+
+TEST(EditingInspector, ShutterWeightsArePaintedOnABarGraphInOneStep) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    for (int f = 0; f < 12; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "clip.%04d.png", f);
+        ASSERT_TRUE(writeImage(dir.file(name), squareFrame(f)).ok());
+    }
+    const json weights = {1, 1, 1, 1, 1, 1, 1, 1};
+    ASSERT_TRUE(saveDocument(dir.file("sh.json"), "shutter",
+                             {{"input", {{"path", "clip.####.png"}}}, {"window", 8}, {"shutters", {{{"name", "fast"}, {"weights", weights}}}}})
+                    .ok());
+    Page page(dir.file("sh.json"));
+    ASSERT_NE(page.view, nullptr);
+    Outliner* o = page.view->outliner();
+    ASSERT_NE(o, nullptr);
+    QTreeWidgetItem* row = o->rowOf({"shutter", 0});
+    ASSERT_NE(row, nullptr);
+    EXPECT_EQ(row->text(0), "fast");
+    QTest::mouseClick(o->viewport(), Qt::LeftButton, {}, o->visualItemRect(row).center());
+    QTest::qWait(20);
+    auto* bars = qobject_cast<BarGraphEditor*>(page.view->properties()->editorFor("/shutters/0/weights"));
+    ASSERT_NE(bars, nullptr);
+    bars->show();
+    // Paint from bar 2 at height 0 to bar 5 at height 0 (closing the shutter there), in one drag.
+    const QPointF from = bars->barPoint(2, 0.0), to = bars->barPoint(5, 0.0);
+    drag(bars, {from, (from + to) / 2, to});
+    const json w = page.root()["shutters"][0]["weights"];
+    ASSERT_EQ(w.size(), 8u);
+    for (int i = 0; i < 8; ++i) EXPECT_NEAR(w[std::size_t(i)].get<double>(), i >= 2 && i <= 5 ? 0.0 : 1.0, 0.02) << "bar " << i;
+    EXPECT_EQ(page.undo()->count(), 1);
+    page.undo()->undo();
+    EXPECT_EQ(page.root()["shutters"][0]["weights"], weights);
 }
 
 TEST(EditingInspector, AnInvalidValueLosesItsRedBorderOnUndo) {

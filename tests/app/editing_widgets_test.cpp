@@ -30,10 +30,10 @@
 namespace tl {
 
 namespace fs = std::filesystem;
-using app::BarGraphEditor;
-using app::BarPreset;
-using app::CurveEditor;
-using app::CurveKey;
+using app::editing::BarGraphEditor;
+using app::editing::BarPreset;
+using app::editing::CurveEditor;
+using app::editing::CurveKey;
 
 namespace {
 

@@ -19,6 +19,8 @@ bool SetFieldCommand::mergeWith(const QUndoCommand* other) {
     auto* o = dynamic_cast<const SetFieldCommand*>(other);
     if (!o || o->m_gesture != m_gesture || o->m_pointer != m_pointer || o->m_project != m_project) return false;
     m_after = o->m_after;
+    // A gesture that came back to where it began (a drag undone by Esc) is no step at all.
+    if (m_after == m_before) setObsolete(true);
     return true;
 }
 

@@ -19,7 +19,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace tl::app {
+namespace tl::app::editing {
 
 namespace {
 
@@ -427,4 +427,4 @@ void BarGraphEditor::paintEvent(QPaintEvent*) {
     }
 }
 
-}  // namespace tl::app
+}  // namespace tl::app::editing

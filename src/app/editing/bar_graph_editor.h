@@ -31,7 +31,7 @@
 class QMenu;
 class QToolButton;
 
-namespace tl::app {
+namespace tl::app::editing {
 
 struct BarPreset {
     QString label;
@@ -126,4 +126,4 @@ private:
     QToolButton* m_presetsButton;
 };
 
-}  // namespace tl::app
+}  // namespace tl::app::editing

@@ -13,7 +13,7 @@
 #include <initializer_list>
 #include <limits>
 
-namespace tl::app {
+namespace tl::app::editing {
 
 namespace {
 
@@ -586,4 +586,4 @@ void CurveEditor::paintEvent(QPaintEvent*) {
     }
 }
 
-}  // namespace tl::app
+}  // namespace tl::app::editing

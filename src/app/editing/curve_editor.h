@@ -43,7 +43,7 @@
 class QDoubleSpinBox;
 class QLabel;
 
-namespace tl::app {
+namespace tl::app::editing {
 
 /// The editor's key: tl::Key<float> itself (time in frames, value, interpolation to the next
 /// key), so what the editor holds maps one to one onto a document's track.
@@ -147,4 +147,4 @@ private:
     bool m_updatingBoxes = false;
 };
 
-}  // namespace tl::app
+}  // namespace tl::app::editing

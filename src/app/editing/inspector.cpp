@@ -19,6 +19,7 @@
 #include <limits>
 
 #include "app/commands/set_field.h"
+#include "app/editing/bar_graph_editor.h"
 #include "app/editing/edit_session.h"
 #include "app/project.h"
 #include "core/color/transfer.h"
@@ -285,6 +286,23 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
         h->addWidget(swatchButton);
         h->addWidget(box, 1);
         return row;
+    }
+    if (kind == "numbers" && finiteOr(f, "min", -1) == 0.0 && finiteOr(f, "max", 0) == 1.0 && v.is_array() && !v.empty()) {
+        // Values in [0, 1], one per frame of a window (shutter weights): a bar graph, painted
+        // across in one drag (one undo step).
+        auto* bars = new BarGraphEditor;
+        bars->setPresetKind("weights");
+        std::vector<float> values;
+        for (const json& x : v) values.push_back(x.is_number() ? x.get<float>() : 0.0f);
+        bars->setValues(values);
+        connect(bars, &BarGraphEditor::valuesEdited, this, [this, pointer, gesture](const std::vector<float>& w) {
+            json after = json::array();
+            for (float x : w) after.push_back(std::round(double(x) * 1e6) / 1e6);
+            push(pointer, after, *gesture);
+        });
+        connect(bars, &BarGraphEditor::gestureFinished, this, [gesture] { *gesture = newGestureId(); });
+        connect(bars, &BarGraphEditor::gestureCancelled, this, [gesture] { *gesture = newGestureId(); });
+        return bars;
     }
     if (kind == "numbers" && v.is_array() && (v.size() == 2 || v.size() == 4) &&
         std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number(); })) {
