@@ -1,5 +1,7 @@
 #include "app/main_window.h"
 
+#include "app/shortcuts.h"
+
 #include <QAction>
 #include <QActionGroup>
 #include <QApplication>
@@ -436,21 +438,7 @@ void MainWindow::showPreferences() {
     else m_autosave.stop();
 }
 
-void MainWindow::showShortcuts() {
-    QMessageBox::information(this, "Keyboard shortcuts",
-        "<table cellspacing=4>"
-        "<tr><td><b>Space</b></td><td>play / pause</td></tr>"
-        "<tr><td><b>J K L</b></td><td>play backward / stop / play forward (again: faster)</td></tr>"
-        "<tr><td><b>Left, Right</b></td><td>one frame back, forward</td></tr>"
-        "<tr><td><b>Home, End</b></td><td>in / out mark, then first / last frame</td></tr>"
-        "<tr><td><b>I, O</b></td><td>set the in / out mark</td></tr>"
-        "<tr><td><b>F, 1</b></td><td>fit, 1:1</td></tr>"
-        "<tr><td><b>A, B, S, T</b></td><td>show input, render, side by side; toggle A/B</td></tr>"
-        "<tr><td><b>Wheel, middle drag</b></td><td>zoom about the cursor, pan</td></tr>"
-        "<tr><td><b>Ctrl+R</b></td><td>render the preview again</td></tr>"
-        "<tr><td><b>Ctrl+1…4</b></td><td>the mode pages</td></tr>"
-        "</table>");
-}
+void MainWindow::showShortcuts() { QMessageBox::information(this, "Keyboard shortcuts", shortcutsHtml()); }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
     for (ProjectView* v : allViews()) {

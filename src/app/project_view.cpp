@@ -140,6 +140,9 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     connect(m_timeline, &Timeline::frameChanged, this, [this] {
         if (canRender() && previewsTimelineFrame()) m_renderDebounce.start();
     });
+    connect(m_timeline, &Timeline::playingChanged, this, [this](bool playing) {
+        if (playing) m_droppedPreviewFrames = 0;
+    });
     connect(m_tools, &editing::ViewportTools::hintChanged, m_hint, &QLabel::setText);
     connect(m_session, &editing::EditSession::viewStateChanged, this, [this] {
         // Hiding or showing an item changes what the preview renders.
@@ -378,6 +381,8 @@ bool ProjectView::renderPreview() {
             m_jobs->cancel();
             ++m_cancelledPreviews;
         }
+        // During playback a frame B could not render in time is dropped, and B says so.
+        if (m_timeline->isPlaying() && previewsTimelineFrame()) ++m_droppedPreviewFrames;
         m_previewQueued = true;
         m_viewport->setImageLabel(Viewport::B, "B · rendering…");
         return false;
@@ -428,7 +433,10 @@ bool ProjectView::renderPreview() {
         auto lin = std::make_shared<const Image>(toLinearFloat(img->view(), ColorSpace::linear()));
         m_viewport->setImage(Viewport::B, lin,
                              m_previewQueued ? "B · rendering…"
-                             : atFrame       ? QString("B · render · %1 · frame %2").arg(m_project->mode()).arg(frame)
+                             : atFrame       ? QString("B · render · %1 · frame %2%3").arg(m_project->mode()).arg(frame)
+                                                   .arg(m_timeline->isPlaying() && m_droppedPreviewFrames > 0
+                                                            ? QString(" · slower than playback: %1 frames dropped").arg(m_droppedPreviewFrames)
+                                                            : QString())
                                              : "B · render · " + m_project->mode());
         ++m_shownPreviews;
     });

@@ -59,6 +59,8 @@ public:
     int cancelledPreviews() const { return m_cancelledPreviews; }
     /// Preview renders finished and shown.
     int shownPreviews() const { return m_shownPreviews; }
+    /// Frames B skipped since playback started, because it renders slower than the clip plays.
+    int droppedPreviewFrames() const { return m_droppedPreviewFrames; }
     /// The input's frame source (null when it failed to open; inputError() says why).
     FrameSource* source() const { return m_source.get(); }
     QString inputError() const { return m_inputError; }
@@ -114,6 +116,7 @@ private:
     nlohmann::json m_lastPreviewRoot;
     int m_cancelledPreviews = 0;
     int m_shownPreviews = 0;
+    int m_droppedPreviewFrames = 0;  // B frames skipped since playback started
     QLabel* m_info;
     QLabel* m_readout;
     QComboBox* m_compare;

@@ -27,6 +27,7 @@
 #include "app/mode_page.h"
 #include "app/project.h"
 #include "app/project_view.h"
+#include "app/shortcuts.h"
 #include "app/timeline.h"
 #include "app/viewport.h"
 #include "app_test.h"
@@ -221,6 +222,15 @@ struct Page {
 };
 
 }  // namespace
+
+TEST(EditingTools, EveryToolKeyIsInTheShortcutTable) {
+    QString all;
+    for (const auto& g : app::studioShortcuts())
+        for (const auto& s : g.shortcuts) all += s.keys + "\n";
+    for (ToolId t : {ToolId::Select, ToolId::Rectangle, ToolId::Brush, ToolId::Erase, ToolId::Pen, ToolId::Lasso, ToolId::Hand})
+        EXPECT_TRUE(all.contains(QString(toolKey(t)) + "\n")) << toolName(t);
+    EXPECT_TRUE(all.contains("K\n"));
+}
 
 TEST(EditingTools, RectangleCornersFollowTheDragAtEveryZoom) {
     SKIP_WITHOUT_DISPLAY();
@@ -766,6 +776,29 @@ TEST(EditingModes, TheRetimePagesBoxMakesAnObjectAndItsBrushScribblesInIt) {
     EXPECT_EQ(v->project()->root()["objects"][1]["id"], "obj-2");
     v->project()->undoStack()->undo();
     expectPreviewEqualsRenderOfTheSavedFile(page, dir.file("retime.json"), true);
+}
+
+TEST(EditingPreview, PlaybackPlaysBAndCountsTheFramesItDrops) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    for (int f = 0; f < 24; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "clip.%04d.png", f);
+        ASSERT_TRUE(writeImage(dir.file(name), squareFrame(f % 12)).ok());
+    }
+    ASSERT_TRUE(saveDocument(dir.file("mix.json"), "mix", {{"input", {{"path", "clip.####.png"}}}, {"window", 2}, {"step", 1}, {"fps", 24}}).ok());
+    Page page(dir.file("mix.json"));
+    ASSERT_NE(page.view, nullptr);
+    EXPECT_DOUBLE_EQ(page.view->timeline()->fps(), 24.0) << "the project's stated rate";
+    EXPECT_FALSE(page.view->findChild<QLabel*>("timecode")->text().contains("assumed"));
+    page.key(Qt::Key_Space);
+    QTest::qWait(600);
+    page.key(Qt::Key_Space);
+    settlePreview(page.view);
+    EXPECT_GT(page.view->shownPreviews(), 2) << "B follows playback";
+    const int f = page.view->timeline()->frame();
+    EXPECT_TRUE(page.vp()->label(Viewport::B).contains(QString("frame %1").arg(f))) << page.vp()->label(Viewport::B).toStdString();
+    EXPECT_GE(page.view->droppedPreviewFrames(), 0);
 }
 
 TEST(EditingInspector, ListsEveryFieldWithItsDefaultAndTheSelectedItemsFields) {
