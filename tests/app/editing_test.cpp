@@ -740,6 +740,13 @@ TEST(EditingModes, TheMotionBlurPagesToolsDrawWhatItsEngineReads) {
     EXPECT_EQ(root["scribbles"][0]["label"], "layer1");
     EXPECT_EQ(root["scribbles"][1]["label"], "background");
     EXPECT_EQ(page.undo()->count(), 3);
+    // Selecting the rectangle (a single value) shows it in the inspector, as four whole-pixel boxes.
+    page.key(Qt::Key_V);
+    QTest::mouseClick(page.vp(), Qt::LeftButton, {}, spot(page.vp(), QPointF(22, 40)).widget);
+    ASSERT_EQ(page.view->session()->selection().size(), 1);
+    EXPECT_EQ(page.view->session()->selection()[0].kind, "rect");
+    QTest::qWait(20);
+    EXPECT_NE(page.view->properties()->editorFor("/rect"), nullptr);
     page.shot("motionblur-page");
     expectPreviewEqualsRenderOfTheSavedFile(page, dir.file("mb.json"), false);
 }

@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "app/commands/set_field.h"
 #include "app/editing/bar_graph_editor.h"
@@ -134,13 +135,23 @@ void Inspector::rebuild() {
     column->setContentsMargins(0, 0, 0, 0);
     m_base.clear();
     json fields = m_schema;
+    std::optional<std::string> fieldPrefix;  // the pointer the listed fields' keys are under (default m_base)
     QString heading = QString("<b>%1</b> document").arg(m_project->mode());
     if (m_session && m_session->selection().size() == 1) {
         const ItemRef r = m_session->selection().front();
         if (const ItemKind* k = m_session->kind(r.kind)) {
             m_base = itemPointer(*k, r.index, r.parent);
             fields = schemaFieldsAt(m_schema, m_base);
-            if (fields.is_null()) fields = schemaFromJson(m_session->item(r));
+            if (fields.is_null()) {
+                // An item that is one value (a rectangle at "/rect"): that field alone.
+                const json field = schemaFieldAt(m_schema, m_base);
+                if (field.is_object()) {
+                    fieldPrefix = m_base.substr(0, m_base.rfind('/'));
+                    fields = json::array({field});
+                } else {
+                    fields = schemaFromJson(m_session->item(r));
+                }
+            }
             heading = "<b>" + m_session->name(r).toHtmlEscaped() + "</b>";
         }
     } else if (m_session && m_session->selection().size() > 1) {
@@ -154,7 +165,7 @@ void Inspector::rebuild() {
     form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
     form->setRowWrapPolicy(QFormLayout::WrapLongRows);
     column->addLayout(form);
-    if (fields.is_array()) addFields(form, m_base, fields, 0);
+    if (fields.is_array()) addFields(form, fieldPrefix.value_or(m_base), fields, 0);
     column->addStretch(1);
     m_layout->addWidget(m_body);
 }
@@ -315,7 +326,9 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
         for (std::size_t i = 0; i < v.size(); ++i) {
             auto* s = quietBox<QDoubleSpinBox>();
             s->setRange(std::max(finiteOr(f, "min", -1e6), -1e6), std::min(finiteOr(f, "max", 1e6), 1e6));
-            s->setDecimals(2);
+            // Whole-pixel values show no decimals, so four boxes fit the column.
+            const bool whole = std::all_of(v.begin(), v.end(), [](const json& e) { return e.is_number_integer(); });
+            s->setDecimals(whole ? 0 : 2);
             s->setPrefix(QString(v.size() == 2 ? names2[i] : names4[i]) + " ");
             s->setValue(v[i].get<double>());
             connect(s, &QDoubleSpinBox::valueChanged, this, [this, pointer, i, gesture](double x) {
