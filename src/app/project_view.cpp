@@ -36,6 +36,21 @@
 
 namespace tl::app {
 
+namespace {
+/// A side panel: its title bar over its content.
+QWidget* titledPanel(const QString& title, QWidget* content) {
+    auto* box = new QWidget;
+    auto* column = new QVBoxLayout(box);
+    column->setContentsMargins(0, 0, 0, 0);
+    column->setSpacing(0);
+    auto* label = new QLabel("  " + title);
+    label->setObjectName("panelTitle");
+    column->addWidget(label);
+    column->addWidget(content, 1);
+    return box;
+}
+}  // namespace
+
 ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& page, JobRunner* jobs, QWidget* parent)
     : QWidget(parent), m_project(std::move(project)), m_page(page), m_jobs(jobs) {
     auto* column = new QVBoxLayout(this);
@@ -70,25 +85,10 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     auto* sideSplit = new QSplitter(Qt::Vertical);
     sideSplit->setChildrenCollapsible(false);
     if (m_session->spec()) {
-        auto* outlinerBox = new QWidget;
-        auto* outlinerColumn = new QVBoxLayout(outlinerBox);
-        outlinerColumn->setContentsMargins(0, 0, 0, 0);
-        outlinerColumn->setSpacing(0);
-        auto* outlinerTitle = new QLabel("  Outliner");
-        outlinerTitle->setObjectName("panelTitle");
-        outlinerColumn->addWidget(outlinerTitle);
         m_outliner = new editing::Outliner(m_session);
         m_outliner->setFrameShape(QFrame::NoFrame);
-        outlinerColumn->addWidget(m_outliner, 1);
-        sideSplit->addWidget(outlinerBox);
+        sideSplit->addWidget(titledPanel("Outliner", m_outliner));
     }
-    auto* inspectorBox = new QWidget;
-    auto* inspectorColumn = new QVBoxLayout(inspectorBox);
-    inspectorColumn->setContentsMargins(0, 0, 0, 0);
-    inspectorColumn->setSpacing(0);
-    auto* sideTitle = new QLabel("  Inspector");
-    sideTitle->setObjectName("panelTitle");
-    inspectorColumn->addWidget(sideTitle);
     m_inspector = new editing::Inspector(m_project.get(), m_session);
     m_propertiesScroll = new QScrollArea;
     m_propertiesScroll->setWidget(m_inspector);
@@ -96,8 +96,7 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     // The fields fit the column (they wrap and shrink); a sideways scroll bar would hide them.
     m_propertiesScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     m_propertiesScroll->setFrameShape(QFrame::NoFrame);
-    inspectorColumn->addWidget(m_propertiesScroll, 1);
-    sideSplit->addWidget(inspectorBox);
+    sideSplit->addWidget(titledPanel("Inspector", m_propertiesScroll));
     if (m_outliner) sideSplit->setSizes({240, 420});
     sideColumn->addWidget(sideSplit, 1);
     m_info = new QLabel;

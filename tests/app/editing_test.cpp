@@ -698,6 +698,15 @@ Image squareFrame(int f) {
     return img;
 }
 
+/// `frames` frames of squareFrame(frame % period) as "clip.####.png".
+void writeSquareClip(const test::ScratchDir& dir, int frames, int period = 1000) {
+    for (int f = 0; f < frames; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "clip.%04d.png", f);
+        ASSERT_TRUE(writeImage(dir.file(name), squareFrame(f % period)).ok());
+    }
+}
+
 /// Saving the page's project and rendering the file as the command line does gives B exactly.
 void expectPreviewEqualsRenderOfTheSavedFile(Page& page, const std::string& path, bool atFrame) {
     ASSERT_TRUE(page.studio.window->save(page.view, QString::fromStdString(path)));
@@ -754,11 +763,7 @@ TEST(EditingModes, TheMotionBlurPagesToolsDrawWhatItsEngineReads) {
 TEST(EditingModes, TheRetimePagesBoxMakesAnObjectAndItsBrushScribblesInIt) {
     SKIP_WITHOUT_DISPLAY();
     test::ScratchDir dir;
-    for (int f = 0; f < 8; ++f) {
-        char name[32];
-        std::snprintf(name, sizeof name, "clip.%04d.png", f);
-        ASSERT_TRUE(writeImage(dir.file(name), squareFrame(f)).ok());
-    }
+    writeSquareClip(dir, 8);
     Page page(dir.file("clip.####.png"), "retime");
     ProjectView* v = page.view;
     ASSERT_NE(v, nullptr);
@@ -788,11 +793,7 @@ TEST(EditingModes, TheRetimePagesBoxMakesAnObjectAndItsBrushScribblesInIt) {
 TEST(EditingPreview, PlaybackPlaysBAndCountsTheFramesItDrops) {
     SKIP_WITHOUT_DISPLAY();
     test::ScratchDir dir;
-    for (int f = 0; f < 24; ++f) {
-        char name[32];
-        std::snprintf(name, sizeof name, "clip.%04d.png", f);
-        ASSERT_TRUE(writeImage(dir.file(name), squareFrame(f % 12)).ok());
-    }
+    writeSquareClip(dir, 24, 12);
     ASSERT_TRUE(saveDocument(dir.file("mix.json"), "mix", {{"input", {{"path", "clip.####.png"}}}, {"window", 2}, {"step", 1}, {"fps", 24}}).ok());
     Page page(dir.file("mix.json"));
     ASSERT_NE(page.view, nullptr);
@@ -842,11 +843,7 @@ TEST(EditingInspector, ListsEveryFieldWithItsDefaultAndTheSelectedItemsFields) {
 TEST(EditingInspector, ShutterWeightsArePaintedOnABarGraphInOneStep) {
     SKIP_WITHOUT_DISPLAY();
     test::ScratchDir dir;
-    for (int f = 0; f < 12; ++f) {
-        char name[32];
-        std::snprintf(name, sizeof name, "clip.%04d.png", f);
-        ASSERT_TRUE(writeImage(dir.file(name), squareFrame(f)).ok());
-    }
+    writeSquareClip(dir, 12);
     const json weights = {1, 1, 1, 1, 1, 1, 1, 1};
     ASSERT_TRUE(saveDocument(dir.file("sh.json"), "shutter",
                              {{"input", {{"path", "clip.####.png"}}}, {"window", 8}, {"shutters", {{{"name", "fast"}, {"weights", weights}}}}})

@@ -25,6 +25,7 @@
 #include "app/project.h"
 #include "app/project_view.h"
 #include "app_test.h"
+#include "studio_support.h"
 #include "core/cache/disk_cache.h"
 #include "core/document/document.h"
 #include "core/io/frame_source.h"
@@ -38,6 +39,10 @@ namespace tl {
 namespace fs = std::filesystem;
 using app::MainWindow;
 using app::ProjectView;
+using test::Studio;
+
+/// The light-painting capture a test prepares may take a while.
+static void settle(app::MainWindow& w) { test::settle(w, 120000); }
 
 namespace {
 
@@ -63,47 +68,6 @@ void writeSequence(const fs::path& dir, int frames) {
     }
 }
 
-/// The window with prompts that never block: recovery accepted, unsaved changes discarded,
-/// clips opened on `clipMode`, errors recorded, save dialogs recorded and answered by `saveAnswer`.
-struct Studio {
-    std::unique_ptr<MainWindow> window = std::make_unique<MainWindow>();
-    QStringList errors, recoverOffers;
-    struct SaveAsked {
-        QString title, proposed, filter;
-    };
-    QList<SaveAsked> saveAsked;
-    std::function<QString(const QString& proposed)> saveAnswer = [](const QString&) { return QString(); };
-    explicit Studio(const QString& clipMode = "shutter") {
-        auto& p = window->prompts();
-        p.error = [this](const QString& m) { errors << m; };
-        p.recover = [this](const QString& project, const QString&) { recoverOffers << project; return true; };
-        p.unsaved = [](const QString&) { return MainWindow::Unsaved::Discard; };
-        p.chooseMode = [clipMode](const QString&, const QStringList&) { return clipMode; };
-        p.saveFileName = [this](const QString& title, const QString& proposed, const QString& filter) {
-            saveAsked.push_back({title, proposed, filter});
-            return saveAnswer(proposed);
-        };
-        window->resize(1280, 760);
-        window->show();
-        EXPECT_TRUE(QTest::qWaitForWindowExposed(window.get()));
-        QApplication::setActiveWindow(window.get());  // Xvfb has no window manager to do it
-    }
-    ~Studio() {
-        if (window) window->close();
-    }
-    QAction* action(const QString& text) const {
-        for (QAction* menu : window->menuBar()->actions())
-            if (menu->menu())
-                for (QAction* a : menu->menu()->actions())
-                    if (a->text() == text) return a;
-        return nullptr;
-    }
-};
-
-void settle(MainWindow& w) {
-    EXPECT_TRUE(w.jobs()->wait(120000));
-    QTest::qWait(50);
-}
 
 /// The working directory for a scope (the folder the studio "was started from").
 struct WorkingDirectory {

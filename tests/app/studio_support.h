@@ -1,11 +1,13 @@
 #pragma once
 // The studio window as the tests drive it: prompts that never block, and waiting for its jobs.
 #include <QApplication>
+#include <QMenuBar>
 #include <QTest>
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 #include "app/job.h"
@@ -17,17 +19,26 @@ namespace tl::test {
 using app::MainWindow;
 
 /// The window with prompts that never block: recovery accepted, unsaved changes discarded,
-/// clips opened on `mode`, errors recorded.
+/// clips opened on `clipMode`, errors recorded, save dialogs recorded and answered by `saveAnswer`
+/// (which cancels them by default).
 struct Studio {
     std::unique_ptr<MainWindow> window = std::make_unique<MainWindow>();
-    QStringList errors;
-    QStringList recoverOffers;
+    QStringList errors, recoverOffers;
+    struct SaveAsked {
+        QString title, proposed, filter;
+    };
+    QList<SaveAsked> saveAsked;
+    std::function<QString(const QString& proposed)> saveAnswer = [](const QString&) { return QString(); };
     explicit Studio(const QString& clipMode = "shutter") {
         auto& p = window->prompts();
         p.error = [this](const QString& m) { errors << m; };
         p.recover = [this](const QString& project, const QString&) { recoverOffers << project; return true; };
         p.unsaved = [](const QString&) { return MainWindow::Unsaved::Discard; };
         p.chooseMode = [clipMode](const QString&, const QStringList&) { return clipMode; };
+        p.saveFileName = [this](const QString& title, const QString& proposed, const QString& filter) {
+            saveAsked.push_back({title, proposed, filter});
+            return saveAnswer(proposed);
+        };
         window->resize(1280, 760);
         window->show();
         EXPECT_TRUE(QTest::qWaitForWindowExposed(window.get()));
@@ -36,6 +47,14 @@ struct Studio {
     }
     ~Studio() {
         if (window) window->close();
+    }
+    /// A menu action by its text ("Save &As…").
+    QAction* action(const QString& text) const {
+        for (QAction* menu : window->menuBar()->actions())
+            if (menu->menu())
+                for (QAction* a : menu->menu()->actions())
+                    if (a->text() == text) return a;
+        return nullptr;
     }
 };
 

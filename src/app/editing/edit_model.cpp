@@ -294,6 +294,13 @@ ItemKind keyedShapeKind(QString id, QString title, std::string pointer, Shape sh
     return k;
 }
 
+QColor itemColour(const ItemKind& k, const json& item, int kindIndex) {
+    if (k.colour) return k.colour(item);
+    static const QColor palette[] = {QColor(255, 196, 64), QColor(90, 200, 255), QColor(255, 110, 150),
+                                     QColor(130, 230, 120), QColor(200, 150, 255), QColor(255, 150, 80)};
+    return palette[std::abs(kindIndex) % 6];
+}
+
 std::vector<double> keyTimes(const ItemKind& k, const json& item) {
     std::vector<double> out;
     if (!k.keyed || !item.is_object() || !item.contains(k.keyed->keysKey) || !item[k.keyed->keysKey].is_array()) return out;

@@ -157,6 +157,10 @@ ItemKind rectKind(QString id, QString title, std::string pointer, std::string re
 ItemKind keyedShapeKind(QString id, QString title, std::string pointer, Shape shape, std::string keysKey = "keys",
                         std::string timeKey = "t", std::string pointsKey = "points", std::string interpKey = "interp");
 
+/// The colour an item is drawn and listed with: its kind's `colour`, else one of a palette by the
+/// kind's place in the spec.
+QColor itemColour(const ItemKind& k, const nlohmann::json& item, int kindIndex);
+
 /// The frame of every key of an item's keyed property (empty when the kind has none).
 std::vector<double> keyTimes(const ItemKind& k, const nlohmann::json& item);
 

@@ -26,11 +26,6 @@ QIcon swatch(QColor c) {
     return QIcon(px);
 }
 
-QColor defaultColour(int kindIndex) {
-    static const QColor palette[] = {QColor(255, 196, 64), QColor(90, 200, 255), QColor(255, 110, 150),
-                                     QColor(130, 230, 120), QColor(200, 150, 255), QColor(255, 150, 80)};
-    return palette[kindIndex % 6];
-}
 }  // namespace
 
 Outliner::Outliner(EditSession* session, QWidget* parent) : QTreeWidget(parent), m_session(session) {
@@ -86,7 +81,7 @@ void Outliner::rebuild() {
             for (const ItemRef& r : itemsOf(k, m_session->project()->root())) {
                 auto* row = new QTreeWidgetItem(branch, {m_session->name(r)});
                 row->setData(NameColumn, kRefRole, QString("%1|%2|%3").arg(k.id).arg(r.index).arg(r.parent));
-                row->setIcon(NameColumn, swatch(k.colour ? k.colour(m_session->item(r)) : defaultColour(kindIndex)));
+                row->setIcon(NameColumn, swatch(itemColour(k, m_session->item(r), kindIndex)));
                 Qt::ItemFlags flags = Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsUserCheckable;
                 if (!k.nameKey.empty()) flags |= Qt::ItemIsEditable;
                 if (k.ordered && !k.single) flags |= Qt::ItemIsDragEnabled;

@@ -30,11 +30,6 @@ double distanceToSegment(QPointF q, QPointF a, QPointF b) {
     return std::hypot(d.x(), d.y());
 }
 
-QColor kindColour(int index) {
-    static const QColor palette[] = {QColor(255, 196, 64), QColor(90, 200, 255), QColor(255, 110, 150),
-                                     QColor(130, 230, 120), QColor(200, 150, 255), QColor(255, 150, 80)};
-    return palette[index % 6];
-}
 
 QRectF rectOf(const Geometry& g) {
     if (g.points.size() < 2) return {};
@@ -586,7 +581,7 @@ void ViewportTools::paint(QPainter& p, const QTransform& t) {
             for (const ItemRef& r : itemsOf(k, m_session->project()->root())) {
                 if (m_session->isHidden(r)) continue;
                 const bool selected = m_session->isSelected(r);
-                QColor c = k.colour ? k.colour(m_session->item(r)) : kindColour(kindIndex);
+                QColor c = itemColour(k, m_session->item(r), kindIndex);
                 if (m_session->isLocked(r)) c.setAlpha(110);
                 const Geometry g = shownGeometry(r);
                 drawGeometry(g, selected ? c.lighter(130) : c, selected, false);
