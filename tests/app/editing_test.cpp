@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QContextMenuEvent>
 #include <QLineEdit>
+#include <QMenu>
+#include <QTimer>
 #include <QSpinBox>
 #include <QTest>
 #include <QUndoStack>
@@ -186,6 +189,27 @@ void drag(QWidget* w, const std::vector<QPointF>& path, Qt::KeyboardModifiers mo
         QApplication::sendEvent(w, &move);
     }
     QTest::mouseRelease(w, Qt::LeftButton, mods, path.back().toPoint());
+}
+
+/// A right click on a widget (the context-menu event a user's right button sends) and the choice
+/// of the menu's action named `text`, as the user would click it.
+void rightClickAndChoose(QWidget* w, QPoint at, const QString& text) {
+    bool chosen = false;
+    QTimer::singleShot(50, [&] {
+        auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+        if (!menu) return;
+        for (QAction* a : menu->actions())
+            if (a->text() == text) {
+                QTest::mouseClick(menu, Qt::LeftButton, {}, menu->actionGeometry(a).center());
+                chosen = true;
+                return;
+            }
+        menu->close();
+    });
+    QContextMenuEvent e(QContextMenuEvent::Mouse, at, w->mapToGlobal(at));
+    QApplication::sendEvent(w, &e);
+    QTest::qWait(20);
+    EXPECT_TRUE(chosen) << "the menu offers " << text.toStdString();
 }
 
 /// Where an image point lies on the viewport (a whole widget pixel, as a mouse can be), and the
@@ -556,9 +580,8 @@ TEST(EditingKeyframes, KeysAtTwoFramesInterpolateInTheOverlayAndMoveByDrag) {
     EXPECT_EQ(page.root()["lassos"][0]["keys"].size(), 1u);
     page.undo()->undo();
     EXPECT_EQ(page.root()["lassos"][0]["keys"].size(), 2u);
-    // Interpolation by the key's menu action (the menu's code path).
-    QTest::mouseClick(lanes, Qt::LeftButton, {}, lanes->diamondCentre(0).toPoint());
-    lanes->setSelectedInterp("step");
+    // Interpolation from the key's context menu (a right click on it).
+    rightClickAndChoose(lanes, lanes->diamondCentre(0).toPoint(), "Interpolation: step");
     EXPECT_EQ(page.root()["lassos"][0]["keys"][0]["interp"], "step");
 }
 
@@ -612,12 +635,14 @@ TEST(EditingOutliner, ListsRenamesHidesReordersAndSharesTheSelection) {
     EXPECT_FLOAT_EQ(page.vp()->image(Viewport::B)->at<float>(20, 20, 0), 0.0f) << "a hidden item is not rendered";
     EXPECT_FLOAT_EQ(page.vp()->image(Viewport::B)->at<float>(60, 20, 0), 1.0f);
     EXPECT_EQ(page.root()["rects"].size(), 2u) << "hiding does not edit the document";
-    // Reorder (the move the drop performs) and duplicate: one undo step each, the view state follows.
-    page.view->session()->moveItem({"rect", 0}, 1);
+    // Reorder and duplicate from the row's context menu: one undo step each, the view state follows.
+    const int steps = page.undo()->count();
+    rightClickAndChoose(o->viewport(), o->visualItemRect(o->rowOf({"rect", 0})).center(), "Move down");
     EXPECT_EQ(page.root()["rects"][1], json({10, 10, 30, 30}));
-    EXPECT_TRUE(page.view->session()->isHidden({"rect", 1}));
-    page.view->session()->duplicate({"stroke", 0});
+    EXPECT_TRUE(page.view->session()->isHidden({"rect", 1})) << "the hidden rectangle stays hidden where it went";
+    rightClickAndChoose(o->viewport(), o->visualItemRect(o->rowOf({"stroke", 0})).center(), "Duplicate");
     EXPECT_EQ(page.root()["strokes"][1]["id"], "sparkle-2");
+    EXPECT_EQ(page.undo()->count(), steps + 2);
     page.shot("outliner");
 }
 
@@ -869,6 +894,13 @@ TEST(EditingInspector, ShutterWeightsArePaintedOnABarGraphInOneStep) {
     EXPECT_EQ(page.undo()->count(), 1);
     page.undo()->undo();
     EXPECT_EQ(page.root()["shutters"][0]["weights"], weights);
+    QTest::qWait(20);
+    // The page's preset library, made for the window: a 180° shutter opens the first half.
+    bars = qobject_cast<BarGraphEditor*>(page.view->properties()->editorFor("/shutters/0/weights"));
+    ASSERT_NE(bars, nullptr);
+    rightClickAndChoose(bars, bars->rect().center(), "180° cinema shutter");
+    EXPECT_EQ(page.root()["shutters"][0]["weights"], json({1, 1, 1, 1, 0, 0, 0, 0}));
+    EXPECT_EQ(page.undo()->count(), 1) << "a preset is one step (the undone drag is dropped)";
 }
 
 TEST(EditingInspector, AnInvalidValueLosesItsRedBorderOnUndo) {

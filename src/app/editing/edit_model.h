@@ -87,9 +87,18 @@ struct ToolBinding {
     QString hint;                      // "Drag to draw a scribble"
 };
 
+/// A preset of a bar graph's values (shutter weights), for `n` bars.
+struct ValuesPreset {
+    QString label;
+    QString description;
+    std::vector<float> values;
+};
+
 struct EditorSpec {
     /// The studio page documents of this mode open on, when it is not the mode's own ("" → own).
     QString page;
+    /// Presets the inspector's bar graphs offer (values in [0, 1]) for a count of bars.
+    std::function<std::vector<ValuesPreset>(int count)> valuesPresets;
     std::vector<ItemKind> kinds;
     std::vector<ToolBinding> tools;
     const ItemKind* kind(const QString& id) const;

@@ -99,6 +99,10 @@ bool Inspector::refreshInPlace(const std::string& pointer) {
             const QSignalBlocker b(slider);
             slider->setValue(int(std::lround((d->value() - d->minimum()) / std::max(1e-300, d->maximum() - d->minimum()) * 1000)));
         }
+    } else if (auto* bars = qobject_cast<BarGraphEditor*>(w); bars && v.is_array() && !v.empty()) {
+        std::vector<float> values;
+        for (const json& x : v) values.push_back(x.is_number() ? x.get<float>() : 0.0f);
+        bars->setValues(values);
     } else if (auto* e = qobject_cast<QLineEdit*>(w); e && (v.is_string() || v.is_array())) {
         QStringList parts;
         if (v.is_array())
@@ -306,6 +310,14 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
         std::vector<float> values;
         for (const json& x : v) values.push_back(x.is_number() ? x.get<float>() : 0.0f);
         bars->setValues(values);
+        if (m_session && m_session->spec() && m_session->spec()->valuesPresets) {
+            const auto presets = m_session->spec()->valuesPresets;
+            bars->setPresetProvider([presets](int n) {
+                std::vector<BarPreset> out;
+                for (const ValuesPreset& p : presets(n)) out.push_back({p.label, p.description, p.values});
+                return out;
+            });
+        }
         connect(bars, &BarGraphEditor::valuesEdited, this, [this, pointer, gesture](const std::vector<float>& w) {
             json after = json::array();
             for (float x : w) after.push_back(std::round(double(x) * 1e6) / 1e6);

@@ -3,6 +3,7 @@
 // applies. An annotation goes into the selected shutter.
 #include "app/editing/edit_model.h"
 #include "app/editors/editors.h"
+#include "shutter/presets.h"
 
 namespace tl::app::editors {
 
@@ -36,6 +37,18 @@ void registerShutterEditor() {
         return a;
     };
     spec.kinds.push_back(annotation);
+    // The weights' bar graphs offer the preset library (resources/shutters), made for the window.
+    spec.valuesPresets = [](int window) {
+        std::vector<ValuesPreset> out;
+        auto presets = shutter::listPresets();
+        if (!presets) return out;
+        for (const shutter::Preset& p : *presets) {
+            if (p.generator == "setup") continue;  // a whole configuration, not one shutter's weights
+            auto f = shutter::generateShutter(p, window);
+            if (f) out.push_back({QString::fromStdString(p.label), QString::fromStdString(p.description), f->weights});
+        }
+        return out;
+    };
     spec.tools = {{ToolId::Brush, "annotation", {{"kind", "scribble"}}, "Drag a scribble where the selected shutter applies"},
                   {ToolId::Lasso, "annotation", {{"kind", "lasso"}}, "Drag around where the selected shutter applies"}};
     registerEditorSpec("shutter", spec);
