@@ -1,5 +1,6 @@
 #include "app/editing/inspector.h"
 
+#include <QApplication>
 #include <QCheckBox>
 #include <QColorDialog>
 #include <QComboBox>
@@ -119,6 +120,11 @@ void Inspector::scheduleRebuild() {
     m_rebuildQueued = true;
     QTimer::singleShot(0, this, [this] {
         m_rebuildQueued = false;
+        // Not under an open menu or popup (a widget of this panel may own it): once it closes.
+        if (QApplication::activePopupWidget()) {
+            QTimer::singleShot(50, this, [this] { scheduleRebuild(); });
+            return;
+        }
         rebuild();
     });
 }
