@@ -268,7 +268,10 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
         else
             items = {"srgb", "rec709", "linear", "gamma2.2"};
         c->addItems(items);
-        if (kind == "color_space") c->setEditable(true);
+        if (kind == "color_space") {
+            c->setEditable(true);
+            c->lineEdit()->setPlaceholderText("by the file's type");  // an optional tag's default
+        }
         c->setCurrentText(v.is_string() ? QString::fromStdString(v.get<std::string>()) : QString());
         connect(c, &QComboBox::textActivated, this, [this, pointer](const QString& t) { push(pointer, t.toStdString(), 0); });
         return c;
