@@ -291,6 +291,24 @@ TEST(EditingTools, RectangleCornersFollowTheDragAtEveryZoom) {
     EXPECT_FALSE(page.root().contains("rects")) << "undoing the first rectangle leaves the file as it was";
 }
 
+TEST(EditingTools, ToolsWorkOverTheRenderSideBySideAsOverTheInput) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    Page page(writeShapesProject(dir));
+    ASSERT_NE(page.view, nullptr);
+    ASSERT_EQ(page.vp()->compare(), Viewport::Compare::SideBySide);
+    page.key(Qt::Key_R);
+    const QTransform overB = page.vp()->imageToWidget(Viewport::B);
+    const QPoint a = overB.map(QPointF(40.2, 30.7)).toPoint(), b = overB.map(QPointF(90.6, 70.1)).toPoint();
+    drag(page.vp(), {QPointF(a), QPointF(a) + QPointF(5, 5), QPointF(b)});
+    const json r = page.root()["rects"][0];
+    const QPointF ia = overB.inverted().map(QPointF(a)), ib = overB.inverted().map(QPointF(b));
+    EXPECT_NEAR(r[0].get<double>(), ia.x(), 0.5);
+    EXPECT_NEAR(r[1].get<double>(), ia.y(), 0.5);
+    EXPECT_NEAR(r[2].get<double>(), ib.x(), 0.5);
+    EXPECT_NEAR(r[3].get<double>(), ib.y(), 0.5);
+}
+
 TEST(EditingTools, BrushDragGivesAStrokeThroughTheDraggedPointsWithTheSetWidth) {
     SKIP_WITHOUT_DISPLAY();
     test::ScratchDir dir;

@@ -125,38 +125,37 @@ QPointF ViewportTools::toImage(QPointF w) const { return m_viewport->imageToWidg
 
 bool ViewportTools::eventFilter(QObject* watched, QEvent* event) {
     if (watched != m_viewport) return false;
-    switch (event->type()) {
-    case QEvent::MouseButtonPress: {
-        auto* e = static_cast<QMouseEvent*>(event);
-        if (e->button() != Qt::LeftButton || m_tool == ToolId::Hand) return false;
-        if (m_mode == Mode::Idle && m_viewport->isOnWipeDivider(e->position())) return false;
-        press(e);
-        return true;
-    }
-    case QEvent::MouseMove: {
-        auto* e = static_cast<QMouseEvent*>(event);
-        m_hover = e->position();
-        move(e);
-        changed();
-        return false;  // the viewport keeps its readout and middle-button pan
-    }
-    case QEvent::MouseButtonRelease: {
-        auto* e = static_cast<QMouseEvent*>(event);
-        if (e->button() != Qt::LeftButton || m_tool == ToolId::Hand || m_mode == Mode::Idle) return false;
-        release(e);
-        return true;
-    }
-    case QEvent::MouseButtonDblClick: {
-        auto* e = static_cast<QMouseEvent*>(event);
-        if (e->button() != Qt::LeftButton || m_tool == ToolId::Hand) return false;
-        doubleClick(e);
-        return true;
-    }
-    case QEvent::Leave:
+    const QEvent::Type type = event->type();
+    if (type == QEvent::Leave) {
         m_hover.reset();
         changed();
         return false;
-    default: return false;
+    }
+    if (type != QEvent::MouseButtonPress && type != QEvent::MouseMove && type != QEvent::MouseButtonRelease &&
+        type != QEvent::MouseButtonDblClick)
+        return false;
+    auto* raw = static_cast<QMouseEvent*>(event);
+    // Over the render (side by side) a tool works as over the input: the same image point.
+    QMouseEvent e(type, overA(raw->position()), raw->globalPosition(), raw->button(), raw->buttons(), raw->modifiers());
+    switch (type) {
+    case QEvent::MouseButtonPress:
+        if (e.button() != Qt::LeftButton || m_tool == ToolId::Hand) return false;
+        if (m_mode == Mode::Idle && m_viewport->isOnWipeDivider(raw->position())) return false;
+        press(&e);
+        return true;
+    case QEvent::MouseMove:
+        m_hover = raw->position();
+        move(&e);
+        changed();
+        return false;  // the viewport keeps its readout and middle-button pan
+    case QEvent::MouseButtonRelease:
+        if (e.button() != Qt::LeftButton || m_tool == ToolId::Hand || m_mode == Mode::Idle) return false;
+        release(&e);
+        return true;
+    default:  // double-click
+        if (e.button() != Qt::LeftButton || m_tool == ToolId::Hand) return false;
+        doubleClick(&e);
+        return true;
     }
 }
 
@@ -546,6 +545,21 @@ std::optional<std::pair<ItemRef, int>> ViewportTools::handleAt(QPointF w) const 
 
 void ViewportTools::paint(QPainter& p, const QTransform& t) {
     m_drawnHandles.clear();
+    paintOver(p, t, true);
+    // Side by side, the items are drawn over the render too, where the tools work as well.
+    if (m_viewport->compare() == Viewport::Compare::SideBySide) paintOver(p, m_viewport->imageToWidget(Viewport::B), false);
+    // The brush's width as a circle under the cursor.
+    if ((m_tool == ToolId::Brush || m_tool == ToolId::Erase) && m_hover) {
+        const double r = std::max(1.0, m_brushWidth * t.m11() / 2.0);
+        p.setBrush(Qt::NoBrush);
+        p.setPen(QPen(QColor(0, 0, 0, 160), 3.0));
+        p.drawEllipse(*m_hover, r, r);
+        p.setPen(QPen(m_tool == ToolId::Erase ? QColor(255, 120, 120) : QColor(255, 255, 255), 1.2));
+        p.drawEllipse(*m_hover, r, r);
+    }
+}
+
+void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
     p.setRenderHint(QPainter::Antialiasing);
     const EditorSpec* spec = m_session->spec();
     auto drawGeometry = [&](const Geometry& g, QColor c, bool selected, bool dashed) {
@@ -593,7 +607,7 @@ void ViewportTools::paint(QPainter& p, const QTransform& t) {
                     p.setPen(QPen(QColor(0, 0, 0, 200), 1.0));
                     p.setBrush(current ? QColor(255, 255, 255) : c);
                     p.drawRect(QRectF(at.x() - kHandlePx / 2, at.y() - kHandlePx / 2, kHandlePx, kHandlePx));
-                    m_drawnHandles.push_back({r, int(j), at});
+                    if (record) m_drawnHandles.push_back({r, int(j), at});
                 }
             }
             ++kindIndex;
@@ -606,7 +620,7 @@ void ViewportTools::paint(QPainter& p, const QTransform& t) {
         g.points = m_points;
         g.shape = m_tool == ToolId::Rectangle ? Shape::Rect : m_tool == ToolId::Lasso && m_mode == Mode::Drawing ? Shape::Polygon : Shape::Polyline;
         g.width = (m_tool == ToolId::Brush || m_tool == ToolId::Erase) ? m_brushWidth : 0.0;
-        if (m_mode == Mode::Pen && m_hover) g.points.push_back(toImage(*m_hover));  // the next segment follows the cursor
+        if (m_mode == Mode::Pen && m_hover) g.points.push_back(toImage(overA(*m_hover)));  // the next segment follows the cursor
         drawGeometry(g, m_tool == ToolId::Erase ? QColor(255, 120, 120) : live, true, m_mode == Mode::Pen);
         if (m_mode == Mode::Pen)
             for (std::size_t i = 0; i < m_points.size(); ++i) {
@@ -623,15 +637,13 @@ void ViewportTools::paint(QPainter& p, const QTransform& t) {
         p.setBrush(QColor(120, 160, 255, 40));
         p.drawRect(QRectF(t.map(m_pressImage), t.map(m_lastImage)).normalized());
     }
-    // The brush's width as a circle under the cursor.
-    if ((m_tool == ToolId::Brush || m_tool == ToolId::Erase) && m_hover) {
-        const double r = std::max(1.0, m_brushWidth * t.m11() / 2.0);
-        p.setBrush(Qt::NoBrush);
-        p.setPen(QPen(QColor(0, 0, 0, 160), 3.0));
-        p.drawEllipse(*m_hover, r, r);
-        p.setPen(QPen(m_tool == ToolId::Erase ? QColor(255, 120, 120) : QColor(255, 255, 255), 1.2));
-        p.drawEllipse(*m_hover, r, r);
-    }
+}
+
+QPointF ViewportTools::overA(QPointF w) const {
+    if (m_viewport->compare() != Viewport::Compare::SideBySide) return w;
+    Viewport::Slot slot = Viewport::A;
+    const QPointF image = m_viewport->widgetToImage(w, &slot);
+    return slot == Viewport::B ? m_viewport->imageToWidget(Viewport::A).map(image) : w;
 }
 
 }  // namespace tl::app::editing

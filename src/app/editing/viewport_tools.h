@@ -77,6 +77,11 @@ private:
     void release(QMouseEvent* e);
     void doubleClick(QMouseEvent* e);
     void paint(QPainter& p, const QTransform& imageToWidget);
+    /// The items, the selection's handles and the gesture drawn through one slot's transform;
+    /// `record` keeps the handles drawn for drawnHandles().
+    void paintOver(QPainter& p, const QTransform& imageToWidget, bool record);
+    /// A widget point over the render (side by side) moved to the same image point over the input.
+    QPointF overA(QPointF widgetPoint) const;
 
     QPointF toImage(QPointF widgetPoint) const;
     /// The topmost visible, unlocked item under a widget point.
