@@ -36,7 +36,9 @@
 #include "app_test.h"
 #include "core/document/document.h"
 #include "core/document/mode_registry.h"
+#include "core/geometry/polyline.h"
 #include "core/geometry/raster.h"
+#include "core/geometry/spline.h"
 #include "core/color/transfer.h"
 #include "core/io/image_io.h"
 #include "studio_support.h"
@@ -382,6 +384,43 @@ TEST(EditingTools, PenClicksGiveExactlyTheClickedPoints) {
     QTest::mouseDClick(page.vp(), Qt::LeftButton, {}, b.widget);
     ASSERT_EQ(page.root()["paths"].size(), 2u);
     EXPECT_EQ(pointsFromJson(page.root()["paths"][1]["points"]).size(), 2u);
+}
+
+TEST(EditingTools, APenPointPlacedWithADragIsCurved) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    Page page(writeShapesProject(dir));
+    ASSERT_NE(page.view, nullptr);
+    page.zoom(1.5);
+    page.key(Qt::Key_P);
+    const Spot a = spot(page.vp(), QPointF(20, 90)), b = spot(page.vp(), QPointF(100, 20)), c = spot(page.vp(), QPointF(180, 90));
+    QTest::mouseClick(page.vp(), Qt::LeftButton, {}, a.widget);
+    drag(page.vp(), {QPointF(b.widget), QPointF(b.widget) + QPointF(12, 0), QPointF(b.widget) + QPointF(24, 0)});  // a curved point
+    QTest::mouseClick(page.vp(), Qt::LeftButton, {}, c.widget);
+    page.shot("pen-curved");
+    page.key(Qt::Key_Return);
+    const std::vector<QPointF> got = pointsFromJson(page.root()["paths"][0]["points"]);
+    // The path passes through the three clicked points and follows the curve through them.
+    const std::vector<glm::vec2> ctrl{{float(a.image.x()), float(a.image.y())}, {float(b.image.x()), float(b.image.y())},
+                                      {float(c.image.x()), float(c.image.y())}};
+    ASSERT_GT(got.size(), 6u);
+    for (const glm::vec2& q : ctrl) {
+        double best = 1e9;
+        for (const QPointF& g : got) best = std::min(best, QLineF(g, QPointF(q.x, q.y)).length());
+        EXPECT_LT(best, 1e-3);
+    }
+    std::vector<glm::vec2> path;
+    for (const QPointF& g : got) path.emplace_back(float(g.x()), float(g.y()));
+    float worst = 0.0f, bulge = 0.0f;
+    for (int k : {0, 1})
+        for (int i = 0; i <= 200; ++i) {
+            const glm::vec2 q = catmullRomPoint(ctrl, false, k, i / 200.0f);
+            worst = std::max(worst, distanceToPolyline(q, path));
+            bulge = std::max(bulge, distanceToPolyline(q, ctrl));
+        }
+    EXPECT_LE(worst, 0.26f) << "the path is the curve, within the flattening tolerance";
+    EXPECT_GT(bulge, 2.0f) << "and the curve is not the straight control polygon";
+    EXPECT_EQ(page.undo()->count(), 1);
 }
 
 TEST(EditingTools, EscapeMidGestureLeavesTheDocumentByteIdentical) {

@@ -48,9 +48,13 @@ struct Geometry {
 /// What a finished gesture of a creating tool drew, in image pixels.
 struct Gesture {
     ToolId tool = ToolId::Brush;
-    std::vector<QPointF> points;  // rectangle: the two dragged corners; pen: the clicked points
-    double width = 0.0;           // brush and erase
-    std::vector<int> curved;      // pen: indices of points placed with a drag (curved points)
+    /// The path: a rectangle's two dragged corners; a brush's or lasso's points; the pen's
+    /// clicked points, the spans beside a curved point flattened along the Catmull-Rom curve
+    /// through them (core/geometry/spline.h, sampleCatmullRomAt), so every kind gets the shape drawn.
+    std::vector<QPointF> points;
+    double width = 0.0;                  // brush and erase
+    std::vector<QPointF> controlPoints;  // pen: the clicked points themselves
+    std::vector<int> curved;             // pen: indices into controlPoints placed with a drag
 };
 
 /// A keyframed property of an item: its keys are the objects of `keysKey`, each with a time under

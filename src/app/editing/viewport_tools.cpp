@@ -11,6 +11,8 @@
 #include "app/editing/edit_session.h"
 #include "app/project.h"
 #include "app/viewport.h"
+#include "core/geometry/polyline.h"
+#include "core/geometry/spline.h"
 
 namespace tl::app::editing {
 
@@ -23,13 +25,20 @@ constexpr double kDragPx = 3.0;      // a press that moves less is a click
 constexpr double kMinBrush = 0.5, kMaxBrush = 1000.0;
 
 double distanceToSegment(QPointF q, QPointF a, QPointF b) {
-    const QPointF ab = b - a;
-    const double len2 = QPointF::dotProduct(ab, ab);
-    const double u = len2 > 0 ? std::clamp(QPointF::dotProduct(q - a, ab) / len2, 0.0, 1.0) : 0.0;
-    const QPointF d = q - (a + u * ab);
-    return std::hypot(d.x(), d.y());
+    return tl::distanceToSegment(glm::vec2(q.x(), q.y()), glm::vec2(a.x(), a.y()), glm::vec2(b.x(), b.y()));
 }
 
+std::vector<glm::vec2> toGlm(const std::vector<QPointF>& p) {
+    std::vector<glm::vec2> out;
+    for (const QPointF& q : p) out.emplace_back(float(q.x()), float(q.y()));
+    return out;
+}
+
+std::vector<QPointF> fromGlm(const std::vector<glm::vec2>& p) {
+    std::vector<QPointF> out;
+    for (const glm::vec2& q : p) out.emplace_back(q.x, q.y);
+    return out;
+}
 
 QRectF rectOf(const Geometry& g) {
     if (g.points.size() < 2) return {};
@@ -318,7 +327,11 @@ void ViewportTools::finishCreating() {
     Gesture g;
     g.tool = m_tool;
     g.points = m_points;
-    g.curved = m_curved;
+    if (m_tool == ToolId::Pen) {
+        g.controlPoints = m_points;
+        g.curved = m_curved;
+        if (!m_curved.empty()) g.points = fromGlm(sampleCatmullRomAt(toGlm(m_points), m_curved, {.maxDeviationPx = 0.25f}));
+    }
     g.width = (m_tool == ToolId::Brush || m_tool == ToolId::Erase) ? m_brushWidth : 0.0;
     const bool enough = m_tool == ToolId::Lasso ? g.points.size() >= 3 : g.points.size() >= 2;
     m_mode = Mode::Idle;
@@ -617,7 +630,9 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
     const QColor live(255, 255, 255);
     if (m_mode == Mode::Drawing || m_mode == Mode::Pen) {
         Geometry g;
-        g.points = m_points;
+        // The pen's path as it will be made: curved at its curved points.
+        g.points = m_tool == ToolId::Pen && !m_curved.empty() ? fromGlm(sampleCatmullRomAt(toGlm(m_points), m_curved, {.maxDeviationPx = 0.25f}))
+                                                             : m_points;
         g.shape = m_tool == ToolId::Rectangle ? Shape::Rect : m_tool == ToolId::Lasso && m_mode == Mode::Drawing ? Shape::Polygon : Shape::Polyline;
         g.width = (m_tool == ToolId::Brush || m_tool == ToolId::Erase) ? m_brushWidth : 0.0;
         if (m_mode == Mode::Pen && m_hover) g.points.push_back(toImage(overA(*m_hover)));  // the next segment follows the cursor

@@ -104,4 +104,31 @@ Polyline sampleCatmullRom(std::span<const glm::vec2> input, const SplineSampling
     return out;
 }
 
+Polyline sampleCatmullRomAt(std::span<const glm::vec2> input, std::span<const int> curved, const SplineSampling& s) {
+    // Merge consecutive duplicates as sampleCatmullRom does, carrying each point's flag along.
+    Polyline c;
+    std::vector<char> smooth;
+    for (std::size_t i = 0; i < input.size(); ++i) {
+        const bool flag = std::find(curved.begin(), curved.end(), int(i)) != curved.end();
+        if (!c.empty() && glm::distance(c.back(), input[i]) < 1e-6f) {
+            smooth.back() = smooth.back() || flag;
+            continue;
+        }
+        c.push_back(input[i]);
+        smooth.push_back(flag);
+    }
+    if (c.size() < 3) return c;  // one segment at most: nothing to bend
+    const float tol = std::max(s.maxDeviationPx, 1e-4f);
+    Polyline out{c[0]};
+    for (int k = 0; k + 1 < static_cast<int>(c.size()); ++k) {
+        if (smooth[std::size_t(k)] || smooth[std::size_t(k) + 1]) {
+            const Span4 sp = spanPoints(c, false, k);
+            flatten(sp, 0.0f, sp.p1, 1.0f, sp.p2, tol, 0, out);  // ends on sp.p2, the next control point
+        } else {
+            out.push_back(c[std::size_t(k) + 1]);
+        }
+    }
+    return out;
+}
+
 }  // namespace tl

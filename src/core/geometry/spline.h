@@ -42,4 +42,11 @@ int catmullRomSpanCount(int pointCount, bool closed);
 /// The flattened curve. 0 points → empty; 1 point → that point; 2 points → the segment.
 Polyline sampleCatmullRom(std::span<const glm::vec2> ctrl, const SplineSampling& s = {});
 
+/// A path through `ctrl` (open) that is curved only at some points — a pen tool's corner and
+/// smooth points: a span with a curved end point follows the Catmull-Rom curve of all the
+/// control points (flattened as sampleCatmullRom does, `s.closed` ignored), a span between two
+/// corner points stays a straight segment. `curved` holds indices into `ctrl`; every control
+/// point is a vertex of the result; none curved → `ctrl` itself (duplicates merged).
+Polyline sampleCatmullRomAt(std::span<const glm::vec2> ctrl, std::span<const int> curved, const SplineSampling& s = {});
+
 }  // namespace tl

@@ -91,5 +91,36 @@ TEST(CatmullRom, DegenerateInputs) {
     EXPECT_EQ(sampleCatmullRom(Polyline{{1, 1}, {1, 1}}).size(), 1u);
 }
 
+TEST(CatmullRomAt, WithNoCurvedPointIsTheControlPolygon) {
+    EXPECT_EQ(sampleCatmullRomAt(kZigzag, {}), kZigzag);
+}
+
+TEST(CatmullRomAt, BendsOnlyTheSpansBesideACurvedPoint) {
+    const int curved[] = {2};
+    const Polyline flat = sampleCatmullRomAt(kZigzag, curved, {.maxDeviationPx = 0.1f});
+    for (glm::vec2 q : kZigzag) EXPECT_TRUE(hasVertex(flat, q));
+    // Spans 0 (corner to corner) and 3 (corner to corner) stay single segments: their end points
+    // are neighbours in the result.
+    auto at = [&](glm::vec2 q) { return std::find(flat.begin(), flat.end(), q) - flat.begin(); };
+    EXPECT_EQ(at(kZigzag[1]) - at(kZigzag[0]), 1);
+    EXPECT_EQ(at(kZigzag[4]) - at(kZigzag[3]), 1);
+    // Spans 1 and 2 (beside the curved point) follow the whole curve within the tolerance.
+    EXPECT_GT(at(kZigzag[2]) - at(kZigzag[1]), 2);
+    EXPECT_GT(at(kZigzag[3]) - at(kZigzag[2]), 2);
+    float worst = 0.0f;
+    for (int k : {1, 2})
+        for (int i = 0; i <= 2000; ++i)
+            worst = std::max(worst, distanceToPolyline(catmullRomPoint(kZigzag, false, k, i / 2000.0f), flat));
+    EXPECT_LE(worst, 0.1f + 1e-3f);
+}
+
+TEST(CatmullRomAt, MergesDuplicatesKeepingTheirFlag) {
+    const Polyline ctrl{{0, 0}, {40, 0}, {40, 0}, {40, 40}, {80, 40}};
+    const int curved[] = {2};  // the duplicate carries the flag
+    const Polyline flat = sampleCatmullRomAt(ctrl, curved);
+    EXPECT_GT(flat.size(), 4u);
+    for (std::size_t i = 1; i < flat.size(); ++i) EXPECT_NE(flat[i], flat[i - 1]);
+}
+
 }  // namespace
 }  // namespace tl
