@@ -8,7 +8,12 @@
 
 #include <QApplication>
 #include <QContextMenuEvent>
+#include <QColorDialog>
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QLineEdit>
+#include <QPushButton>
+#include <QSlider>
 #include <QMenu>
 #include <QTimer>
 #include <QSpinBox>
@@ -421,6 +426,51 @@ TEST(EditingTools, APenPointPlacedWithADragIsCurved) {
     EXPECT_LE(worst, 0.26f) << "the path is the curve, within the flattening tolerance";
     EXPECT_GT(bulge, 2.0f) << "and the curve is not the straight control polygon";
     EXPECT_EQ(page.undo()->count(), 1);
+}
+
+TEST(EditingTools, TheHandPansTheViewAndLeavesTheDocument) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    Page page(writeShapesProject(dir, false, {{"rects", {{10, 10, 40, 40}}}}));
+    ASSERT_NE(page.view, nullptr);
+    page.zoom(2.0);
+    page.key(Qt::Key_H);
+    EXPECT_EQ(page.view->tools()->tool(), ToolId::Hand);
+    const std::string before = page.root().dump();
+    const QPointF probe(300, 200);
+    const QPointF under = page.vp()->widgetToImage(probe);
+    const Spot a = spot(page.vp(), QPointF(20, 20));  // on the rectangle: the hand does not move it
+    drag(page.vp(), {QPointF(a.widget), QPointF(a.widget) + QPointF(20, 10), QPointF(a.widget) + QPointF(40, 20)});
+    const QPointF after = page.vp()->widgetToImage(probe);
+    EXPECT_NEAR(after.x() - under.x(), -40.0 / page.vp()->zoom(), 0.51 / page.vp()->zoom());
+    EXPECT_NEAR(after.y() - under.y(), -20.0 / page.vp()->zoom(), 0.51 / page.vp()->zoom());
+    EXPECT_EQ(page.root().dump(), before);
+    EXPECT_EQ(page.undo()->count(), 0);
+}
+
+TEST(EditingPreview, TheSplitWipeShowsAOnTheLeftAndBOnTheRightOfItsDivider) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    Page page(writeShapesProject(dir));  // B: black (no shapes); A: the grey checkerboard
+    ASSERT_NE(page.view, nullptr);
+    page.key(Qt::Key_W);
+    ASSERT_EQ(page.vp()->compare(), Viewport::Compare::Wipe);
+    auto shownAt = [&](double imageX) {
+        page.vp()->repaint();
+        const QImage shot = page.vp()->grabFramebuffer();
+        const QPointF w = page.vp()->imageToWidget(Viewport::A).map(QPointF(imageX, 60.5)) * page.vp()->devicePixelRatioF();
+        return qGray(shot.pixel(w.toPoint()));
+    };
+    EXPECT_GT(shownAt(kW * 0.3), 40) << "A (grey) left of the divider";
+    EXPECT_LT(shownAt(kW * 0.7), 10) << "B (black) right of it";
+    // Dragging the divider to a fifth of the width shows B from there.
+    const QTransform t = page.vp()->imageToWidget(Viewport::A);
+    const QPoint divider = t.map(QPointF(kW * 0.5, 60)).toPoint(), to = t.map(QPointF(kW * 0.2, 60)).toPoint();
+    drag(page.vp(), {QPointF(divider), QPointF(divider) - QPointF(10, 0), QPointF(to)});
+    EXPECT_NEAR(page.vp()->wipe(), 0.2, 0.02);
+    EXPECT_LT(shownAt(kW * 0.3), 10) << "B now";
+    EXPECT_GT(shownAt(kW * 0.1), 40) << "A still left of it";
+    EXPECT_EQ(page.undo()->count(), 0) << "the divider is a view control, not an edit";
 }
 
 TEST(EditingTools, EscapeMidGestureLeavesTheDocumentByteIdentical) {
@@ -958,6 +1008,81 @@ TEST(EditingInspector, ShutterWeightsArePaintedOnABarGraphInOneStep) {
     rightClickAndChoose(bars, bars->rect().center(), "180° cinema shutter");
     EXPECT_EQ(page.root()["shutters"][0]["weights"], json({1, 1, 1, 1, 0, 0, 0, 0}));
     EXPECT_EQ(page.undo()->count(), 1) << "a preset is one step (the undone drag is dropped)";
+}
+
+TEST(EditingInspector, AColourIsAHueWithItsHdrIntensityBeside) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    Page page(writeShapesProject(dir, false, {{"light_color", {4.0, 2.0, 1.0}}}));
+    ASSERT_NE(page.view, nullptr);
+    QWidget* row = page.view->properties()->editorFor("/light_color");
+    ASSERT_NE(row, nullptr);
+    auto* intensity = row->findChild<QDoubleSpinBox*>("intensity");
+    auto* swatch = row->findChild<QPushButton*>("colourSwatch");
+    ASSERT_NE(intensity, nullptr);
+    ASSERT_NE(swatch, nullptr);
+    EXPECT_DOUBLE_EQ(intensity->value(), 4.0) << "the largest linear component";
+    // Typing an intensity of 8 scales the colour, keeping its hue: one step.
+    intensity->setFocus();
+    intensity->selectAll();
+    QTest::keyClicks(intensity, "8");
+    QTest::keyClick(intensity, Qt::Key_Return);
+    EXPECT_EQ(page.root()["light_color"], json({8.0, 4.0, 2.0}));
+    EXPECT_EQ(page.undo()->count(), 1);
+    // Picking a hue (the colour dialog, answered as a user would) keeps the intensity.
+    QTimer::singleShot(100, [] {
+        if (auto* d = qobject_cast<QColorDialog*>(QApplication::activeModalWidget())) {
+            d->setCurrentColor(QColor(0, 0, 255));
+            d->accept();
+        }
+    });
+    QTest::mouseClick(swatch, Qt::LeftButton);
+    QTest::qWait(20);
+    const json blue = page.root()["light_color"];
+    ASSERT_EQ(blue.size(), 3u);
+    EXPECT_NEAR(blue[0].get<double>(), 0.0, 1e-6);
+    EXPECT_NEAR(blue[1].get<double>(), 0.0, 1e-6);
+    EXPECT_NEAR(blue[2].get<double>(), 8.0, 1e-4);
+    EXPECT_EQ(page.undo()->count(), 2);
+}
+
+TEST(EditingInspector, ChoicesAreComboBoxesAndBoundedNumbersSliders) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    ASSERT_TRUE(writeImage(dir.file("photo.png"), grey(kW, kH)).ok());
+    ASSERT_TRUE(saveDocument(dir.file("mb.json"), "motionblur", {{"photo", {{"path", "photo.png"}}}}).ok());
+    Studio s;
+    ProjectView* v = s.window->openFile(QString::fromStdString(dir.file("mb.json")));
+    ASSERT_NE(v, nullptr);
+    settle(*s.window);
+    // The camera is a choice: a combo box of its names; the keyboard picks the next one.
+    auto* camera = qobject_cast<QComboBox*>(v->properties()->editorFor("/camera"));
+    ASSERT_NE(camera, nullptr);
+    EXPECT_EQ(camera->count(), 2);
+    EXPECT_EQ(camera->currentText(), "static");
+    camera->setFocus();
+    QTest::keyClick(camera, Qt::Key_Down);
+    EXPECT_EQ(v->project()->value("/camera"), "panning");
+    // The kernel margin (0 … 8) is a slider beside its box; a page step of the slider is one step.
+    QWidget* grow = v->properties()->editorFor("/psf/grow_px");
+    ASSERT_NE(grow, nullptr);
+    auto* slider = grow->findChild<QSlider*>("slider");
+    ASSERT_NE(slider, nullptr);
+    slider->setFocus();
+    QTest::keyClick(slider, Qt::Key_PageUp);  // a tenth of the range: 0.8 px
+    ASSERT_TRUE(v->project()->value("/psf/grow_px").is_number());
+    EXPECT_NEAR(v->project()->value("/psf/grow_px").get<double>(), 2.0 + 0.8, 1e-6);
+    EXPECT_EQ(v->project()->undoStack()->count(), 2);
+    // The panel fits its column: no field runs past its right edge.
+    auto* inspector = v->properties();
+    ASSERT_NE(inspector->parentWidget(), nullptr);
+    EXPECT_LE(inspector->width(), inspector->parentWidget()->width());
+    for (const char* pointer : {"/camera", "/psf/grow_px", "/photo/path", "/edge_grow_px"}) {
+        QWidget* e = inspector->editorFor(pointer);
+        ASSERT_NE(e, nullptr) << pointer;
+        EXPECT_LE(e->mapTo(inspector, QPoint(e->width(), 0)).x(), inspector->width()) << pointer;
+    }
+    settle(*s.window);
 }
 
 TEST(EditingInspector, AnInvalidValueLosesItsRedBorderOnUndo) {

@@ -60,6 +60,25 @@ Box* quietBox() {
     return b;
 }
 
+/// An [r, g, b] linear colour's HDR intensity: its largest component.
+double intensityOf(const json& rgb) {
+    double i = 0.0;
+    if (rgb.is_array())
+        for (const json& x : rgb)
+            if (x.is_number()) i = std::max(i, x.get<double>());
+    return i;
+}
+
+/// The colour's hue at intensity 1, sRGB-encoded for a swatch.
+QColor hueOf(const json& rgb) {
+    const double i = intensityOf(rgb);
+    auto channel = [&](std::size_t c) {
+        const double x = rgb.is_array() && rgb.size() > c && rgb[c].is_number() && i > 0 ? rgb[c].get<double>() / i : 0.0;
+        return int(std::lround(std::clamp(linearToSrgb(float(x)), 0.f, 1.f) * 255));
+    };
+    return QColor(channel(0), channel(1), channel(2));
+}
+
 double finiteOr(const json& f, const char* key, double fallback) {
     return f.contains(key) && f[key].is_number() ? f[key].get<double>() : fallback;
 }
@@ -243,6 +262,7 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
         auto* slider = new QSlider(Qt::Horizontal);
         slider->setObjectName("slider");
         slider->setRange(0, 1000);
+        slider->setPageStep(100);  // Page Up / Down: a tenth of the range; the arrows a thousandth
         slider->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
         slider->setMinimumWidth(40);
         auto toSlider = [lo, hi](double x) { return int(std::lround((x - lo) / (hi - lo) * 1000)); };
@@ -282,28 +302,33 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
         auto* row = new QWidget;
         auto* h = new QHBoxLayout(row);
         h->setContentsMargins(0, 0, 0, 0);
-        const double r = v[0].get<double>(), g = v[1].get<double>(), b = v[2].get<double>();
-        const double intensity = std::max({r, g, b, 0.0});
         auto* swatchButton = new QPushButton;
         swatchButton->setObjectName("colourSwatch");
-        auto show = [](double x, double i) { return int(std::lround(std::clamp(linearToSrgb(float(i > 0 ? x / i : 0)), 0.f, 1.f) * 255)); };
-        const QColor shown(show(r, intensity), show(g, intensity), show(b, intensity));
-        swatchButton->setStyleSheet(QString("background: %1; min-width: 36px;").arg(shown.name()));
+        auto paintSwatch = [swatchButton](const json& rgb) {
+            swatchButton->setStyleSheet(QString("background: %1; min-width: 36px;").arg(hueOf(rgb).name()));
+        };
+        paintSwatch(v);
         auto* box = quietBox<QDoubleSpinBox>();
         box->setObjectName("intensity");
         box->setRange(0, 100000);
         box->setDecimals(3);
-        box->setValue(intensity);
+        box->setValue(intensityOf(v));
         box->setToolTip("Intensity (the largest linear component)");
-        connect(swatchButton, &QPushButton::clicked, this, [this, pointer, shown, box] {
-            const QColor c = QColorDialog::getColor(shown, this, "Colour");
+        // Both read the colour as it is now: a hue picked keeps the intensity, and the reverse.
+        connect(swatchButton, &QPushButton::clicked, this, [this, pointer, box, paintSwatch] {
+            const QColor c = QColorDialog::getColor(hueOf(m_project->value(pointer)), this, "Colour");
             if (!c.isValid()) return;
             const double i = std::max(box->value(), 1e-6);
-            push(pointer, {srgbToLinear(float(c.redF())) * i, srgbToLinear(float(c.greenF())) * i, srgbToLinear(float(c.blueF())) * i}, 0);
+            const json after = {srgbToLinear(float(c.redF())) * i, srgbToLinear(float(c.greenF())) * i, srgbToLinear(float(c.blueF())) * i};
+            push(pointer, after, 0);
+            paintSwatch(after);
         });
-        connect(box, &QDoubleSpinBox::valueChanged, this, [this, pointer, r, g, b, intensity, gesture](double i) {
-            const double s = intensity > 0 ? i / intensity : 0.0;
-            json after = intensity > 0 ? json{r * s, g * s, b * s} : json{i, i, i};
+        connect(box, &QDoubleSpinBox::valueChanged, this, [this, pointer, gesture](double i) {
+            const json cur = m_project->value(pointer);
+            const double now = intensityOf(cur);
+            json after = json{i, i, i};
+            if (now > 0 && cur.is_array() && cur.size() == 3)
+                after = {cur[0].get<double>() * i / now, cur[1].get<double>() * i / now, cur[2].get<double>() * i / now};
             push(pointer, after, *gesture);
         });
         connect(box, &QDoubleSpinBox::editingFinished, this, [gesture] { *gesture = newGestureId(); });
