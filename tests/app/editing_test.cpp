@@ -230,6 +230,15 @@ Spot spot(Viewport* v, QPointF image) {
     return {w, v->imageToWidget(Viewport::A).inverted().map(QPointF(w))};
 }
 
+/// A saved rectangle [x0, y0, x1, y1] has the dragged corners, within half a pixel.
+void expectCorners(const json& r, QPointF a, QPointF b, double zoom) {
+    ASSERT_TRUE(r.is_array() && r.size() == 4u) << r.dump();
+    EXPECT_NEAR(r[0].get<double>(), a.x(), 0.5) << "zoom " << zoom;
+    EXPECT_NEAR(r[1].get<double>(), a.y(), 0.5) << "zoom " << zoom;
+    EXPECT_NEAR(r[2].get<double>(), b.x(), 0.5) << "zoom " << zoom;
+    EXPECT_NEAR(r[3].get<double>(), b.y(), 0.5) << "zoom " << zoom;
+}
+
 struct Page {
     Studio studio;
     ProjectView* view = nullptr;
@@ -280,12 +289,7 @@ TEST(EditingTools, RectangleCornersFollowTheDragAtEveryZoom) {
         drag(page.vp(), {QPointF(a.widget), QPointF(a.widget) + QPointF(7, 3), QPointF(b.widget)});
         ++expectedSteps;
         EXPECT_EQ(page.undo()->count(), expectedSteps) << "one drag is one undo step (zoom " << z << ")";
-        const json r = page.root()["rects"].back();
-        ASSERT_EQ(r.size(), 4u);
-        EXPECT_NEAR(r[0].get<double>(), a.image.x(), 0.5) << "zoom " << z;
-        EXPECT_NEAR(r[1].get<double>(), a.image.y(), 0.5) << "zoom " << z;
-        EXPECT_NEAR(r[2].get<double>(), b.image.x(), 0.5) << "zoom " << z;
-        EXPECT_NEAR(r[3].get<double>(), b.image.y(), 0.5) << "zoom " << z;
+        expectCorners(page.root()["rects"].back(), a.image, b.image, z);
     }
     page.shot("rectangle");
     // Undo and redo restore the JSON exactly.
@@ -308,12 +312,7 @@ TEST(EditingTools, ToolsWorkOverTheRenderSideBySideAsOverTheInput) {
     const QTransform overB = page.vp()->imageToWidget(Viewport::B);
     const QPoint a = overB.map(QPointF(40.2, 30.7)).toPoint(), b = overB.map(QPointF(90.6, 70.1)).toPoint();
     drag(page.vp(), {QPointF(a), QPointF(a) + QPointF(5, 5), QPointF(b)});
-    const json r = page.root()["rects"][0];
-    const QPointF ia = overB.inverted().map(QPointF(a)), ib = overB.inverted().map(QPointF(b));
-    EXPECT_NEAR(r[0].get<double>(), ia.x(), 0.5);
-    EXPECT_NEAR(r[1].get<double>(), ia.y(), 0.5);
-    EXPECT_NEAR(r[2].get<double>(), ib.x(), 0.5);
-    EXPECT_NEAR(r[3].get<double>(), ib.y(), 0.5);
+    expectCorners(page.root()["rects"][0], overB.inverted().map(QPointF(a)), overB.inverted().map(QPointF(b)), page.vp()->zoom());
 }
 
 TEST(EditingTools, BrushDragGivesAStrokeThroughTheDraggedPointsWithTheSetWidth) {

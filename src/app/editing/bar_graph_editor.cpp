@@ -1,5 +1,7 @@
 #include "app/editing/bar_graph_editor.h"
 
+#include "app/editing/colours.h"
+
 #include <QContextMenuEvent>
 #include <QCryptographicHash>
 #include <QDir>
@@ -23,15 +25,12 @@ namespace tl::app::editing {
 
 namespace {
 
+using namespace colours;
+
 // The plot's margins: value labels on the left, the hover readout and the presets button above.
 constexpr double kMarginLeft = 30.0, kMarginTop = 28.0, kMarginRight = 10.0, kMarginBottom = 10.0;
 
-const QColor kBackground(30, 30, 32);
-const QColor kFrame(58, 58, 63);
 const QColor kGrid(62, 62, 68);
-const QColor kGridLabel(140, 140, 146);
-const QColor kText(214, 214, 214);
-const QColor kBar(208, 160, 64);
 const QColor kBarHover(236, 192, 100);
 const QColor kBarCap(246, 212, 140);
 const QColor kBarZero(112, 90, 48);
@@ -404,7 +403,7 @@ void BarGraphEditor::paintEvent(QPaintEvent*) {
         QPainterPath path;
         path.addRoundedRect(QRectF(x, r.bottom() - h, bw, h + radius), radius, radius);
         p.setClipRect(QRectF(x - 1, r.top() - 2, bw + 2, r.height() + 2));
-        p.fillPath(path, i == m_hover ? kBarHover : kBar);
+        p.fillPath(path, i == m_hover ? kBarHover : kValue);
         p.setClipping(false);
         if (bw >= 3) p.fillRect(QRectF(x + radius / 2, r.bottom() - h, bw - radius, std::min(1.5, h)), kBarCap);
     }

@@ -1,5 +1,7 @@
 #include "app/editing/curve_editor.h"
 
+#include "app/editing/colours.h"
+
 #include <QContextMenuEvent>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -17,19 +19,15 @@ namespace tl::app::editing {
 
 namespace {
 
+using namespace colours;
+
 // The plot's margins: value labels on the left, frame labels below, the key's boxes above.
 constexpr double kMarginLeft = 50.0, kMarginTop = 34.0, kMarginRight = 14.0, kMarginBottom = 24.0;
 constexpr double kZoomPerNotch = 1.25;
 
-const QColor kBackground(30, 30, 32);
 const QColor kOutside(0, 0, 0, 70);
-const QColor kFrame(58, 58, 63);
 const QColor kGrid(46, 46, 51);
-const QColor kGridLabel(140, 140, 146);
-const QColor kText(214, 214, 214);
-const QColor kCurve(208, 160, 64);
 const QColor kKey(226, 226, 230);
-const QColor kAccent(120, 170, 230);  // the studio's playhead and selection blue
 
 // A grid step of 1, 2 or 5 times a power of ten, at least `minPx` pixels apart.
 double niceStep(double unitsPerPx, double minPx, double smallest) {
@@ -509,7 +507,7 @@ void CurveEditor::drawCurve(QPainter& p, const QRectF& r) const {
         else
             path.lineTo(pt);
     }
-    p.setPen(QPen(kCurve, 2.0, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    p.setPen(QPen(kValue, 2.0, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
     p.setBrush(Qt::NoBrush);
     p.drawPath(path);
 }

@@ -110,9 +110,8 @@ QString itemName(const ItemKind& k, const json& item, int index) {
     if (!k.nameKey.empty() && item.is_object() && item.contains(k.nameKey) && item[k.nameKey].is_string() &&
         !item[k.nameKey].get<std::string>().empty())
         return QString::fromStdString(item[k.nameKey].get<std::string>());
-    QString singular = k.title;
-    if (singular.endsWith("es") && singular.endsWith("sses")) singular.chop(2);
-    else if (singular.endsWith('s')) singular.chop(1);
+    QString singular = k.title;  // "Scribbles" → "Scribble"
+    if (singular.endsWith('s')) singular.chop(1);
     return k.single ? singular : QString("%1 %2").arg(singular).arg(index + 1);
 }
 

@@ -79,6 +79,18 @@ QColor hueOf(const json& rgb) {
     return QColor(channel(0), channel(1), channel(2));
 }
 
+/// A list of numbers as the text fields show it: "1, 0.5, 0.25".
+QString numbersText(const json& list) {
+    QStringList parts;
+    if (list.is_array())
+        for (const json& x : list)
+            if (x.is_number()) parts << QString::number(x.get<double>(), 'g', 7);
+    return parts.join(", ");
+}
+
+/// Where a value lies on a slider of 0…1000 over [lo, hi].
+int sliderPosition(double x, double lo, double hi) { return int(std::lround((x - lo) / std::max(1e-300, hi - lo) * 1000)); }
+
 double finiteOr(const json& f, const char* key, double fallback) {
     return f.contains(key) && f[key].is_number() ? f[key].get<double>() : fallback;
 }
@@ -117,17 +129,14 @@ bool Inspector::refreshInPlace(const std::string& pointer) {
         d->setValue(v.get<double>());
         if (auto* slider = it->second->findChild<QSlider*>("slider")) {
             const QSignalBlocker b(slider);
-            slider->setValue(int(std::lround((d->value() - d->minimum()) / std::max(1e-300, d->maximum() - d->minimum()) * 1000)));
+            slider->setValue(sliderPosition(d->value(), d->minimum(), d->maximum()));
         }
     } else if (auto* bars = qobject_cast<BarGraphEditor*>(w); bars && v.is_array() && !v.empty()) {
         std::vector<float> values;
         for (const json& x : v) values.push_back(x.is_number() ? x.get<float>() : 0.0f);
         bars->setValues(values);
     } else if (auto* e = qobject_cast<QLineEdit*>(w); e && (v.is_string() || v.is_array())) {
-        QStringList parts;
-        if (v.is_array())
-            for (const json& x : v) parts << (x.is_number() ? QString::number(x.get<double>(), 'g', 7) : QString());
-        e->setText(v.is_string() ? QString::fromStdString(v.get<std::string>()) : parts.join(", "));
+        e->setText(v.is_string() ? QString::fromStdString(v.get<std::string>()) : numbersText(v));
         e->setStyleSheet("");
     } else return false;
     return true;
@@ -265,12 +274,11 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
         slider->setPageStep(100);  // Page Up / Down: a tenth of the range; the arrows a thousandth
         slider->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
         slider->setMinimumWidth(40);
-        auto toSlider = [lo, hi](double x) { return int(std::lround((x - lo) / (hi - lo) * 1000)); };
-        slider->setValue(toSlider(s->value()));
+        slider->setValue(sliderPosition(s->value(), lo, hi));
         connect(slider, &QSlider::valueChanged, s, [s, lo, hi](int p) { s->setValue(lo + (hi - lo) * p / 1000.0); });
-        connect(s, &QDoubleSpinBox::valueChanged, slider, [slider, toSlider](double x) {
+        connect(s, &QDoubleSpinBox::valueChanged, slider, [slider, lo, hi](double x) {
             const QSignalBlocker b(slider);
-            slider->setValue(toSlider(x));
+            slider->setValue(sliderPosition(x, lo, hi));
         });
         connect(slider, &QSlider::sliderReleased, this, [gesture] { *gesture = newGestureId(); });
         h->addWidget(slider, 2);
@@ -397,10 +405,7 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
         const bool number = kind == "int" || kind == "number";
         QString text;
         if (list && v.is_array()) {
-            QStringList parts;
-            for (const json& x : v)
-                if (x.is_number()) parts << QString::number(x.get<double>(), 'g', 7);
-            text = parts.join(", ");
+            text = numbersText(v);
         } else if (v.is_string()) {
             text = QString::fromStdString(v.get<std::string>());
         } else if (v.is_number()) {
