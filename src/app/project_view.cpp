@@ -17,17 +17,17 @@
 #include <QToolBar>
 #include <QVBoxLayout>
 
+#include "app/editing/edit_session.h"
+#include "app/editing/inspector.h"
+#include "app/editing/keyframe_lanes.h"
+#include "app/editing/outliner.h"
+#include "app/editing/viewport_tools.h"
+#include "app/editors/editors.h"
 #include "app/frame_reader.h"
 #include "app/job.h"
 #include "app/modes.h"
 #include "app/preferences.h"
 #include "app/project.h"
-#include "app/editing/edit_session.h"
-#include "app/editors/editors.h"
-#include "app/editing/inspector.h"
-#include "app/editing/keyframe_lanes.h"
-#include "app/editing/outliner.h"
-#include "app/editing/viewport_tools.h"
 #include "app/timeline.h"
 #include "app/viewport.h"
 #include "core/color/transfer.h"
@@ -90,13 +90,13 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
         sideSplit->addWidget(titledPanel("Outliner", m_outliner));
     }
     m_inspector = new editing::Inspector(m_project.get(), m_session);
-    m_propertiesScroll = new QScrollArea;
-    m_propertiesScroll->setWidget(m_inspector);
-    m_propertiesScroll->setWidgetResizable(true);
+    m_inspectorScroll = new QScrollArea;
+    m_inspectorScroll->setWidget(m_inspector);
+    m_inspectorScroll->setWidgetResizable(true);
     // The fields fit the column (they wrap and shrink); a sideways scroll bar would hide them.
-    m_propertiesScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    m_propertiesScroll->setFrameShape(QFrame::NoFrame);
-    sideSplit->addWidget(titledPanel("Inspector", m_propertiesScroll));
+    m_inspectorScroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    m_inspectorScroll->setFrameShape(QFrame::NoFrame);
+    sideSplit->addWidget(titledPanel("Inspector", m_inspectorScroll));
     if (m_outliner) sideSplit->setSizes({240, 420});
     sideColumn->addWidget(sideSplit, 1);
     m_info = new QLabel;
@@ -137,7 +137,7 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     connect(m_timeline, &Timeline::frameChanged, m_session, [this](int f) { m_session->setFrame(f); });
     // Scrubbing renders the frame asked for; the newest request wins (a stale one is cancelled).
     connect(m_timeline, &Timeline::frameChanged, this, [this] {
-        if (canRender() && previewsTimelineFrame()) m_renderDebounce.start();
+        if (canRender() && previewsTimelineFrame()) m_renderSoon.start();
     });
     connect(m_timeline, &Timeline::playingChanged, this, [this](bool playing) {
         if (playing) m_droppedPreviewFrames = 0;
@@ -145,18 +145,18 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     connect(m_tools, &editing::ViewportTools::hintChanged, m_hint, &QLabel::setText);
     connect(m_session, &editing::EditSession::viewStateChanged, this, [this] {
         // Hiding or showing an item changes what the preview renders.
-        if (canRender() && m_session->previewRoot() != m_lastPreviewRoot) m_renderDebounce.start();
+        if (canRender() && m_session->previewRoot() != m_lastPreviewRoot) m_renderSoon.start();
     });
     connect(m_project.get(), &Project::changed, this, &ProjectView::documentChanged);
     connect(m_project.get(), &Project::modifiedChanged, this, &ProjectView::titleChanged);
     connect(m_project.get(), &Project::pathChanged, this, &ProjectView::titleChanged);
 
-    m_renderDebounce.setSingleShot(true);
+    m_renderSoon.setSingleShot(true);
     // At once: the next event-loop turn, so several edits of one gesture make one render.
-    m_renderDebounce.setInterval(0);
-    connect(&m_renderDebounce, &QTimer::timeout, this, &ProjectView::renderPreview);
+    m_renderSoon.setInterval(0);
+    connect(&m_renderSoon, &QTimer::timeout, this, &ProjectView::renderPreview);
     connect(m_jobs, &JobRunner::finished, this, [this] {
-        if (m_previewQueued && !m_jobs->isRunning()) m_renderDebounce.start(0);
+        if (m_previewQueued && !m_jobs->isRunning()) m_renderSoon.start(0);
     });
 
     buildToolBar();
@@ -351,7 +351,7 @@ void ProjectView::showFrame(int frame) {
 void ProjectView::documentChanged(const QString& pointer) {
     if (pointer.isEmpty() || pointer.startsWith("/input")) openInput();
     m_stillPreview = false;  // the edit may have given the document a clip output
-    if (canRender()) m_renderDebounce.start();
+    if (canRender()) m_renderSoon.start();
 }
 
 bool ProjectView::previewsTimelineFrame() const {
@@ -416,7 +416,7 @@ bool ProjectView::renderPreview() {
             if (atFrame && s.error().kind == ErrorKind::Usage) {
                 // The document renders a still only (or not this frame): show its still.
                 m_stillPreview = true;
-                m_renderDebounce.start();
+                m_renderSoon.start();
                 return;
             }
             m_viewport->setImage(Viewport::B, nullptr);

@@ -50,7 +50,7 @@ public:
     Project* project() const { return m_project.get(); }
     Viewport* viewport() const { return m_viewport; }
     Timeline* timeline() const { return m_timeline; }
-    editing::Inspector* properties() const { return m_inspector; }
+    editing::Inspector* inspector() const { return m_inspector; }
     editing::EditSession* session() const { return m_session; }
     editing::ViewportTools* tools() const { return m_tools; }
     editing::Outliner* outliner() const { return m_outliner; }
@@ -76,7 +76,7 @@ public:
     bool renderPreview();
     bool previewPending() const { return m_previewPending; }
     /// True when B shows the render of the document as it is now (nothing scheduled or running).
-    bool previewUpToDate() const { return !m_previewPending && !m_previewQueued && !m_renderDebounce.isActive(); }
+    bool previewUpToDate() const { return !m_previewPending && !m_previewQueued && !m_renderSoon.isActive(); }
     /// Render to a file on the worker, with the progress bar and Cancel; `done` gets the status.
     bool renderTo(const QString& output, std::function<void(const Status&)> done = {});
 
@@ -111,7 +111,7 @@ private:
     editing::Outliner* m_outliner = nullptr;
     editing::Inspector* m_inspector;
     editing::KeyframeLanes* m_lanes;
-    QScrollArea* m_propertiesScroll;
+    QScrollArea* m_inspectorScroll;
     QLabel* m_hint;
     nlohmann::json m_lastPreviewRoot;
     int m_cancelledPreviews = 0;
@@ -122,7 +122,7 @@ private:
     QComboBox* m_compare;
     QDoubleSpinBox* m_exposure;
     QDoubleSpinBox* m_gamma;
-    QTimer m_renderDebounce;
+    QTimer m_renderSoon;  // zero delay: the preview starts on the next event-loop turn
     std::unique_ptr<FrameSource> m_source;
     std::unique_ptr<FrameReader> m_reader;
     QString m_inputError;

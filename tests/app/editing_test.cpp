@@ -886,7 +886,7 @@ TEST(EditingModes, TheMotionBlurPagesToolsDrawWhatItsEngineReads) {
     ASSERT_EQ(page.view->session()->selection().size(), 1);
     EXPECT_EQ(page.view->session()->selection()[0].kind, "rect");
     QTest::qWait(20);
-    EXPECT_NE(page.view->properties()->editorFor("/rect"), nullptr);
+    EXPECT_NE(page.view->inspector()->editorFor("/rect"), nullptr);
     page.shot("motionblur-page");
     expectPreviewEqualsRenderOfTheSavedFile(page, dir.file("mb.json"), false);
 }
@@ -950,7 +950,7 @@ TEST(EditingInspector, ListsEveryFieldWithItsDefaultAndTheSelectedItemsFields) {
     ProjectView* v = s.window->openFile(QString::fromStdString(dir.file("mb.json")));
     ASSERT_NE(v, nullptr) << s.errors.join("; ").toStdString();
     settle(*s.window);
-    auto* inspector = v->properties();
+    auto* inspector = v->inspector();
     // Fields absent from the file are listed with their defaults.
     auto* grow = qobject_cast<QSpinBox*>(inspector->editorFor("/edge_grow_px"));
     ASSERT_NE(grow, nullptr);
@@ -988,7 +988,7 @@ TEST(EditingInspector, ShutterWeightsArePaintedOnABarGraphInOneStep) {
     EXPECT_EQ(row->text(0), "fast");
     QTest::mouseClick(o->viewport(), Qt::LeftButton, {}, o->visualItemRect(row).center());
     QTest::qWait(20);
-    auto* bars = qobject_cast<BarGraphEditor*>(page.view->properties()->editorFor("/shutters/0/weights"));
+    auto* bars = qobject_cast<BarGraphEditor*>(page.view->inspector()->editorFor("/shutters/0/weights"));
     ASSERT_NE(bars, nullptr);
     bars->show();
     // Paint from bar 2 at height 0 to bar 5 at height 0 (closing the shutter there), in one drag.
@@ -1002,7 +1002,7 @@ TEST(EditingInspector, ShutterWeightsArePaintedOnABarGraphInOneStep) {
     EXPECT_EQ(page.root()["shutters"][0]["weights"], weights);
     QTest::qWait(20);
     // The page's preset library, made for the window: a 180° shutter opens the first half.
-    bars = qobject_cast<BarGraphEditor*>(page.view->properties()->editorFor("/shutters/0/weights"));
+    bars = qobject_cast<BarGraphEditor*>(page.view->inspector()->editorFor("/shutters/0/weights"));
     ASSERT_NE(bars, nullptr);
     rightClickAndChoose(bars, bars->rect().center(), "180° cinema shutter");
     EXPECT_EQ(page.root()["shutters"][0]["weights"], json({1, 1, 1, 1, 0, 0, 0, 0}));
@@ -1014,7 +1014,7 @@ TEST(EditingInspector, AColourIsAHueWithItsHdrIntensityBeside) {
     test::ScratchDir dir;
     Page page(writeShapesProject(dir, false, {{"light_color", {4.0, 2.0, 1.0}}}));
     ASSERT_NE(page.view, nullptr);
-    QWidget* row = page.view->properties()->editorFor("/light_color");
+    QWidget* row = page.view->inspector()->editorFor("/light_color");
     ASSERT_NE(row, nullptr);
     auto* intensity = row->findChild<QDoubleSpinBox*>("intensity");
     auto* swatch = row->findChild<QPushButton*>("colourSwatch");
@@ -1055,7 +1055,7 @@ TEST(EditingInspector, ChoicesAreComboBoxesAndBoundedNumbersSliders) {
     ASSERT_NE(v, nullptr);
     settle(*s.window);
     // The camera is a choice: a combo box of its names; the keyboard picks the next one.
-    auto* camera = qobject_cast<QComboBox*>(v->properties()->editorFor("/camera"));
+    auto* camera = qobject_cast<QComboBox*>(v->inspector()->editorFor("/camera"));
     ASSERT_NE(camera, nullptr);
     EXPECT_EQ(camera->count(), 2);
     EXPECT_EQ(camera->currentText(), "static");
@@ -1063,7 +1063,7 @@ TEST(EditingInspector, ChoicesAreComboBoxesAndBoundedNumbersSliders) {
     QTest::keyClick(camera, Qt::Key_Down);
     EXPECT_EQ(v->project()->value("/camera"), "panning");
     // The kernel margin (0 … 8) is a slider beside its box; a page step of the slider is one step.
-    QWidget* grow = v->properties()->editorFor("/psf/grow_px");
+    QWidget* grow = v->inspector()->editorFor("/psf/grow_px");
     ASSERT_NE(grow, nullptr);
     auto* slider = grow->findChild<QSlider*>("slider");
     ASSERT_NE(slider, nullptr);
@@ -1073,7 +1073,7 @@ TEST(EditingInspector, ChoicesAreComboBoxesAndBoundedNumbersSliders) {
     EXPECT_NEAR(v->project()->value("/psf/grow_px").get<double>(), 2.0 + 0.8, 1e-6);
     EXPECT_EQ(v->project()->undoStack()->count(), 2);
     // The panel fits its column: no field runs past its right edge.
-    auto* inspector = v->properties();
+    auto* inspector = v->inspector();
     ASSERT_NE(inspector->parentWidget(), nullptr);
     EXPECT_LE(inspector->width(), inspector->parentWidget()->width());
     for (const char* pointer : {"/camera", "/psf/grow_px", "/photo/path", "/edge_grow_px"}) {
@@ -1089,7 +1089,7 @@ TEST(EditingInspector, AnInvalidValueLosesItsRedBorderOnUndo) {
     test::ScratchDir dir;
     Page page(writeShapesProject(dir, false, {{"weights", {1, 2, 4}}, {"gain", 0.5}}));
     ASSERT_NE(page.view, nullptr);
-    auto* weights = qobject_cast<QLineEdit*>(page.view->properties()->editorFor("/weights"));
+    auto* weights = qobject_cast<QLineEdit*>(page.view->inspector()->editorFor("/weights"));
     ASSERT_NE(weights, nullptr);
     weights->setFocus();
     weights->selectAll();
@@ -1097,7 +1097,7 @@ TEST(EditingInspector, AnInvalidValueLosesItsRedBorderOnUndo) {
     QTest::keyClick(weights, Qt::Key_Return);
     EXPECT_EQ(page.root()["weights"], json({1.0, 2.0, 3.0, 5.0, 8.0}));
     QTest::qWait(10);
-    weights = qobject_cast<QLineEdit*>(page.view->properties()->editorFor("/weights"));
+    weights = qobject_cast<QLineEdit*>(page.view->inspector()->editorFor("/weights"));
     weights->setFocus();
     weights->selectAll();
     QTest::keyClicks(weights, "1, x");
@@ -1105,7 +1105,7 @@ TEST(EditingInspector, AnInvalidValueLosesItsRedBorderOnUndo) {
     EXPECT_TRUE(weights->styleSheet().contains("border")) << "an invalid value is marked";
     page.undo()->undo();
     QTest::qWait(10);
-    weights = qobject_cast<QLineEdit*>(page.view->properties()->editorFor("/weights"));
+    weights = qobject_cast<QLineEdit*>(page.view->inspector()->editorFor("/weights"));
     ASSERT_NE(weights, nullptr);
     EXPECT_EQ(weights->text(), "1, 2, 4");
     EXPECT_TRUE(weights->styleSheet().isEmpty()) << "undo shows the document's value, unmarked";

@@ -242,7 +242,7 @@ TEST(Studio, AnEditUndoRedoRoundTripRestoresTheDocument) {
     EXPECT_EQ(s.window->currentPage()->mode().id, "shutter");  // a mix opens on the shutter page
     settle(*s.window);
     const nlohmann::json original = v->project()->root();
-    auto* window = qobject_cast<QSpinBox*>(v->properties()->editorFor("/window"));
+    auto* window = qobject_cast<QSpinBox*>(v->inspector()->editorFor("/window"));
     ASSERT_NE(window, nullptr);
     // Stepping the spin box three times is one gesture: one undo step.
     window->setFocus();
@@ -285,7 +285,7 @@ TEST(Studio, AutosaveAppearsAndIsOfferedBackAfterACrash) {
         ASSERT_NE(v, nullptr);
         settle(*s.window);
         EXPECT_FALSE(QFileInfo::exists(autosave));
-        auto* step = qobject_cast<QSpinBox*>(v->properties()->editorFor("/step"));
+        auto* step = qobject_cast<QSpinBox*>(v->inspector()->editorFor("/step"));
         ASSERT_NE(step, nullptr);
         step->setValue(3);
         edited = v->project()->root();
