@@ -374,11 +374,10 @@ QString mediaFilter(bool video) {
 
 namespace {
 /// Whether Render to File should propose a movie: a project of a clip (its page works on clips,
-/// or its input has several frames) renders one — but a light painting without an animation
-/// renders its long exposure, a still (its engine refuses a movie).
+/// or its input has several frames) renders one, unless its mode says this document renders a
+/// still (a light painting without an animation: its long exposure).
 bool rendersMovie(const ProjectView& v, const ModePage* page) {
-    const Project& p = *v.project();
-    if (p.mode() == "lightpaint" && p.value("/animation").is_null()) return false;
+    if (v.rendersStill()) return false;
     return (page && page->mode().video) || (v.source() && v.source()->info().frameCount > 1);
 }
 }  // namespace

@@ -354,8 +354,13 @@ void ProjectView::documentChanged(const QString& pointer) {
     if (canRender()) m_renderSoon.start();
 }
 
+bool ProjectView::rendersStill() const {
+    const ModeInfo* mode = findMode(m_project->mode().toStdString());
+    return mode && mode->stillOutput && mode->stillOutput(m_project->loaded());
+}
+
 bool ProjectView::previewsTimelineFrame() const {
-    return m_page.video && m_timeline->frameCount() > 1 && !m_stillPreview;
+    return m_page.video && m_timeline->frameCount() > 1 && !m_stillPreview && !rendersStill();
 }
 
 bool ProjectView::canRender() const { return findMode(m_project->mode().toStdString()) != nullptr; }
@@ -414,7 +419,7 @@ bool ProjectView::renderPreview() {
         if (!s) {
             if (s.error().kind == ErrorKind::Cancelled) return;
             if (atFrame && s.error().kind == ErrorKind::Usage) {
-                // The document renders a still only (or not this frame): show its still.
+                // The render has no such output frame (fewer output than input frames): its still.
                 m_stillPreview = true;
                 m_renderSoon.start();
                 return;

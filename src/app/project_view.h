@@ -71,6 +71,8 @@ public:
 
     /// True when the document's mode has a render engine in this build.
     bool canRender() const;
+    /// True when the document renders one still (its mode says so: ModeInfo::stillOutput).
+    bool rendersStill() const;
     /// Render the document's still into the preview slot (B) on the worker; false when the worker
     /// is busy (the request is kept and runs when it frees) or the mode has no engine.
     bool renderPreview();

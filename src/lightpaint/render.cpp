@@ -33,7 +33,8 @@ const ModeRegistrar kRegistrar(ModeInfo{
     makeLightpaintDemo,
     {ModeCommand{"prepare", "VIDEO... -o CAPTURE_DIR [--ambient-frames N] [--color-space CS] [--quiet]", kPrepareHelp, prepareCommand}},
     "/capture/videos/0",
-    lightpaintDocumentSchema});
+    lightpaintDocumentSchema,
+    [](const LoadedDocument& doc) { return !doc.root.contains("animation") || doc.root["animation"].is_null(); }});
 
 std::vector<std::string> videoPaths(const LoadedDocument& doc, const LightpaintDocument& d) {
     std::vector<std::string> v;

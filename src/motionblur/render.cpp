@@ -25,7 +25,8 @@ const ModeRegistrar kRegistrar(ModeInfo{"motionblur",
                                         "motion blur added to one photo: layered objects, occlusion-correct blur, "
                                         "direction fields, HDR, Harris shutter, trails",
                                         renderMotionBlur, makeMotionBlurDemo, {}, "/photo",
-                                        [] { return fieldSchema(MotionBlurDocument{}); }});
+                                        [] { return fieldSchema(MotionBlurDocument{}); },
+                                        [](const LoadedDocument&) { return true; }});
 
 PixelRect rectOf(const std::vector<float>& r) {
     return {static_cast<int>(std::floor(r[0])), static_cast<int>(std::floor(r[1])), static_cast<int>(std::ceil(r[2])),

@@ -63,6 +63,9 @@ struct ModeInfo {
     std::string inputPointer = "/input";
     /// The document's fields for editors (core/document/schema.h): kind, default, range, description.
     std::function<nlohmann::json()> schema;
+    /// True when the document renders one still (a photo's blur, a painting without animation),
+    /// so editors propose a still format and preview its still; unset: the mode renders clips.
+    std::function<bool(const LoadedDocument&)> stillOutput;
 };
 
 void registerMode(ModeInfo mode);
