@@ -155,6 +155,33 @@ const bool kGroupsSpec = [] {
     return true;
 }();
 
+/// A third test mode on a clip page: output frame f is a flat grey of f / 100, rendered in
+/// g_renderDelayMs; a one-frame chunk (--frames) of a sequence pattern, as the studio asks.
+const ModeRegistrar kClipRegistrar(ModeInfo{
+    "testclip", "a clip whose frames are their numbers (the editing toolkit's tests)",
+    [](const RenderJob& job, Progress& progress) -> Status {
+        for (int waited = 0; waited < g_renderDelayMs; waited += 10) {
+            if (!progress.step("rendering", waited, g_renderDelayMs)) return Error::cancelled();
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        const int f = job.options.frames ? job.options.frames->first : 0;
+        Image out(16, 16, 3, PixelType::Float);
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 16; ++x)
+                for (int c = 0; c < 3; ++c) out.at<float>(x, y, c) = f / 100.0f;
+        char name[512];
+        std::snprintf(name, sizeof name, job.output.c_str(), f);
+        return writeImage(job.options.frames ? std::string(name) : job.output, out);
+    },
+    [](const fs::path&, Progress&) -> Expected<std::vector<DemoProject>> { return std::vector<DemoProject>{}; },
+    {}, "/input"});
+const bool kClipSpec = [] {
+    EditorSpec spec;
+    spec.page = "shutter";
+    registerEditorSpec("testclip", spec);
+    return true;
+}();
+
 Image grey(int w, int h) {
     Image img(w, h, 3, PixelType::U8);
     for (int y = 0; y < h; ++y)
@@ -937,7 +964,31 @@ TEST(EditingPreview, PlaybackPlaysBAndCountsTheFramesItDrops) {
     EXPECT_GT(page.view->shownPreviews(), 2) << "B follows playback";
     const int f = page.view->timeline()->frame();
     EXPECT_TRUE(page.vp()->label(Viewport::B).contains(QString("frame %1").arg(f))) << page.vp()->label(Viewport::B).toStdString();
-    EXPECT_GE(page.view->droppedPreviewFrames(), 0);
+}
+
+TEST(EditingPreview, BSlowerThanPlaybackDropsFramesAndSaysSo) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    writeSquareClip(dir, 30);
+    ASSERT_TRUE(saveDocument(dir.file("slow.json"), "testclip", {{"input", {{"path", "clip.####.png"}}}, {"fps", 24}}).ok());
+    Page page(dir.file("slow.json"));
+    ASSERT_NE(page.view, nullptr);
+    ASSERT_TRUE(page.view->timeline()->isVisible());
+    g_renderDelayMs = 150;  // six times a 24 fps frame
+    page.key(Qt::Key_Space);
+    QTest::qWait(900);
+    const QString playing = page.vp()->label(Viewport::B);
+    const int dropped = page.view->droppedPreviewFrames();
+    page.key(Qt::Key_Space);
+    settlePreview(page.view);
+    g_renderDelayMs = 0;
+    EXPECT_GT(dropped, 3) << "B renders about one frame in six of the clip's";
+    EXPECT_TRUE(playing.contains("frames dropped") || playing.contains("rendering")) << playing.toStdString();
+    // Stopped, B shows the frame the timeline stopped on: the test engine paints frame f as f / 100.
+    const int f = page.view->timeline()->frame();
+    FramePtr b = page.vp()->image(Viewport::B);
+    ASSERT_TRUE(b);
+    EXPECT_NEAR(b->at<float>(5, 5, 0), f / 100.0f, 1e-6f) << "frame " << f;
 }
 
 TEST(EditingInspector, ListsEveryFieldWithItsDefaultAndTheSelectedItemsFields) {
