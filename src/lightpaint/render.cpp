@@ -8,6 +8,7 @@
 #include "core/io/frame_source.h"
 #include "core/parallel.h"
 #include "gpu/select.h"
+#include "lightpaint/preview.h"
 #include "lightpaint/sample_capture.h"
 #include "lightpaint/starburst.h"
 
@@ -34,7 +35,9 @@ const ModeRegistrar kRegistrar(ModeInfo{
     {ModeCommand{"prepare", "VIDEO... -o CAPTURE_DIR [--ambient-frames N] [--color-space CS] [--quiet]", kPrepareHelp, prepareCommand}},
     "/capture/videos/0",
     lightpaintDocumentSchema,
-    [](const LoadedDocument& doc) { return !doc.root.contains("animation") || doc.root["animation"].is_null(); }});
+    [](const LoadedDocument& doc) { return !doc.root.contains("animation") || doc.root["animation"].is_null(); },
+    0.0,  // no proxy: the preview is incremental
+    [] { return std::make_unique<LightpaintPreview>(); }});
 
 std::vector<std::string> videoPaths(const LoadedDocument& doc, const LightpaintDocument& d) {
     std::vector<std::string> v;
@@ -207,10 +210,7 @@ Expected<std::vector<std::vector<LightSample>>> staticSamples(const LoadedDocume
         all.push_back(sampleStroke(s));
     }
     for (std::size_t i = 0; i < d.drawings.size(); ++i) {
-        const std::string path = doc.resolve(d.drawings[i].path);
-        if (!fs::exists(path))
-            return doc.at("/drawings/" + std::to_string(i) + "/path").error("names " + quoted(path) + ", which does not exist.");
-        auto v = sampleDrawing(d.drawings[i], path, w, h, trail);
+        auto v = drawingLights(doc, d, i, w, h, trail);
         if (!v) return v.error();
         all.push_back(std::move(*v));  // thickness 0: no trail of its own (the drawing is its image)
     }
@@ -218,6 +218,14 @@ Expected<std::vector<std::vector<LightSample>>> staticSamples(const LoadedDocume
 }
 
 }  // namespace
+
+Expected<std::vector<LightSample>> drawingLights(const LoadedDocument& doc, const LightpaintDocument& d, std::size_t i,
+                                                 int w, int h, ImageView trail) {
+    const std::string path = doc.resolve(d.drawings[i].path);
+    if (!fs::exists(path))
+        return doc.at("/drawings/" + std::to_string(i) + "/path").error("names " + quoted(path) + ", which does not exist.");
+    return sampleDrawing(d.drawings[i], path, w, h, trail);
+}
 
 Status renderLightpaint(const RenderJob& job, Progress& progress) {
     auto doc = readLightpaintDocument(job.document);

@@ -63,6 +63,11 @@ private:
 /// Frames outside the image are an error naming the point; checks every stroke and drawing.
 Status checkInsideFrame(const LoadedDocument& doc, const LightpaintDocument& d, int width, int height);
 
+/// The point lights of drawing i (its file sampled at the frame size), its image drawn into
+/// `trail`; a missing file is an error on /drawings/i/path.
+Expected<std::vector<LightSample>> drawingLights(const LoadedDocument& doc, const LightpaintDocument& d, std::size_t i,
+                                                 int width, int height, ImageView trail);
+
 Status renderLightpaint(const RenderJob& job, Progress& progress);
 
 /// `timelight lightpaint prepare VIDEO... -o DIR [--ambient-frames N] [--color-space CS] [--quiet]`.

@@ -5,11 +5,13 @@
 // demo projects into a folder.
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/document/document.h"
+#include "core/image/image.h"
 #include "core/progress.h"
 
 namespace tl {
@@ -26,6 +28,10 @@ struct RenderOptions {
     std::string gpu = "auto";          // auto | osmesa | none (gpu::parseGpuChoice)
     bool noPrepare = false;            // a missing preparation step is an error, not run
     bool quiet = false;
+    /// A proxy render for a quick first look: the output is the full render's size times this
+    /// (each side rounded, at least 1 px), made on the mode's reduced-size path. Only a mode
+    /// whose ModeInfo::proxyScale is set honours it; the command line always renders at 1.
+    double scale = 1.0;
 };
 
 struct RenderJob {
@@ -50,6 +56,19 @@ struct ModeCommand {
     std::function<Status(const std::vector<std::string>& args, Progress&)> run;
 };
 
+/// An incremental preview of a still (light painting's strokes): an object the studio keeps
+/// across edits, whose update() renders the document from what changed since its last update —
+/// the same image `timelight render` writes for that document, to float rounding. Used on one
+/// thread at a time.
+class IncrementalPreview {
+public:
+    virtual ~IncrementalPreview() = default;
+    /// The document's still, linear float RGB(A). Errors as the mode's render gives them.
+    virtual Expected<Image> update(const LoadedDocument& doc, const RenderOptions& options, Progress& progress) = 0;
+    /// What the last update did, for the studio's label and tests ("2 strokes added", "rebuilt").
+    virtual std::string lastUpdate() const = 0;
+};
+
 struct ModeInfo {
     std::string name;     // the document's "mode"
     std::string summary;  // one line for --help
@@ -66,6 +85,12 @@ struct ModeInfo {
     /// True when the document renders one still (a photo's blur, a painting without animation),
     /// so editors propose a still format and preview its still; unset: the mode renders clips.
     std::function<bool(const LoadedDocument&)> stillOutput;
+    /// The studio's first, quick preview after an edit renders at this scale (RenderOptions::
+    /// scale), then the full size replaces it; 0: the mode has no proxy path (full size at once).
+    double proxyScale = 0.0;
+    /// Set when the mode updates a still preview incrementally (IncrementalPreview) instead of
+    /// rendering it again; the studio uses it for documents with a still output.
+    std::function<std::unique_ptr<IncrementalPreview>()> incrementalPreview;
 };
 
 void registerMode(ModeInfo mode);
