@@ -26,7 +26,8 @@ const ModeRegistrar kRegistrar(ModeInfo{"motionblur",
                                         "direction fields, HDR, Harris shutter, trails",
                                         renderMotionBlur, makeMotionBlurDemo, {}, "/photo",
                                         [] { return fieldSchema(MotionBlurDocument{}); },
-                                        [](const LoadedDocument&) { return true; }});
+                                        [](const LoadedDocument&) { return true; },
+                                        0.5});  // proxy: the labels at full size, the blur at half
 
 PixelRect rectOf(const std::vector<float>& r) {
     return {static_cast<int>(std::floor(r[0])), static_cast<int>(std::floor(r[1])), static_cast<int>(std::ceil(r[2])),
@@ -131,6 +132,43 @@ Image finiteCopy(ConstImageView photo) {
             }
     }
     return any ? std::move(f) : Image();
+}
+
+void scalePoint(std::vector<float>& p, float s) {
+    for (float& v : p) v *= s;
+}
+
+void scalePoints(std::vector<std::vector<float>>& list, float s) {
+    for (auto& p : list) scalePoint(p, s);
+}
+
+void scaleMotion(Motion& m, float s) {
+    scalePoint(m.vector, s);
+    scalePoints(m.path, s);
+    for (FieldSegment& g : m.segments) {
+        scalePoint(g.from, s);
+        scalePoint(g.to, s);
+        g.widthPx *= s;
+        scalePoints(g.brush, s);
+        g.brushWidthPx *= s;
+    }
+}
+
+/// The document's motions and regions in the coordinates of the photo scaled by s (a proxy
+/// render); the segmentation's inputs are not scaled: the labels are made at full size.
+MotionBlurDocument scaledForProxy(MotionBlurDocument d, float s) {
+    for (ObjectSpec& o : d.objects) {
+        scalePoint(o.at, s);
+        scaleMotion(o.motion, s);
+    }
+    scaleMotion(d.background.motion, s);
+    for (HdrRegion& h : d.hdr) scalePoint(h.rect, s);
+    if (d.mirror) {
+        scalePoint(d.mirror->from, s);
+        scalePoint(d.mirror->to, s);
+    }
+    d.minObjectPx = std::max(1, static_cast<int>(std::lround(d.minObjectPx * s * s)));
+    return d;
 }
 
 }  // namespace
@@ -421,12 +459,25 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
             }
         }
     }
-    auto scene = sceneFromLabels(d, std::move(labels), job.document.at());
+    // A proxy: the full-size labels (the user's selection, cached for the full render that
+    // follows) and the photo shrunk, the motions scaled with them.
+    const double scale = std::clamp(job.options.scale, 1e-3, 1.0);
+    const MotionBlurDocument proxy = scale < 1.0 ? scaledForProxy(d, static_cast<float>(scale)) : MotionBlurDocument{};
+    const MotionBlurDocument& used = scale < 1.0 ? proxy : d;
+    Image smallPhoto;
+    if (scale < 1.0) {
+        const int w = std::max(1, static_cast<int>(std::lround(pv.width() * scale)));
+        const int h = std::max(1, static_cast<int>(std::lround(pv.height() * scale)));
+        labels = resized(labels.view(), w, h, Resample::Nearest);
+        smallPhoto = resized(pv, w, h, Resample::Area);
+        pv = smallPhoto.view();
+    }
+    auto scene = sceneFromLabels(used, std::move(labels), job.document.at());
     if (!scene) return scene.error();
-    auto objects = buildLayerObjects(d, *scene, job.document.at(), progress);
+    auto objects = buildLayerObjects(used, *scene, job.document.at(), progress);
     if (!objects) return objects.error();
     std::vector<HdrBox> boxes;
-    for (const HdrRegion& h : d.hdr) boxes.push_back({rectOf(h.rect), h.threshold, h.exponent});
+    for (const HdrRegion& h : used.hdr) boxes.push_back({rectOf(h.rect), h.threshold, h.exponent});
     Image linear = linearizeWithHdr(pv, d.photo.effectiveColorSpace(), boxes);
     CompositeInput ci;
     ci.photo = linear.view();

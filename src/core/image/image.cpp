@@ -6,6 +6,8 @@
 #include <cstring>
 #include <new>
 
+#include <opencv2/imgproc.hpp>
+
 namespace tl {
 
 std::size_t bytesPerSample(PixelType t) {
@@ -177,6 +179,21 @@ ConstImageView viewOf(const cv::Mat& m) {
     if (m.dims != 2 || m.channels() < 1 || m.channels() > 4 || !typeOfDepth(m.depth(), t)) return {};
     return {ImageSpec{m.cols, m.rows, m.channels(), t}, reinterpret_cast<const std::byte*>(m.data),
             m.step[0]};
+}
+
+Image resized(ConstImageView src, int width, int height, Resample how) {
+    width = std::max(width, 1);
+    height = std::max(height, 1);
+    if (src.type() == PixelType::Half) {
+        Image f = convert(src, PixelType::Float);
+        Image r = resized(f.view(), width, height, how);
+        return convert(r.view(), PixelType::Half);
+    }
+    Image out = Image::uninitialized({width, height, src.channels(), src.type()});
+    cv::Mat dst = toMat(out.view());
+    const int interpolation = how == Resample::Area ? cv::INTER_AREA : how == Resample::Linear ? cv::INTER_LINEAR : cv::INTER_NEAREST;
+    cv::resize(toMat(src), dst, cv::Size(width, height), 0, 0, interpolation);
+    return out;
 }
 
 }  // namespace tl

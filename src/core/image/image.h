@@ -154,6 +154,14 @@ Image convert(ConstImageView src, PixelType to);
 /// Sample c of pixel (x, y) as float, whatever the type (integers normalized to 0…1).
 float sampleAsFloat(ConstImageView v, int x, int y, int c);
 
+/// How resized() makes a pixel: Area averages what it covers (shrinking), Linear interpolates
+/// (enlarging), Nearest copies one source pixel (label images).
+enum class Resample { Area, Linear, Nearest };
+
+/// `src` resampled to width × height (≥ 1 each), same type and channels. Half samples are
+/// resampled as float.
+Image resized(ConstImageView src, int width, int height, Resample how);
+
 // cv::Mat interop without copies. The Mat borrows the view's memory.
 int cvDepth(PixelType t);
 cv::Mat toMat(ImageView v);
