@@ -137,7 +137,7 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     connect(m_timeline, &Timeline::frameChanged, m_session, [this](int f) { m_session->setFrame(f); });
     // Scrubbing renders the frame asked for; the newest request wins (a stale one is cancelled).
     connect(m_timeline, &Timeline::frameChanged, this, [this] {
-        if (canRender() && previewsTimelineFrame()) m_renderSoon.start();
+        if (canRender() && previewsTimelineFrame()) schedulePreview();
     });
     connect(m_timeline, &Timeline::playingChanged, this, [this](bool playing) {
         if (playing) m_droppedPreviewFrames = 0;
@@ -145,7 +145,7 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     connect(m_tools, &editing::ViewportTools::hintChanged, m_hint, &QLabel::setText);
     connect(m_session, &editing::EditSession::viewStateChanged, this, [this] {
         // Hiding or showing an item changes what the preview renders.
-        if (canRender() && m_session->previewRoot() != m_lastPreviewRoot) m_renderSoon.start();
+        if (canRender() && m_session->previewRoot() != m_lastPreviewRoot) schedulePreview();
     });
     connect(m_project.get(), &Project::changed, this, &ProjectView::documentChanged);
     connect(m_project.get(), &Project::modifiedChanged, this, &ProjectView::titleChanged);
@@ -241,7 +241,11 @@ void ProjectView::buildToolBar() {
     m_toolBar->addWidget(m_gamma);
     m_toolBar->addAction(add("Reset", QKeySequence(), "Exposure 0, gamma 1", [this] { m_exposure->setValue(0); m_gamma->setValue(1); }));
     m_toolBar->addSeparator();
-    QAction* render = add("Render", QKeySequence("Ctrl+R"), "Render the preview again", [this] { renderPreview(); });
+    QAction* render = add("Render", QKeySequence("Ctrl+R"), "Render the preview again, from scratch", [this] {
+        m_incremental.reset();  // files a drawing names may have changed on disk
+        m_fullSizeNext = false;
+        renderPreview();
+    });
     render->setEnabled(canRender());
     m_toolBar->addAction(render);
 
@@ -351,7 +355,12 @@ void ProjectView::showFrame(int frame) {
 void ProjectView::documentChanged(const QString& pointer) {
     if (pointer.isEmpty() || pointer.startsWith("/input")) openInput();
     m_stillPreview = false;  // the edit may have given the document a clip output
-    if (canRender()) m_renderSoon.start();
+    if (canRender()) schedulePreview();
+}
+
+void ProjectView::schedulePreview() {
+    m_fullSizeNext = false;  // a new state: its proxy first
+    m_renderSoon.start();
 }
 
 bool ProjectView::rendersStill() const {
@@ -401,23 +410,36 @@ bool ProjectView::renderPreview() {
     // still (or that has fewer output frames) renders its still.
     const bool atFrame = previewsTimelineFrame();
     const int frame = m_timeline->frame();
+    const std::string gpu = Preferences::load().gpuChoice();
+    m_viewport->setImageLabel(Viewport::B, "B · rendering…");
+    if (mode->incrementalPreview && !atFrame && rendersStill()) return updateIncrementally(*mode, doc, gpu);
+    m_viewport->setPlaceholder(Viewport::B, "Rendering…");
+    // After an edit a proxy first (the mode's reduced size), then the full size replaces it.
+    const bool proxy = mode->proxyScale > 0 && mode->proxyScale < 1 && !m_fullSizeNext && !m_timeline->isPlaying();
+    const double scale = proxy ? mode->proxyScale : 1.0;
+    m_fullSizeNext = false;
     const QString base = previewPath();
     const QString pattern = base.left(base.size() - 4) + ".%06d.exr";
     const QString out = atFrame ? QString(pattern).replace("%06d", QString("%1").arg(frame, 6, 10, QChar('0'))) : base;
-    const std::string gpu = Preferences::load().gpuChoice();
-    m_viewport->setPlaceholder(Viewport::B, "Rendering…");
-    m_viewport->setImageLabel(Viewport::B, "B · rendering…");
-    return m_jobs->start("Rendering the preview", [mode, doc, target = atFrame ? pattern : base, atFrame, frame, gpu](Progress& p) -> Status {
+    return m_jobs->start(proxy ? "Rendering the preview (proxy)" : "Rendering the preview",
+                         [mode, doc, target = atFrame ? pattern : base, atFrame, frame, gpu, scale](Progress& p) -> Status {
         RenderOptions o;
         o.quiet = true;
         o.gpu = gpu;
+        o.scale = scale;
         if (atFrame) o.frames = FrameRange{frame, frame};
         return mode->render(RenderJob{doc, target.toStdString(), o}, p);
-    }, [self = QPointer<ProjectView>(this), this, out, atFrame, frame](const Status& s) {
+    }, [self = QPointer<ProjectView>(this), this, out, atFrame, frame, proxy, scale](const Status& s) {
         if (!self) return;
         m_previewPending = false;
         if (!s) {
             if (s.error().kind == ErrorKind::Cancelled) return;
+            if (proxy) {
+                // The full size says what is wrong (a proxy may fail where it would not).
+                m_fullSizeNext = true;
+                m_renderSoon.start();
+                return;
+            }
             if (atFrame && s.error().kind == ErrorKind::Usage) {
                 // The render has no such output frame (fewer output than input frames): its still.
                 m_stillPreview = true;
@@ -429,19 +451,64 @@ bool ProjectView::renderPreview() {
             return;
         }
         auto img = readImage(out.toStdString());
+        if (atFrame) QFile::remove(out);  // one file per frame asked for: none is kept
         if (!img) {
             m_viewport->setPlaceholder(Viewport::B, QString::fromStdString(img.error().message));
             return;
         }
-        if (atFrame) QFile::remove(out);  // one file per frame asked for: none is kept
-        auto lin = std::make_shared<const Image>(toLinearFloat(img->view(), ColorSpace::linear()));
-        m_viewport->setImage(Viewport::B, lin,
+        Image lin = toLinearFloat(img->view(), ColorSpace::linear());
+        if (proxy) {
+            // Shown at the full size, so the overlay and the readout keep their coordinates.
+            const QSize full = m_source ? QSize(m_source->info().width, m_source->info().height)
+                                        : QSize(int(std::lround(lin.width() / scale)), int(std::lround(lin.height() / scale)));
+            lin = resized(lin.view(), full.width(), full.height(), Resample::Linear);
+            ++m_proxyPreviews;
+            m_lastPreview = "proxy";
+            m_viewport->setImage(Viewport::B, std::make_shared<const Image>(std::move(lin)),
+                                 QString("B · proxy at %1 % · rendering the full size…").arg(scale * 100, 0, 'f', 0));
+            if (!m_previewQueued) {
+                m_fullSizeNext = true;
+                m_renderSoon.start();
+            }
+            return;
+        }
+        m_lastPreview = "full";
+        m_viewport->setImage(Viewport::B, std::make_shared<const Image>(std::move(lin)),
                              m_previewQueued ? "B · rendering…"
                              : atFrame       ? QString("B · render · %1 · frame %2%3").arg(m_project->mode()).arg(frame)
                                                    .arg(m_timeline->isPlaying() && m_droppedPreviewFrames > 0
                                                             ? QString(" · slower than playback: %1 frames dropped").arg(m_droppedPreviewFrames)
                                                             : QString())
                                              : "B · render · " + m_project->mode());
+        ++m_shownPreviews;
+    });
+}
+
+bool ProjectView::updateIncrementally(const ModeInfo& mode, const LoadedDocument& doc, const std::string& gpu) {
+    if (!m_incremental) m_incremental = std::shared_ptr<IncrementalPreview>(mode.incrementalPreview());
+    auto result = std::make_shared<Image>();
+    // The preview object is used on the worker alone while the job runs; the job holds it, so a
+    // page closed meanwhile does not pull it away.
+    return m_jobs->start("Updating the preview", [preview = m_incremental, doc, gpu, result](Progress& p) -> Status {
+        RenderOptions o;
+        o.quiet = true;
+        o.gpu = gpu;
+        auto img = preview->update(doc, o, p);
+        if (!img) return img.error();
+        *result = std::move(*img);
+        return {};
+    }, [self = QPointer<ProjectView>(this), this, result](const Status& s) {
+        if (!self) return;
+        m_previewPending = false;
+        if (!s) {
+            if (s.error().kind == ErrorKind::Cancelled) return;
+            m_viewport->setImage(Viewport::B, nullptr);
+            m_viewport->setPlaceholder(Viewport::B, "The render failed: " + QString::fromStdString(s.error().message));
+            return;
+        }
+        m_lastPreview = "incremental: " + QString::fromStdString(m_incremental->lastUpdate());
+        m_viewport->setImage(Viewport::B, std::make_shared<const Image>(std::move(*result)),
+                             m_previewQueued ? "B · rendering…" : "B · render · " + m_project->mode());
         ++m_shownPreviews;
     });
 }

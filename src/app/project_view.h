@@ -25,6 +25,12 @@ class QLabel;
 class QToolBar;
 class QScrollArea;
 
+namespace tl {
+class IncrementalPreview;
+struct LoadedDocument;
+struct ModeInfo;
+}  // namespace tl
+
 namespace tl::app {
 
 class FrameReader;
@@ -57,8 +63,12 @@ public:
     editing::KeyframeLanes* lanes() const { return m_lanes; }
     /// Preview renders cancelled because a newer edit came (a test hook).
     int cancelledPreviews() const { return m_cancelledPreviews; }
-    /// Preview renders finished and shown.
+    /// Preview renders finished and shown (full size or incremental; proxies count apart).
     int shownPreviews() const { return m_shownPreviews; }
+    /// Proxy previews shown (a mode's reduced size, before the full size replaces it).
+    int proxyPreviews() const { return m_proxyPreviews; }
+    /// What B shows: "proxy", "full", or "incremental: " and what the update did (a test hook).
+    QString lastPreview() const { return m_lastPreview; }
     /// Frames B skipped since playback started, because it renders slower than the clip plays.
     int droppedPreviewFrames() const { return m_droppedPreviewFrames; }
     /// The input's frame source (null when it failed to open; inputError() says why).
@@ -97,6 +107,10 @@ private:
     void openInput();
     void showFrame(int frame);
     void documentChanged(const QString& pointer);
+    /// Render the preview on the next event-loop turn, a proxy first when the mode has one.
+    void schedulePreview();
+    /// The mode's incremental preview (ModeInfo::incrementalPreview) updated on the worker.
+    bool updateIncrementally(const ModeInfo& mode, const LoadedDocument& doc, const std::string& gpu);
     QString previewPath() const;
     /// True when B shows the output frame at the timeline's frame (a clip page whose document
     /// renders clips), false when it shows the document's still.
@@ -118,6 +132,10 @@ private:
     nlohmann::json m_lastPreviewRoot;
     int m_cancelledPreviews = 0;
     int m_shownPreviews = 0;
+    int m_proxyPreviews = 0;
+    QString m_lastPreview;
+    bool m_fullSizeNext = false;  // the proxy of this state is shown: the full size is next
+    std::shared_ptr<IncrementalPreview> m_incremental;
     int m_droppedPreviewFrames = 0;  // B frames skipped since playback started
     QLabel* m_info;
     QLabel* m_readout;

@@ -56,7 +56,11 @@ using app::ProjectView;
 using app::Viewport;
 using nlohmann::json;
 using namespace app::editing;
+using test::drag;
 using test::settle;
+using test::settlePreview;
+using test::spot;
+using test::Spot;
 using test::Studio;
 
 namespace {
@@ -207,24 +211,6 @@ std::string writeShapesProject(const test::ScratchDir& dir, bool clip = false, j
     return path;
 }
 
-/// Wait until the page's preview shows the document as it is now.
-void settlePreview(ProjectView* v) {
-    for (int waited = 0; waited < 60000 && !v->previewUpToDate(); waited += 10) QTest::qWait(10);
-    EXPECT_TRUE(v->previewUpToDate());
-    QTest::qWait(10);
-}
-
-/// A user's mouse on a widget: press, moves with the button held, release; widget points.
-void drag(QWidget* w, const std::vector<QPointF>& path, Qt::KeyboardModifiers mods = {}) {
-    QTest::mousePress(w, Qt::LeftButton, mods, path.front().toPoint());
-    for (std::size_t i = 1; i < path.size(); ++i) {
-        QMouseEvent move(QEvent::MouseMove, path[i].toPoint(), w->mapToGlobal(path[i].toPoint()), Qt::NoButton,
-                         Qt::LeftButton, mods);
-        QApplication::sendEvent(w, &move);
-    }
-    QTest::mouseRelease(w, Qt::LeftButton, mods, path.back().toPoint());
-}
-
 /// A right click on a widget (the context-menu event a user's right button sends) and the choice
 /// of the menu's action named `text`, as the user would click it.
 void rightClickAndChoose(QWidget* w, QPoint at, const QString& text) {
@@ -244,17 +230,6 @@ void rightClickAndChoose(QWidget* w, QPoint at, const QString& text) {
     QApplication::sendEvent(w, &e);
     QTest::qWait(20);
     EXPECT_TRUE(chosen) << "the menu offers " << text.toStdString();
-}
-
-/// Where an image point lies on the viewport (a whole widget pixel, as a mouse can be), and the
-/// image point that pixel maps back to.
-struct Spot {
-    QPoint widget;
-    QPointF image;
-};
-Spot spot(Viewport* v, QPointF image) {
-    const QPoint w = v->imageToWidget(Viewport::A).map(image).toPoint();
-    return {w, v->imageToWidget(Viewport::A).inverted().map(QPointF(w))};
 }
 
 /// A saved rectangle [x0, y0, x1, y1] has the dragged corners, within half a pixel.

@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "app/job.h"
 #include "app/main_window.h"
 #include "app/project_view.h"
+#include "app/viewport.h"
 
 namespace tl::test {
 
@@ -69,6 +71,35 @@ inline bool waitShown(app::ProjectView* v, int frame, int timeoutMs = 10000) {
     for (int waited = 0; waited < timeoutMs && v->shownFrame() != frame; waited += 5) QTest::qWait(5);
     QTest::qWait(5);
     return v->shownFrame() == frame;
+}
+
+/// Wait until the page's preview shows the document as it is now.
+inline void settlePreview(app::ProjectView* v) {
+    for (int waited = 0; waited < 60000 && !v->previewUpToDate(); waited += 10) QTest::qWait(10);
+    EXPECT_TRUE(v->previewUpToDate());
+    QTest::qWait(10);
+}
+
+/// A user's mouse on a widget: press, moves with the button held, release; widget points.
+inline void drag(QWidget* w, const std::vector<QPointF>& path, Qt::KeyboardModifiers mods = {}) {
+    QTest::mousePress(w, Qt::LeftButton, mods, path.front().toPoint());
+    for (std::size_t i = 1; i < path.size(); ++i) {
+        QMouseEvent move(QEvent::MouseMove, path[i].toPoint(), w->mapToGlobal(path[i].toPoint()), Qt::NoButton,
+                         Qt::LeftButton, mods);
+        QApplication::sendEvent(w, &move);
+    }
+    QTest::mouseRelease(w, Qt::LeftButton, mods, path.back().toPoint());
+}
+
+/// Where an image point lies on the viewport (a whole widget pixel, as a mouse can be), and the
+/// image point that pixel maps back to.
+struct Spot {
+    QPoint widget;
+    QPointF image;
+};
+inline Spot spot(app::Viewport* v, QPointF image) {
+    const QPoint w = v->imageToWidget(app::Viewport::A).map(image).toPoint();
+    return {w, v->imageToWidget(app::Viewport::A).inverted().map(QPointF(w))};
 }
 
 inline std::filesystem::path artifactDir() {

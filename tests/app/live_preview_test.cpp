@@ -1,0 +1,160 @@
+// The live preview with the real engines, driven as a person uses the studio: a light painting
+// repainted incrementally under the brush, a motion blur shown first as a half-size proxy and
+// then at full size — and, once settled, B equals `timelight render` of the saved project.
+#include <gtest/gtest.h>
+
+#include <QTest>
+
+#include <cmath>
+#include <filesystem>
+
+#include "app/editing/viewport_tools.h"
+#include "app/project.h"
+#include "app/project_view.h"
+#include "app/viewport.h"
+#include "app_test.h"
+#include "core/document/mode_registry.h"
+#include "core/io/image_io.h"
+#include "lightpaint/sample_capture.h"
+#include "motionblur/render.h"
+#include "studio_support.h"
+#include "support/test_support.h"
+
+namespace tl {
+
+namespace fs = std::filesystem;
+using app::ProjectView;
+using app::Viewport;
+using nlohmann::json;
+
+namespace {
+
+/// `timelight render` of the saved project, as the studio reads a preview back (linear float).
+Image renderOfSaved(const std::string& project, const std::string& out) {
+    auto doc = loadDocument(project);
+    EXPECT_TRUE(doc.ok());
+    if (!doc) return {};
+    SilentProgress p;
+    RenderOptions o;
+    o.gpu = "none";
+    o.quiet = true;
+    Status s = findMode(doc->mode)->render(RenderJob{*doc, out, o}, p);
+    EXPECT_TRUE(s.ok()) << (s ? "" : s.error().message);
+    auto img = readImage(out);
+    EXPECT_TRUE(img.ok());
+    return img ? convert(img->view(), PixelType::Float) : Image();
+}
+
+/// The largest difference relative to the larger image's peak (RGB only).
+double relativeDifference(const Image& a, const Image& b) {
+    if (a.width() != b.width() || a.height() != b.height()) return 1e9;
+    double peak = 1e-6, worst = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x)
+            for (int c = 0; c < 3; ++c) {
+                const double u = sampleAsFloat(a.view(), x, y, c), v = sampleAsFloat(b.view(), x, y, c);
+                peak = std::max({peak, std::abs(u), std::abs(v)});
+                worst = std::max(worst, std::abs(u - v));
+            }
+    return worst / peak;
+}
+
+void brushStroke(Viewport* vp, QPointF from, QPointF to) {
+    std::vector<QPointF> path;
+    for (int i = 0; i <= 12; ++i) path.push_back(QPointF(test::spot(vp, from + (to - from) * (i / 12.0)).widget));
+    test::drag(vp, path);
+}
+
+}  // namespace
+
+TEST(LivePreview, ALightPaintingIsRepaintedIncrementallyAndEqualsTheRender) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    lightpaint::SampleCaptureParams cp;
+    cp.width = 160;
+    cp.height = 90;
+    cp.passFrames = 30;
+    cp.heightPx = 60.0f;
+    ASSERT_TRUE(lightpaint::writeSampleCapture(cp, dir.file("capture.mkv")).ok());
+    const std::string project = dir.file("painting.json");
+    ASSERT_TRUE(saveDocument(project, "lightpaint",
+                             {{"capture", {{"videos", {{{"path", "capture.mkv"}}}},
+                                           {"prepare", {{"color_space", "gamma2.2"}}}}}})
+                    .ok());
+    test::Studio studio;
+    ProjectView* view = studio.window->openFile(QString::fromStdString(project));
+    ASSERT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
+    test::settle(*studio.window, 120000);  // the capture is prepared once, into the project's cache
+    test::settlePreview(view);
+    EXPECT_TRUE(view->lastPreview().startsWith("incremental: rebuilt")) << view->lastPreview().toStdString();
+
+    Viewport* vp = view->viewport();
+    QTest::keyClick(vp, Qt::Key_B);
+    brushStroke(vp, {30, 30}, {120, 40});
+    test::settlePreview(view);
+    EXPECT_EQ(view->lastPreview(), "incremental: 1 stroke added, 0 removed");
+    brushStroke(vp, {40, 70}, {130, 60});
+    test::settlePreview(view);
+    EXPECT_EQ(view->lastPreview(), "incremental: 1 stroke added, 0 removed");
+    ASSERT_EQ(view->project()->root()["strokes"].size(), 2u);
+    // Undo takes the second stroke's light away again, without summing the first anew.
+    view->project()->undoStack()->undo();
+    test::settlePreview(view);
+    EXPECT_EQ(view->lastPreview(), "incremental: 0 strokes added, 1 removed");
+    view->project()->undoStack()->redo();
+    test::settlePreview(view);
+
+    FramePtr b = vp->image(Viewport::B);
+    ASSERT_TRUE(b);
+    ASSERT_TRUE(studio.window->save(view));
+    const Image cli = renderOfSaved(project, dir.file("cli.exr"));
+    // The render file holds half floats: B rounded the same way.
+    const Image half = convert(convert(b->view(), PixelType::Half).view(), PixelType::Float);
+    EXPECT_LT(relativeDifference(half, cli), 1e-3) << "the preview of the saved project is its render";
+    // The strokes are lit: B is brighter than the ambient image where the brush went.
+    EXPECT_GT(b->at<float>(75, 35, 0), 1.3f * b->at<float>(150, 85, 0));
+    view->grab().save(QString::fromStdString((test::artifactDir() / "studio-live-lightpaint.png").string()));
+}
+
+TEST(LivePreview, AMotionBlurShowsAHalfSizeProxyFirstThenTheFullSize) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    SilentProgress progress;
+    auto demos = motionblur::makeMotionBlurDemo(dir.path(), progress);
+    ASSERT_TRUE(demos.ok()) << demos.error().message;
+    const std::string project = demos->front().project;
+    test::Studio studio;
+    ProjectView* view = studio.window->openFile(QString::fromStdString(project));
+    ASSERT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
+    test::settlePreview(view);
+    EXPECT_EQ(view->proxyPreviews(), 1);
+    EXPECT_EQ(view->lastPreview(), "full");
+
+    // An edit: a background scribble drawn with the erasing brush, then watch B.
+    Viewport* vp = view->viewport();
+    const int proxies = view->proxyPreviews(), shown = view->shownPreviews();
+    const std::size_t scribbles = view->project()->root()["scribbles"].size();
+    QTest::keyClick(vp, Qt::Key_E);
+    brushStroke(vp, {20, 330}, {110, 340});
+    ASSERT_EQ(view->project()->root()["scribbles"].size(), scribbles + 1);
+    QString proxyLabel;
+    QSize proxySize;
+    for (int waited = 0; waited < 60000 && view->proxyPreviews() == proxies; waited += 2) QTest::qWait(2);
+    ASSERT_EQ(view->proxyPreviews(), proxies + 1);
+    proxyLabel = vp->label(Viewport::B);
+    if (FramePtr p = vp->image(Viewport::B)) proxySize = QSize(p->width(), p->height());
+    EXPECT_TRUE(proxyLabel.contains("proxy at 50 %")) << proxyLabel.toStdString();
+    EXPECT_EQ(proxySize, QSize(640, 360)) << "the proxy is shown at the full size, under the same overlay";
+    EXPECT_EQ(view->shownPreviews(), shown) << "the full size is not there yet";
+    test::settlePreview(view);
+    EXPECT_EQ(view->shownPreviews(), shown + 1);
+    EXPECT_EQ(view->lastPreview(), "full");
+
+    FramePtr b = vp->image(Viewport::B);
+    ASSERT_TRUE(b);
+    ASSERT_TRUE(studio.window->save(view));
+    const Image cli = renderOfSaved(project, dir.file("cli.exr"));
+    EXPECT_TRUE(test::imagesNear(b->view(), cli.view(), 0.0f)) << "the preview of the saved project is its render";
+}
+
+}  // namespace tl
