@@ -143,6 +143,10 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
         if (playing) m_droppedPreviewFrames = 0;
     });
     connect(m_tools, &editing::ViewportTools::hintChanged, m_hint, &QLabel::setText);
+    // A live tool's item is previewed as it is drawn (light under the brush).
+    connect(m_tools, &editing::ViewportTools::liveItemChanged, this, [this] {
+        if (canRender()) schedulePreview();
+    });
     connect(m_session, &editing::EditSession::viewStateChanged, this, [this] {
         // Hiding or showing an item changes what the preview renders.
         if (canRender() && m_session->previewRoot() != m_lastPreviewRoot) schedulePreview();
@@ -358,6 +362,18 @@ void ProjectView::documentChanged(const QString& pointer) {
     if (canRender()) schedulePreview();
 }
 
+nlohmann::json ProjectView::previewRoot() const {
+    nlohmann::json root = m_session->previewRoot();  // hidden items are not rendered
+    const auto live = m_tools->liveItem();
+    const editing::ItemKind* kind = live ? m_session->kind(live->kind) : nullptr;
+    if (!kind) return root;
+    // The item being drawn, at the end of its list, as it will be added.
+    const nlohmann::json::json_pointer list(editing::listPointer(*kind));
+    if (!root.contains(list) || root[list].is_null()) root[list] = nlohmann::json::array();
+    if (root[list].is_array()) root[list].push_back(live->item);
+    return root;
+}
+
 void ProjectView::schedulePreview() {
     m_fullSizeNext = false;  // a new state: its proxy first
     m_renderSoon.start();
@@ -390,7 +406,9 @@ bool ProjectView::renderPreview() {
     if (m_jobs->isRunning()) {
         // One job at a time: a preview of an older document is not worth finishing; it stops at
         // its next progress step, and this request runs when the worker frees.
-        if (m_previewPending && !m_previewQueued) {
+        // An incremental update is not: it is short, and cancelling each one while the brush
+        // moves would show nothing until the mouse is released.
+        if (m_previewPending && !m_previewQueued && !m_updatingIncrementally) {
             m_jobs->cancel();
             ++m_cancelledPreviews;
         }
@@ -403,7 +421,7 @@ bool ProjectView::renderPreview() {
     m_previewQueued = false;
     m_previewPending = true;
     LoadedDocument doc = m_project->loaded();
-    doc.root = m_session->previewRoot();  // hidden items are not rendered
+    doc.root = previewRoot();
     m_lastPreviewRoot = doc.root;
     // A clip page renders the output frame at the timeline's frame (a one-frame chunk of an image
     // sequence, bit-identical to that frame of a full render); a document whose output is a
@@ -412,7 +430,8 @@ bool ProjectView::renderPreview() {
     const int frame = m_timeline->frame();
     const std::string gpu = Preferences::load().gpuChoice();
     m_viewport->setImageLabel(Viewport::B, "B · rendering…");
-    if (mode->incrementalPreview && !atFrame && rendersStill()) return updateIncrementally(*mode, doc, gpu);
+    m_updatingIncrementally = mode->incrementalPreview && !atFrame && rendersStill();
+    if (m_updatingIncrementally) return updateIncrementally(*mode, doc, gpu);
     m_viewport->setPlaceholder(Viewport::B, "Rendering…");
     // After an edit a proxy first (the mode's reduced size), then the full size replaces it.
     const bool proxy = mode->proxyScale > 0 && mode->proxyScale < 1 && !m_fullSizeNext && !m_timeline->isPlaying();

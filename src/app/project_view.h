@@ -109,6 +109,9 @@ private:
     void documentChanged(const QString& pointer);
     /// Render the preview on the next event-loop turn, a proxy first when the mode has one.
     void schedulePreview();
+    /// What the preview renders: the document without its hidden items, with the item a live
+    /// tool is drawing.
+    nlohmann::json previewRoot() const;
     /// The mode's incremental preview (ModeInfo::incrementalPreview) updated on the worker.
     bool updateIncrementally(const ModeInfo& mode, const LoadedDocument& doc, const std::string& gpu);
     QString previewPath() const;
@@ -136,6 +139,7 @@ private:
     QString m_lastPreview;
     bool m_fullSizeNext = false;  // the proxy of this state is shown: the full size is next
     std::shared_ptr<IncrementalPreview> m_incremental;
+    bool m_updatingIncrementally = false;  // the preview job running is an incremental update
     int m_droppedPreviewFrames = 0;  // B frames skipped since playback started
     QLabel* m_info;
     QLabel* m_readout;

@@ -29,30 +29,57 @@ Expected<Image> LightpaintPreview::update(const LoadedDocument& doc, const Rende
     }
     if (Status s = checkInsideFrame(doc, d, m_bundle->width(), m_bundle->height()); !s) return s.error();
     const bool drawingsChanged = d.drawings != m_drawings;
+    if (drawingsChanged) m_before.reset();
     if (drawingsChanged)
         if (Status s = updateDrawings(doc, d); !s) {
             m_painting.reset();  // half updated: the next update starts again
             return s.error();
         }
-    int added = 0, removed = 0;
-    if (Status s = updateStrokes(d, added, removed); !s) {
-        m_painting.reset();
-        return s.error();
+    int added = 0, removed = 0, changed = 0;
+    m_lastLights = 0;
+    bool restored = false;
+    if (m_before && !drawingsChanged && m_before->drawings == m_drawings && sameStrokes(d.strokes, m_before->strokes)) {
+        // Back to the painting before the last new stroke (undo, Esc): its exact pixels.
+        m_painting = std::make_unique<Painting>(m_before->painting.clone());
+        m_strokes = m_before->strokes;
+        m_before.reset();
+        restored = true;
+    } else {
+        if (d.strokes.size() > m_strokes.size())  // a new stroke begins: keep the painting without it
+            m_before = Snapshot{m_painting->clone(), m_strokes, m_drawings};
+        if (Status s = updateStrokes(d, added, removed, changed); !s) {
+            m_painting.reset();
+            m_before.reset();
+            return s.error();
+        }
     }
     redrawTrail();
     if (!progress.step("lightpaint", 1, 1)) return Error::cancelled();
 
     if (rebuilt) m_last = "rebuilt: " + std::to_string(m_strokes.size()) + " strokes";
-    else if (added == 0 && removed == 0 && !drawingsChanged) m_last = "composed again";
+    else if (restored) m_last = "restored the painting before the last new stroke";
+    else if (added == 0 && removed == 0 && changed == 0 && !drawingsChanged) m_last = "composed again";
+    else if (added == 0 && removed == 0 && !drawingsChanged)
+        m_last = std::to_string(changed) + (changed == 1 ? " stroke" : " strokes") + " changed in place, " +
+                 std::to_string(m_lastLights) + " lights added";
     else
         m_last = std::to_string(added) + (added == 1 ? " stroke" : " strokes") + " added, " + std::to_string(removed) +
-                 " removed" + (drawingsChanged ? ", drawings sampled again" : "");
+                 " removed" + (changed ? ", " + std::to_string(changed) + " changed in place" : "") +
+                 (drawingsChanged ? ", drawings sampled again" : "");
     return m_painting->compose(d.exposure, d.ambient, d.starburst);
+}
+
+bool LightpaintPreview::sameStrokes(const std::vector<Stroke>& strokes, const std::vector<PaintedStroke>& painted) {
+    if (strokes.size() != painted.size()) return false;
+    for (std::size_t i = 0; i < strokes.size(); ++i)
+        if (!(strokes[i] == painted[i].stroke)) return false;
+    return true;
 }
 
 Status LightpaintPreview::rebuild(const LoadedDocument& doc, const LightpaintDocument& d, const RenderOptions& options,
                                   gpu::Context* context, Progress& progress) {
     m_painting.reset();
+    m_before.reset();
     m_strokes.clear();
     m_drawings.clear();
     m_drawingSamples.clear();
@@ -89,12 +116,12 @@ Status LightpaintPreview::updateDrawings(const LoadedDocument& doc, const Lightp
     return {};
 }
 
-Status LightpaintPreview::updateStrokes(const LightpaintDocument& d, int& added, int& removed) {
+Status LightpaintPreview::updateStrokes(const LightpaintDocument& d, int& added, int& removed, int& changed) {
     // The sum does not depend on the order: match old strokes to equal new ones, whatever their
     // place, and change only what is left over on either side.
     std::vector<PaintedStroke> next(d.strokes.size());
     std::vector<bool> kept(d.strokes.size(), false);
-    std::vector<LightSample> gone;
+    std::vector<PaintedStroke*> left;
     for (PaintedStroke& old : m_strokes) {
         std::size_t j = 0;
         while (j < d.strokes.size() && (kept[j] || !(d.strokes[j] == old.stroke))) ++j;
@@ -102,20 +129,44 @@ Status LightpaintPreview::updateStrokes(const LightpaintDocument& d, int& added,
             kept[j] = true;
             next[j] = std::move(old);
         } else {
-            gone.insert(gone.end(), old.samples.begin(), old.samples.end());
-            ++removed;
+            left.push_back(&old);
         }
     }
-    std::vector<LightSample> fresh;
+    // A new stroke whose lights begin as a left-over old stroke's do (the stroke growing under the
+    // brush, its end point moved, the stroke given its id) changes only from where they differ.
+    std::vector<LightSample> gone, fresh;
+    std::vector<bool> used(left.size(), false);
     for (std::size_t j = 0; j < d.strokes.size(); ++j) {
         if (kept[j]) continue;
         next[j] = {d.strokes[j], sampleStroke(d.strokes[j])};
-        fresh.insert(fresh.end(), next[j].samples.begin(), next[j].samples.end());
-        ++added;
+        const std::vector<LightSample>& now = next[j].samples;
+        std::size_t best = 0, bestOld = left.size();
+        for (std::size_t i = 0; i < left.size(); ++i) {
+            if (used[i]) continue;
+            const std::vector<LightSample>& was = left[i]->samples;
+            std::size_t k = 0;
+            while (k < was.size() && k < now.size() && was[k] == now[k]) ++k;
+            if (k > best) best = k, bestOld = i;
+        }
+        if (bestOld < left.size()) {
+            used[bestOld] = true;
+            const std::vector<LightSample>& was = left[bestOld]->samples;
+            gone.insert(gone.end(), was.begin() + static_cast<std::ptrdiff_t>(best), was.end());
+            fresh.insert(fresh.end(), now.begin() + static_cast<std::ptrdiff_t>(best), now.end());
+            ++changed;
+        } else {
+            fresh.insert(fresh.end(), now.begin(), now.end());
+            ++added;
+        }
     }
+    for (std::size_t i = 0; i < left.size(); ++i)
+        if (!used[i]) {
+            gone.insert(gone.end(), left[i]->samples.begin(), left[i]->samples.end());
+            ++removed;
+        }
     if (!gone.empty()) {
         if (Status s = m_painting->remove(gone); !s) return s;
-        m_removals += removed;
+        m_removals += std::max(1, removed);
     }
     m_strokes = std::move(next);
     if (m_strokes.empty() && m_drawingSamples.empty()) {
@@ -126,6 +177,7 @@ Status LightpaintPreview::updateStrokes(const LightpaintDocument& d, int& added,
     }
     if (!fresh.empty())
         if (Status s = m_painting->add(fresh, false); !s) return s;
+    m_lastLights = static_cast<int>(fresh.size());
     return {};
 }
 

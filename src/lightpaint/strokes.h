@@ -37,6 +37,7 @@ struct LightSample {
     float thickness = 0.0f;
     float depth = 0.0f;  // 0: none (2D)
     float trail = 0.0f;  // visible brightness factor
+    bool operator==(const LightSample&) const = default;
 };
 
 /// The stroke's path (polyline through the points, or the flattened spline) and the arc length

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "core/io/image_io.h"
@@ -98,6 +99,53 @@ TEST(LightpaintPreview, EachEditChangesOnlyItsStrokesAndGivesTheImageOfAFreshSum
         const double allowed = steps[i].strokes.empty() ? 0.0 : 2e-5;  // no stroke left: exactly the ambient
         EXPECT_LE(relativeDifference(*img, fromScratch(doc)), allowed);
     }
+}
+
+TEST(LightpaintPreview, AStrokeGrowingUnderTheBrushAddsOnlyItsNewLights) {
+    tl::test::ScratchDir dir;
+    LightpaintPreview preview;
+    SilentProgress progress;
+    std::vector<std::array<float, 2>> path = {{40, 60}, {60, 62}};
+    ASSERT_TRUE(preview.update(documentWith(dir, json::array({stroke("", path)})), cpu(), progress).ok());
+    for (int i = 0; i < 6; ++i) {
+        SCOPED_TRACE("point " + std::to_string(i));
+        path.push_back({80.0f + 20.0f * float(i), 62.0f + 3.0f * float(i % 2)});
+        LoadedDocument doc = documentWith(dir, json::array({stroke("", path)}));
+        auto img = preview.update(doc, cpu(), progress);
+        ASSERT_TRUE(img.ok()) << img.error().message;
+        // 20 px more at 2 px spacing: about 10 lights, not the whole stroke's.
+        int lights = -1;
+        ASSERT_EQ(std::sscanf(preview.lastUpdate().c_str(), "1 stroke changed in place, %d lights added", &lights), 1)
+            << preview.lastUpdate();
+        EXPECT_GE(lights, 9);
+        EXPECT_LE(lights, 12);
+        EXPECT_LE(relativeDifference(*img, fromScratch(doc)), 2e-5);
+    }
+    // The finished stroke given its id (as the studio adds it) lights nothing new.
+    json named = stroke("stroke-1", path);
+    ASSERT_TRUE(preview.update(documentWith(dir, json::array({named})), cpu(), progress).ok());
+    EXPECT_EQ(preview.lastUpdate(), "1 stroke changed in place, 0 lights added");
+}
+
+TEST(LightpaintPreview, TakingTheLastNewStrokeAwayGivesBackTheExactPaintingBeforeIt) {
+    tl::test::ScratchDir dir;
+    LightpaintPreview preview;
+    SilentProgress progress;
+    const json a = stroke("a", {{60, 60}, {200, 70}}), b = stroke("b", {{80, 120}, {240, 130}});
+    auto before = preview.update(documentWith(dir, json::array({a})), cpu(), progress);
+    ASSERT_TRUE(before.ok());
+    // b drawn point by point (the brush), then undone.
+    ASSERT_TRUE(preview.update(documentWith(dir, json::array({a, stroke("b", {{80, 120}, {160, 125}})})), cpu(), progress).ok());
+    ASSERT_TRUE(preview.update(documentWith(dir, json::array({a, b})), cpu(), progress).ok());
+    EXPECT_EQ(preview.lastUpdate(), "1 stroke changed in place, 40 lights added");
+    auto undone = preview.update(documentWith(dir, json::array({a})), cpu(), progress);
+    ASSERT_TRUE(undone.ok());
+    EXPECT_EQ(preview.lastUpdate(), "restored the painting before the last new stroke");
+    EXPECT_TRUE(identical(undone->view(), before->view()));
+    // Redo lights it again, as a new stroke.
+    auto redone = preview.update(documentWith(dir, json::array({a, b})), cpu(), progress);
+    ASSERT_TRUE(redone.ok());
+    EXPECT_EQ(preview.lastUpdate(), "1 stroke added, 0 removed");
 }
 
 TEST(LightpaintPreview, TheFirstUpdateIsTheRendersStill) {

@@ -89,6 +89,9 @@ struct ToolBinding {
     QString kind;                      // ItemKind::id
     nlohmann::json itemTemplate = nlohmann::json::object();  // merged into every new item
     QString hint;                      // "Drag to draw a scribble"
+    /// The page previews the item while it is drawn, at every mouse move (a light stroke growing
+    /// under the brush), not only when the gesture ends; the document still changes only then.
+    bool live = false;
 };
 
 /// A preset of a bar graph's values (shutter weights), for `n` bars.

@@ -111,6 +111,7 @@ QString ViewportTools::hint() const {
 
 void ViewportTools::cancelGesture() {
     if (m_mode == Mode::Idle) return;
+    const bool wasLive = liveItem().has_value();
     m_mode = Mode::Idle;
     m_points.clear();
     m_curved.clear();
@@ -118,6 +119,7 @@ void ViewportTools::cancelGesture() {
     m_pointIndex = -1;
     m_polygonByClicks = false;
     changed();
+    if (wasLive) emit liveItemChanged();
 }
 
 void ViewportTools::updateCursor() {
@@ -246,7 +248,10 @@ void ViewportTools::move(QMouseEvent* e) {
         } else {
             // A new point once the cursor has moved a screen pixel: as fine as the user can see.
             const QPointF last = m_viewport->imageToWidget(Viewport::A).map(m_points.back());
-            if (QLineF(last, e->position()).length() >= 1.0) m_points.push_back(ip);
+            if (QLineF(last, e->position()).length() >= 1.0) {
+                m_points.push_back(ip);
+                if (liveItem()) emit liveItemChanged();
+            }
         }
         break;
     case Mode::Pen:
@@ -321,9 +326,7 @@ void ViewportTools::doubleClick(QMouseEvent* e) {
     }
 }
 
-void ViewportTools::finishCreating() {
-    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
-    const ItemKind* k = b ? m_session->kind(b->kind) : nullptr;
+Gesture ViewportTools::gesture() const {
     Gesture g;
     g.tool = m_tool;
     g.points = m_points;
@@ -333,18 +336,39 @@ void ViewportTools::finishCreating() {
         if (!m_curved.empty()) g.points = fromGlm(sampleCatmullRomAt(toGlm(m_points), m_curved, {.maxDeviationPx = 0.25f}));
     }
     g.width = (m_tool == ToolId::Brush || m_tool == ToolId::Erase) ? m_brushWidth : 0.0;
+    return g;
+}
+
+json ViewportTools::itemOf(const ToolBinding& b, const ItemKind& k, const Gesture& g) const {
+    json item = k.create(g, m_session->frame());
+    if (item.is_object() && b.itemTemplate.is_object()) {
+        json merged = b.itemTemplate;
+        merged.merge_patch(item);
+        item = merged;
+    }
+    return item;
+}
+
+std::optional<ViewportTools::LiveItem> ViewportTools::liveItem() const {
+    if (m_mode != Mode::Drawing || m_points.size() < 2) return std::nullopt;
+    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
+    const ItemKind* k = b && b->live ? m_session->kind(b->kind) : nullptr;
+    if (!k || isNested(*k)) return std::nullopt;
+    return LiveItem{k->id, itemOf(*b, *k, gesture())};
+}
+
+void ViewportTools::finishCreating() {
+    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
+    const ItemKind* k = b ? m_session->kind(b->kind) : nullptr;
+    const Gesture g = gesture();
     const bool enough = m_tool == ToolId::Lasso ? g.points.size() >= 3 : g.points.size() >= 2;
     m_mode = Mode::Idle;
     m_points.clear();
     m_curved.clear();
     m_polygonByClicks = false;
+    if (b && b->live) emit liveItemChanged();
     if (k && enough) {
-        json item = k->create(g, m_session->frame());
-        if (item.is_object() && b->itemTemplate.is_object()) {
-            json merged = b->itemTemplate;
-            merged.merge_patch(item);
-            item = merged;
-        }
+        const json item = itemOf(*b, *k, g);
         const int parent = m_session->activeParent(*k);
         if (isNested(*k) && parent < 0) {
             // A nested item needs its parent: the user picks it first (the hint says so).

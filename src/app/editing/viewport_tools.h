@@ -48,6 +48,13 @@ public:
     bool gestureInProgress() const { return m_mode != Mode::Idle; }
     /// Drop the gesture in progress; the document is untouched.
     void cancelGesture();
+    /// The item the gesture in progress would make, for a live binding (ToolBinding::live) of a
+    /// top-level list: its kind and JSON; nullopt otherwise. liveItemChanged() says it moved.
+    struct LiveItem {
+        QString kind;
+        nlohmann::json item;
+    };
+    std::optional<LiveItem> liveItem() const;
 
     /// A key for the tools (tool keys, Esc, Enter, Backspace, Delete, arrows, [ ], Ctrl+A/D);
     /// true when it was used.
@@ -65,6 +72,8 @@ public:
 signals:
     void toolChanged(ToolId tool);
     void hintChanged(const QString& hint);
+    /// The live item appeared, grew or went (the gesture ended or was cancelled).
+    void liveItemChanged();
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
@@ -94,6 +103,10 @@ private:
     /// The geometry an item is drawn with now: the document's, or the drag's preview.
     Geometry shownGeometry(const ItemRef& r) const;
     void finishCreating();
+    /// The gesture in progress as the kinds' create() gets it (the pen's curve flattened).
+    Gesture gesture() const;
+    /// The item a binding's kind makes of a gesture, with the binding's template merged in.
+    nlohmann::json itemOf(const ToolBinding& b, const ItemKind& k, const Gesture& g) const;
     void commitMove();
     void nudge(QPointF delta);
     void insertPointAt(const ItemRef& r, QPointF imagePoint);

@@ -17,7 +17,7 @@ void registerLightpaintEditor() {
     spec.kinds.push_back(stroke);
     spec.kinds.push_back(rectKind("drawing", "Drawings", "/drawings", "rect", false, true));
     spec.tools = {{ToolId::Pen, "stroke", {{"kind", "spline"}}, "Click the stroke's points (a smooth path)"},
-                  {ToolId::Brush, "stroke", {{"kind", "polyline"}}, "Drag to paint a light stroke"}};
+                  {ToolId::Brush, "stroke", {{"kind", "polyline"}}, "Drag to paint a light stroke", true}};  // live: lit as it is drawn
     registerEditorSpec("lightpaint", spec);
 }
 
