@@ -3,6 +3,9 @@
 // then at full size — and, once settled, B equals `timelight render` of the saved project.
 #include <gtest/gtest.h>
 
+#include <QAction>
+#include <QApplication>
+#include <QMouseEvent>
 #include <QTest>
 
 #include <cmath>
@@ -59,6 +62,13 @@ double relativeDifference(const Image& a, const Image& b) {
     return worst / peak;
 }
 
+/// The window's action with a standard shortcut (Edit › Undo's text names the command).
+QAction* shortcutAction(const test::Studio& studio, QKeySequence::StandardKey key) {
+    for (QAction* a : studio.window->findChildren<QAction*>())
+        if (!a->shortcut().isEmpty() && a->shortcut() == QKeySequence(key)) return a;
+    return nullptr;
+}
+
 void brushStroke(Viewport* vp, QPointF from, QPointF to) {
     std::vector<QPointF> path;
     for (int i = 0; i <= 12; ++i) path.push_back(QPointF(test::spot(vp, from + (to - from) * (i / 12.0)).widget));
@@ -89,20 +99,62 @@ TEST(LivePreview, ALightPaintingIsRepaintedIncrementallyAndEqualsTheRender) {
     EXPECT_TRUE(view->lastPreview().startsWith("incremental: rebuilt")) << view->lastPreview().toStdString();
 
     Viewport* vp = view->viewport();
+    const json untouched = view->project()->root();
+    FramePtr ambientOnly = vp->image(Viewport::B);
+    ASSERT_TRUE(ambientOnly);
     QTest::keyClick(vp, Qt::Key_B);
-    brushStroke(vp, {30, 30}, {120, 40});
+    // While the brush moves, B shows its light before the release; the document is untouched.
+    auto moveTo = [&](QPointF image) {
+        const QPoint w = test::spot(vp, image).widget;
+        QMouseEvent move(QEvent::MouseMove, QPointF(w), vp->mapToGlobal(QPointF(w)), Qt::NoButton, Qt::LeftButton, {});
+        QApplication::sendEvent(vp, &move);
+    };
+    QTest::mousePress(vp, Qt::LeftButton, {}, test::spot(vp, {30, 30}).widget);
+    for (int i = 1; i <= 4; ++i) moveTo(QPointF(30 + 10 * i, 30 + i));
     test::settlePreview(view);
-    EXPECT_EQ(view->lastPreview(), "incremental: 1 stroke added, 0 removed");
+    EXPECT_EQ(view->project()->root(), untouched);
+    EXPECT_EQ(view->lastPreview().toStdString(), "incremental: 1 stroke added, 0 removed");
+    FramePtr drawing = vp->image(Viewport::B);
+    ASSERT_TRUE(drawing);
+    EXPECT_GT(drawing->at<float>(50, 32, 1), 1.3f * ambientOnly->at<float>(50, 32, 1)) << "lit under the brush";
+    for (int i = 5; i <= 8; ++i) moveTo(QPointF(30 + 10 * i, 30 + i));
+    test::settlePreview(view);
+    EXPECT_TRUE(view->lastPreview().startsWith("incremental: 1 stroke changed in place")) << view->lastPreview().toStdString();
+    // Esc drops the stroke: B is the painting before it, pixel for pixel.
+    QTest::keyClick(vp, Qt::Key_Escape);
+    test::settlePreview(view);
+    EXPECT_EQ(view->lastPreview().toStdString(), "incremental: restored the painting before the last new stroke");
+    EXPECT_TRUE(identical(vp->image(Viewport::B)->view(), ambientOnly->view()));
+    QTest::mouseRelease(vp, Qt::LeftButton, {}, test::spot(vp, {110, 38}).widget);
+    EXPECT_EQ(view->project()->root(), untouched);
+
+    // Drawn again and released: lit while it was drawn, so the release lights nothing new.
+    QTest::mousePress(vp, Qt::LeftButton, {}, test::spot(vp, {30, 30}).widget);
+    for (int i = 1; i <= 9; ++i) {
+        moveTo(QPointF(30 + 10 * i, 30 + i));
+        QTest::qWait(5);
+    }
+    test::settlePreview(view);
+    QTest::mouseRelease(vp, Qt::LeftButton, {}, test::spot(vp, {120, 39}).widget);
+    test::settlePreview(view);
+    ASSERT_EQ(view->project()->root()["strokes"].size(), 1u);
+    EXPECT_EQ(view->lastPreview().toStdString(), "incremental: composed again");
+    FramePtr oneStroke = vp->image(Viewport::B);
+    ASSERT_TRUE(oneStroke);
     brushStroke(vp, {40, 70}, {130, 60});
     test::settlePreview(view);
-    EXPECT_EQ(view->lastPreview(), "incremental: 1 stroke added, 0 removed");
     ASSERT_EQ(view->project()->root()["strokes"].size(), 2u);
-    // Undo takes the second stroke's light away again, without summing the first anew.
-    view->project()->undoStack()->undo();
+    // Undo takes the second stroke's light away again: the exact pixels of the first alone.
+    ASSERT_NE(shortcutAction(studio, QKeySequence::Undo), nullptr);
+    shortcutAction(studio, QKeySequence::Undo)->trigger();
     test::settlePreview(view);
-    EXPECT_EQ(view->lastPreview(), "incremental: 0 strokes added, 1 removed");
-    view->project()->undoStack()->redo();
+    ASSERT_EQ(view->project()->root()["strokes"].size(), 1u);
+    EXPECT_EQ(view->lastPreview().toStdString(), "incremental: restored the painting before the last new stroke");
+    EXPECT_TRUE(identical(vp->image(Viewport::B)->view(), oneStroke->view()));
+    ASSERT_NE(shortcutAction(studio, QKeySequence::Redo), nullptr);
+    shortcutAction(studio, QKeySequence::Redo)->trigger();
     test::settlePreview(view);
+    ASSERT_EQ(view->project()->root()["strokes"].size(), 2u);
 
     FramePtr b = vp->image(Viewport::B);
     ASSERT_TRUE(b);
@@ -128,7 +180,7 @@ TEST(LivePreview, AMotionBlurShowsAHalfSizeProxyFirstThenTheFullSize) {
     ASSERT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
     test::settlePreview(view);
     EXPECT_EQ(view->proxyPreviews(), 1);
-    EXPECT_EQ(view->lastPreview(), "full");
+    EXPECT_EQ(view->lastPreview().toStdString(), "full");
 
     // An edit: a background scribble drawn with the erasing brush, then watch B.
     Viewport* vp = view->viewport();
@@ -148,7 +200,7 @@ TEST(LivePreview, AMotionBlurShowsAHalfSizeProxyFirstThenTheFullSize) {
     EXPECT_EQ(view->shownPreviews(), shown) << "the full size is not there yet";
     test::settlePreview(view);
     EXPECT_EQ(view->shownPreviews(), shown + 1);
-    EXPECT_EQ(view->lastPreview(), "full");
+    EXPECT_EQ(view->lastPreview().toStdString(), "full");
 
     FramePtr b = vp->image(Viewport::B);
     ASSERT_TRUE(b);
