@@ -21,6 +21,7 @@
 #include "app/editing/inspector.h"
 #include "app/editing/keyframe_lanes.h"
 #include "app/editing/outliner.h"
+#include "app/editing/tool_options.h"
 #include "app/editing/viewport_tools.h"
 #include "app/editors/editors.h"
 #include "app/frame_reader.h"
@@ -67,6 +68,8 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     centreColumn->setContentsMargins(0, 0, 0, 0);
     centreColumn->setSpacing(0);
     m_viewport = new Viewport;
+    m_toolOptionsRow = new QWidget;  // the active tool's options, when it has any (below)
+    centreColumn->addWidget(m_toolOptionsRow);
     centreColumn->addWidget(m_viewport, 1);
     m_timeline = new Timeline;
     centreColumn->addWidget(m_timeline);
@@ -74,6 +77,12 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     editors::registerModeEditors();
     m_session = new editing::EditSession(m_project.get(), this);
     m_tools = new editing::ViewportTools(m_viewport, m_session, this);
+    {
+        // What the active tool's next item is made with, in a row of its own over the viewer.
+        auto* row = new QHBoxLayout(m_toolOptionsRow);
+        row->setContentsMargins(0, 2, 0, 2);
+        row->addWidget(new editing::ToolOptionsBar(m_tools), 1);
+    }
     m_lanes = new editing::KeyframeLanes(m_session, m_timeline);
     m_timeline->addRow(m_lanes);
 

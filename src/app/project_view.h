@@ -123,6 +123,7 @@ private:
     const StudioMode& m_page;
     JobRunner* m_jobs;
     QToolBar* m_toolBar;
+    QWidget* m_toolOptionsRow;
     Viewport* m_viewport;
     Timeline* m_timeline;
     editing::EditSession* m_session;

@@ -5,10 +5,13 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
 #include <QMouseEvent>
 #include <QTest>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "app/editing/viewport_tools.h"
@@ -77,25 +80,42 @@ void brushStroke(Viewport* vp, QPointF from, QPointF to) {
 
 }  // namespace
 
-TEST(LivePreview, ALightPaintingIsRepaintedIncrementallyAndEqualsTheRender) {
-    SKIP_WITHOUT_DISPLAY();
-    test::ScratchDir dir;
+/// A light painting on a small synthetic capture (160x90), saved in `dir`, open in the studio
+/// with its capture prepared and its first preview shown; null when that failed.
+ProjectView* openPainting(const test::ScratchDir& dir, test::Studio& studio) {
     lightpaint::SampleCaptureParams cp;
     cp.width = 160;
     cp.height = 90;
     cp.passFrames = 30;
     cp.heightPx = 60.0f;
-    ASSERT_TRUE(lightpaint::writeSampleCapture(cp, dir.file("capture.mkv")).ok());
-    const std::string project = dir.file("painting.json");
-    ASSERT_TRUE(saveDocument(project, "lightpaint",
+    EXPECT_TRUE(lightpaint::writeSampleCapture(cp, dir.file("capture.mkv")).ok());
+    EXPECT_TRUE(saveDocument(dir.file("painting.json"), "lightpaint",
                              {{"capture", {{"videos", {{{"path", "capture.mkv"}}}},
                                            {"prepare", {{"color_space", "gamma2.2"}}}}}})
                     .ok());
-    test::Studio studio;
-    ProjectView* view = studio.window->openFile(QString::fromStdString(project));
-    ASSERT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
+    ProjectView* view = studio.window->openFile(QString::fromStdString(dir.file("painting.json")));
+    EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
+    if (!view) return nullptr;
     test::settle(*studio.window, 120000);  // the capture is prepared once, into the project's cache
     test::settlePreview(view);
+    return view;
+}
+
+/// The sum of B's green channel over an image rectangle.
+double lightIn(const FramePtr& b, QRect r) {
+    double sum = 0;
+    for (int y = r.top(); y <= r.bottom(); ++y)
+        for (int x = r.left(); x <= r.right(); ++x) sum += b->at<float>(x, y, 1);
+    return sum;
+}
+
+TEST(LivePreview, ALightPaintingIsRepaintedIncrementallyAndEqualsTheRender) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    test::Studio studio;
+    ProjectView* view = openPainting(dir, studio);
+    ASSERT_NE(view, nullptr);
+    const std::string project = dir.file("painting.json");
     EXPECT_TRUE(view->lastPreview().startsWith("incremental: rebuilt")) << view->lastPreview().toStdString();
 
     Viewport* vp = view->viewport();
@@ -207,6 +227,79 @@ TEST(LivePreview, AMotionBlurShowsAHalfSizeProxyFirstThenTheFullSize) {
     ASSERT_TRUE(studio.window->save(view));
     const Image cli = renderOfSaved(project, dir.file("cli.exr"));
     EXPECT_TRUE(test::imagesNear(b->view(), cli.view(), 0.0f)) << "the preview of the saved project is its render";
+}
+
+TEST(LivePreview, TheBrushsOptionsLightTheNextStrokeAndSpeedModeMakesSlowBrighter) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    test::Studio studio;
+    ProjectView* view = openPainting(dir, studio);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+    QTest::keyClick(vp, Qt::Key_B);
+    // The options as a user sets them: typed into the tool bar's boxes, the switch clicked.
+    auto* intensity = view->findChild<QDoubleSpinBox*>("option-intensity");
+    auto* thickness = view->findChild<QDoubleSpinBox*>("option-thickness");
+    auto* speed = view->findChild<QCheckBox*>("option-speed");
+    ASSERT_TRUE(intensity && thickness && speed);
+    auto type = [](QDoubleSpinBox* box, const QString& text) {
+        box->selectAll();
+        QTest::keyClicks(box, text);
+        QTest::keyClick(box, Qt::Key_Return);
+    };
+    type(intensity, "0.05");
+    type(thickness, "6");
+    QTest::mouseClick(speed, Qt::LeftButton);
+    ASSERT_TRUE(speed->isChecked());
+    FramePtr ambient = vp->image(Viewport::B);
+    ASSERT_TRUE(ambient);
+    // One stroke along y = 45: its left half drawn slowly, its right half fast.
+    const QPoint start = test::spot(vp, {20, 45}).widget;
+    QTest::mousePress(vp, Qt::LeftButton, {}, start);
+    auto moveTo = [&](double x) {
+        const QPoint w = test::spot(vp, {x, 45}).widget;
+        QMouseEvent move(QEvent::MouseMove, QPointF(w), vp->mapToGlobal(QPointF(w)), Qt::NoButton, Qt::LeftButton, {});
+        QApplication::sendEvent(vp, &move);
+    };
+    // Slow: 100 ms per 5 px (the window repaints meanwhile); fast: the moves at once.
+    for (int i = 1; i <= 12; ++i) {
+        moveTo(20 + 5 * i);
+        QTest::qWait(100);
+    }
+    for (int i = 13; i <= 24; ++i) moveTo(20 + 5 * i);
+    QTest::mouseRelease(vp, Qt::LeftButton, {}, test::spot(vp, {140, 45}).widget);
+    test::settlePreview(view);
+    const json stroke = view->project()->root()["strokes"][0];
+    EXPECT_EQ(stroke.value("speed_sensitive", false), true);
+    const json& pts = stroke["points"];
+    ASSERT_GE(pts.size(), 20u);
+    EXPECT_DOUBLE_EQ(pts[3]["intensity"].get<double>(), 0.05);
+    EXPECT_DOUBLE_EQ(pts[3]["thickness"].get<double>(), 6.0);
+    double previous = -1;
+    for (const json& p : pts) {
+        ASSERT_TRUE(p.contains("t"));
+        EXPECT_GE(p["t"].get<double>(), previous) << "the pointer's timing, in order";
+        previous = p["t"].get<double>();
+    }
+    // Slow light is brighter: more light cast below the slow half than below the fast half (the
+    // same length), beyond the ambient both have, and away from the visible trail (the same).
+    FramePtr b = vp->image(Viewport::B);
+    ASSERT_TRUE(b);
+    const QRect slowPart(30, 55, 35, 20), fastPart(95, 55, 35, 20);
+    const double slow = lightIn(b, slowPart) - lightIn(ambient, slowPart);
+    const double fast = lightIn(b, fastPart) - lightIn(ambient, fastPart);
+    EXPECT_GT(slow, 1.5 * fast) << "slow " << slow << ", fast " << fast;
+    std::printf("light below the slow half %.1f, below the fast half %.1f\n", slow, fast);
+    view->grab().save(QString::fromStdString((test::artifactDir() / "studio-lightpaint-speed.png").string()));
+    // The next stroke takes the options as they are now; the drawn one keeps its own.
+    type(intensity, "0.5");
+    std::vector<QPointF> path;
+    for (int i = 0; i <= 6; ++i) path.push_back(QPointF(test::spot(vp, {30.0 + 10 * i, 75}).widget));
+    test::drag(vp, path);
+    const json root = view->project()->root();
+    ASSERT_EQ(root["strokes"].size(), 2u);
+    EXPECT_DOUBLE_EQ(root["strokes"][1]["points"][0]["intensity"].get<double>(), 0.5);
+    EXPECT_DOUBLE_EQ(root["strokes"][0]["points"][0]["intensity"].get<double>(), 0.05);
 }
 
 }  // namespace tl

@@ -55,6 +55,10 @@ struct Gesture {
     double width = 0.0;                  // brush and erase
     std::vector<QPointF> controlPoints;  // pen: the clicked points themselves
     std::vector<int> curved;             // pen: indices into controlPoints placed with a drag
+    /// Brush: seconds from the press to each point of `points` (the drawing speed).
+    std::vector<double> times;
+    /// The tool's options as the user set them (ToolBinding::options: {key: value}).
+    nlohmann::json options = nlohmann::json::object();
 };
 
 /// A keyframed property of an item: its keys are the objects of `keysKey`, each with a time under
@@ -92,6 +96,10 @@ struct ToolBinding {
     /// The page previews the item while it is drawn, at every mouse move (a light stroke growing
     /// under the brush), not only when the gesture ends; the document still changes only then.
     bool live = false;
+    /// Options the tool bar offers while this tool is active, handed to create() in
+    /// Gesture::options: [{"key", "label", "kind": "number" | "bool" | "color", "default",
+    /// "min", "max", "step", "description"}] (a colour is linear [r, g, b]).
+    nlohmann::json options = nlohmann::json::array();
 };
 
 /// A preset of a bar graph's values (shutter weights), for `n` bars.

@@ -109,11 +109,30 @@ QString ViewportTools::hint() const {
     return {};
 }
 
+json ViewportTools::options() const {
+    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
+    json values = json::object();
+    if (!b || !b->options.is_array()) return values;
+    const auto set = m_options.find(int(m_tool));
+    for (const json& f : b->options) {
+        const std::string key = f.value("key", "");
+        if (key.empty()) continue;
+        values[key] = set != m_options.end() && set->second.contains(key) ? set->second[key] : f.value("default", json());
+    }
+    return values;
+}
+
+void ViewportTools::setOption(const std::string& key, const json& value) {
+    m_options[int(m_tool)][key] = value;
+    emit optionsChanged();
+}
+
 void ViewportTools::cancelGesture() {
     if (m_mode == Mode::Idle) return;
     const bool wasLive = liveItem().has_value();
     m_mode = Mode::Idle;
     m_points.clear();
+    m_times.clear();
     m_curved.clear();
     m_moveDelta = {};
     m_pointIndex = -1;
@@ -184,6 +203,8 @@ void ViewportTools::press(QMouseEvent* e) {
     case ToolId::Erase:
         m_mode = Mode::Drawing;
         m_points = {m_pressImage};
+        m_times = {0.0};
+        m_gestureClock.start();
         break;
     case ToolId::Lasso:
         if (e->modifiers() & Qt::AltModifier || m_polygonByClicks) {
@@ -250,6 +271,7 @@ void ViewportTools::move(QMouseEvent* e) {
             const QPointF last = m_viewport->imageToWidget(Viewport::A).map(m_points.back());
             if (QLineF(last, e->position()).length() >= 1.0) {
                 m_points.push_back(ip);
+                m_times.push_back(m_gestureClock.isValid() ? m_gestureClock.nsecsElapsed() * 1e-9 : 0.0);
                 if (liveItem()) emit liveItemChanged();
             }
         }
@@ -291,6 +313,7 @@ void ViewportTools::release(QMouseEvent* e) {
             if (m_points.size() < 3) return cancelGesture();
         } else if (m_points.size() == 1) {
             m_points.push_back(m_points.front());  // a click paints a dot: a stroke of two equal points
+            m_times.push_back(m_times.empty() ? 0.0 : m_times.back());
         }
         finishCreating();
         break;
@@ -336,6 +359,8 @@ Gesture ViewportTools::gesture() const {
         if (!m_curved.empty()) g.points = fromGlm(sampleCatmullRomAt(toGlm(m_points), m_curved, {.maxDeviationPx = 0.25f}));
     }
     g.width = (m_tool == ToolId::Brush || m_tool == ToolId::Erase) ? m_brushWidth : 0.0;
+    if ((m_tool == ToolId::Brush || m_tool == ToolId::Erase) && m_times.size() == m_points.size()) g.times = m_times;
+    g.options = options();
     return g;
 }
 
@@ -364,6 +389,7 @@ void ViewportTools::finishCreating() {
     const bool enough = m_tool == ToolId::Lasso ? g.points.size() >= 3 : g.points.size() >= 2;
     m_mode = Mode::Idle;
     m_points.clear();
+    m_times.clear();
     m_curved.clear();
     m_polygonByClicks = false;
     if (b && b->live) emit liveItemChanged();

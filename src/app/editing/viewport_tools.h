@@ -9,11 +9,14 @@
 // double-click), and Esc drops it. What a creating tool makes is the mode's business: the
 // EditorSpec binds each tool to an item kind (edit_model.h); a tool with no binding is not
 // offered.
+#include <QElapsedTimer>
 #include <QObject>
 #include <QPointF>
 #include <QRectF>
 
+#include <map>
 #include <optional>
+#include <string>
 
 #include "app/editing/edit_model.h"
 
@@ -37,9 +40,13 @@ public:
     ~ViewportTools() override;
 
     ToolId tool() const { return m_tool; }
+    EditSession* session() const { return m_session; }
     /// The tools this page offers: select and hand always, the creating ones the spec binds.
     QList<ToolId> availableTools() const;
     bool setTool(ToolId t);
+    /// The active tool's option values ({key: value}, each from its binding's default until set).
+    nlohmann::json options() const;
+    void setOption(const std::string& key, const nlohmann::json& value);
     /// The brush's width in image pixels ([ and ] change it by a quarter).
     double brushWidth() const { return m_brushWidth; }
     void setBrushWidth(double px);
@@ -71,6 +78,7 @@ public:
 
 signals:
     void toolChanged(ToolId tool);
+    void optionsChanged();
     void hintChanged(const QString& hint);
     /// The live item appeared, grew or went (the gesture ended or was cancelled).
     void liveItemChanged();
@@ -122,6 +130,9 @@ private:
     Mode m_mode = Mode::Idle;
     // The gesture in progress.
     std::vector<QPointF> m_points;        // image points drawn so far
+    std::vector<double> m_times;          // brush: seconds from the press to each point
+    QElapsedTimer m_gestureClock;
+    std::map<int, nlohmann::json> m_options;  // per tool: the values the user set
     std::vector<int> m_curved;            // pen: points placed with a drag
     bool m_polygonByClicks = false;       // lasso with Alt: click by click
     QPointF m_pressWidget, m_pressImage, m_lastImage;
