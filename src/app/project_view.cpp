@@ -14,9 +14,14 @@
 #include <QScrollArea>
 #include <QSplitter>
 #include <QStandardPaths>
+#include <QSignalBlocker>
 #include <QToolBar>
+#include <QToolButton>
 #include <QVBoxLayout>
 
+#include <cmath>
+
+#include "app/commands/set_field.h"
 #include "app/editing/edit_session.h"
 #include "app/editing/inspector.h"
 #include "app/editing/keyframe_lanes.h"
@@ -81,7 +86,31 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
         // What the active tool's next item is made with, in a row of its own over the viewer.
         auto* row = new QHBoxLayout(m_toolOptionsRow);
         row->setContentsMargins(0, 2, 0, 2);
-        row->addWidget(new editing::ToolOptionsBar(m_tools), 1);
+        // The options scroll sideways rather than widen the window.
+        auto* options = new QScrollArea;
+        options->setWidget(new editing::ToolOptionsBar(m_tools));
+        options->setWidgetResizable(true);
+        options->setFrameShape(QFrame::NoFrame);
+        options->setHorizontalScrollBarPolicy(Qt::ScrollBarAsNeeded);
+        options->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+        options->setFixedHeight(QDoubleSpinBox().sizeHint().height() + style()->pixelMetric(QStyle::PM_ScrollBarExtent) + 6);
+        options->setMinimumWidth(120);
+        row->addWidget(options, 1);
+        if (const editing::EditorSpec* spec = m_session->spec()) {
+            // The document's values in stops and the mode's overlay layers, at the row's end.
+            for (const editing::StopsField& f : spec->stopsFields) addStopsField(row, f);
+            for (const editing::OverlayLayer& o : spec->overlays) {
+                auto* a = new QAction(o.label, this);
+                a->setObjectName("overlay-" + o.id);
+                a->setCheckable(true);
+                a->setChecked(m_tools->overlayShown(o.id));
+                a->setToolTip(o.tip);
+                connect(a, &QAction::toggled, this, [this, id = o.id](bool on) { m_tools->setOverlayShown(id, on); });
+                auto* button = new QToolButton;
+                button->setDefaultAction(a);
+                row->addWidget(button);
+            }
+        }
     }
     m_lanes = new editing::KeyframeLanes(m_session, m_timeline);
     m_timeline->addRow(m_lanes);
@@ -262,6 +291,39 @@ void ProjectView::buildToolBar() {
     render->setEnabled(canRender());
     m_toolBar->addAction(render);
 
+}
+
+void ProjectView::addStopsField(QHBoxLayout* row, const editing::StopsField& f) {
+    row->addWidget(new QLabel("  " + f.label + " "));
+    auto* box = new QDoubleSpinBox;
+    box->setObjectName(QString::fromStdString("stops-" + f.pointer.substr(1)));
+    box->setRange(-12, 12);
+    box->setSingleStep(1.0 / 3.0);
+    box->setDecimals(2);
+    box->setSuffix(" EV");
+    box->setMaximumWidth(90);
+    box->setToolTip(f.tip + " (in stops: each is twice the light)");
+    const std::string pointer = f.pointer;
+    const double fallback = f.defaultValue;
+    auto show = [this, box, pointer, fallback] {
+        const nlohmann::json v = m_project->value(pointer);
+        const double x = v.is_number() ? v.get<double>() : fallback;
+        const QSignalBlocker quiet(box);
+        box->setValue(std::log2(std::max(x, std::exp2(-12.0))));
+    };
+    show();
+    auto gesture = std::make_shared<int>(newGestureId());
+    connect(box, &QDoubleSpinBox::valueChanged, this, [this, pointer, gesture](double ev) {
+        const double x = std::exp2(ev);
+        const nlohmann::json after = std::round(x * 1e6) / 1e6;
+        if (m_project->value(pointer) == after) return;
+        m_project->undoStack()->push(new SetFieldCommand(m_project.get(), pointer, m_project->value(pointer), after, *gesture));
+    });
+    connect(box, &QDoubleSpinBox::editingFinished, this, [gesture] { *gesture = newGestureId(); });
+    connect(m_project.get(), &Project::changed, box, [show, pointer](const QString& changed) {
+        if (changed.isEmpty() || pointer.rfind(changed.toStdString(), 0) == 0 || changed.toStdString().rfind(pointer, 0) == 0) show();
+    });
+    row->addWidget(box);
 }
 
 void ProjectView::keyPressEvent(QKeyEvent* e) {

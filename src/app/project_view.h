@@ -21,6 +21,7 @@
 class QAction;
 class QComboBox;
 class QDoubleSpinBox;
+class QHBoxLayout;
 class QLabel;
 class QToolBar;
 class QScrollArea;
@@ -43,6 +44,7 @@ class Inspector;
 class KeyframeLanes;
 class Outliner;
 class ViewportTools;
+struct StopsField;
 }  // namespace editing
 class Viewport;
 struct StudioMode;
@@ -104,6 +106,8 @@ protected:
 
 private:
     void buildToolBar();
+    /// A document multiplier in stops on the tool bar (EditorSpec::stopsFields).
+    void addStopsField(QHBoxLayout* row, const editing::StopsField& f);
     void openInput();
     void showFrame(int frame);
     void documentChanged(const QString& pointer);

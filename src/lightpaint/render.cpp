@@ -52,8 +52,6 @@ PrepareParams paramsFor(const LightpaintDocument& d) {
     return p;
 }
 
-constexpr const char* kCaptureKind = "lightpaint-capture";
-
 }  // namespace
 
 CacheKey captureCacheKey(const LoadedDocument& doc, const LightpaintDocument& d) {
@@ -76,7 +74,7 @@ Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, c
     const PrepareParams params = paramsFor(d);
     const CacheKey key = captureCacheKey(doc, d);
     const fs::path cache = documentCacheFolder(doc);
-    if (auto found = findCacheEntry(cache, kCaptureKind, key)) {
+    if (auto found = findCacheEntry(cache, kCaptureCacheKind, key)) {
         auto b = CaptureBundle::open(*found);
         if (b) return *b;
         // A damaged or older entry: rebuilt below.
@@ -84,7 +82,7 @@ Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, c
     // The preparation depends on the videos and the parameters alone: another project beside
     // this one (a Save As copy, a second painting on the same capture) may have made it. It
     // becomes this project's entry too (hard links), so either project's cache can go.
-    if (auto other = findCacheEntryBeside(cache, kCaptureKind, key)) {
+    if (auto other = findCacheEntryBeside(cache, kCaptureCacheKind, key)) {
         if (auto adopted = adoptCacheEntry(*other, cache)) {
             auto b = CaptureBundle::open(*adopted);
             if (b) return *b;
@@ -96,7 +94,7 @@ Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, c
         return Error::badInput(quoted(doc.path) + ": the capture is not prepared (--no-prepare); run `" + cmd +
                                " -o DIR` and set \"capture\": {\"bundle\": \"DIR\"}, or render without --no-prepare.");
     }
-    auto writer = CacheEntryWriter::begin(cache, kCaptureKind, key);
+    auto writer = CacheEntryWriter::begin(cache, kCaptureCacheKind, key);
     if (!writer) return writer.error();
     if (Status s = prepareCapture(videos, params, writer->dir(), progress); !s) return s.error();
     auto entry = writer->commit({{"videos", videos}});

@@ -21,6 +21,9 @@
 
 namespace tl::lightpaint {
 
+/// The kind of a capture preparation's entry in a project's cache folder.
+constexpr const char* kCaptureCacheKind = "lightpaint-capture";
+
 /// The cache key of a document's capture preparation: the videos' identities (resolved path —
 /// symbolic links and ".." resolved —, size, modification time) and the preparation parameters.
 /// Nothing of the project file: a copy of the project anywhere has the same key.

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "app/editing/viewport_tools.h"
 #include "app/project.h"
@@ -21,6 +22,7 @@
 #include "app_test.h"
 #include "core/document/mode_registry.h"
 #include "core/io/image_io.h"
+#include "lightpaint/coverage.h"
 #include "lightpaint/sample_capture.h"
 #include "motionblur/render.h"
 #include "studio_support.h"
@@ -300,6 +302,90 @@ TEST(LivePreview, TheBrushsOptionsLightTheNextStrokeAndSpeedModeMakesSlowBrighte
     ASSERT_EQ(root["strokes"].size(), 2u);
     EXPECT_DOUBLE_EQ(root["strokes"][1]["points"][0]["intensity"].get<double>(), 0.5);
     EXPECT_DOUBLE_EQ(root["strokes"][0]["points"][0]["intensity"].get<double>(), 0.05);
+}
+
+TEST(LivePreview, TheExposureInStopsOnTheToolBarScalesThePaintingInOneUndoStep) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    test::Studio studio;
+    ProjectView* view = openPainting(dir, studio);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+    FramePtr before = vp->image(Viewport::B);
+    ASSERT_TRUE(before);
+    auto* exposure = view->findChild<QDoubleSpinBox*>("stops-exposure");
+    ASSERT_NE(exposure, nullptr);
+    EXPECT_DOUBLE_EQ(exposure->value(), 0.0) << "exposure 1 is 0 EV";
+    const int steps = view->project()->undoStack()->count();
+    exposure->selectAll();
+    QTest::keyClicks(exposure, "-1");
+    QTest::keyClick(exposure, Qt::Key_Return);
+    test::settlePreview(view);
+    EXPECT_DOUBLE_EQ(view->project()->root()["exposure"].get<double>(), 0.5);
+    EXPECT_EQ(view->project()->undoStack()->count(), steps + 1) << "typing is one undo step";
+    EXPECT_EQ(view->lastPreview().toStdString(), "incremental: composed again");
+    FramePtr after = vp->image(Viewport::B);
+    ASSERT_TRUE(after);
+    EXPECT_NEAR(after->at<float>(80, 45, 1), 0.5f * before->at<float>(80, 45, 1), 1e-6f);
+    view->project()->undoStack()->undo();
+    EXPECT_DOUBLE_EQ(exposure->value(), 0.0) << "the box follows the document";
+}
+
+TEST(LivePreview, TheLightPositionsOverlayShowsTheCaptureAndHatchesStrokesOutsideIt) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    test::Studio studio;
+    ProjectView* view = openPainting(dir, studio);
+    ASSERT_NE(view, nullptr);
+    auto bundle = lightpaint::preparedCapture(view->project()->loaded());
+    ASSERT_TRUE(bundle.has_value()) << "the page prepared the capture";
+    const lightpaint::CaptureCoverage c = lightpaint::captureCoverage(**bundle);
+    ASSERT_FALSE(c.positions.empty());
+    // A stroke where the capture never went (a frame corner outside the covered region).
+    std::optional<QPointF> outside;
+    for (int y = 4; y < 86 && !outside; y += 2)
+        for (int x = 4; x < 40 && !outside; x += 2)
+            if (!c.inside({float(x), float(y)}) && !c.inside({float(x + 20), float(y)})) outside = QPointF(x, y);
+    ASSERT_TRUE(outside.has_value());
+    Viewport* vp = view->viewport();
+    QTest::keyClick(vp, Qt::Key_B);
+    brushStroke(vp, *outside, *outside + QPointF(20, 0));
+    test::settlePreview(view);
+    QTest::keyClick(vp, Qt::Key_V);
+    QTest::keyClick(vp, Qt::Key_D, Qt::ControlModifier);  // nothing selected: no handles on top
+    QTest::qWait(50);
+    auto* toggle = view->findChild<QAction*>("overlay-lights");
+    ASSERT_NE(toggle, nullptr);
+    EXPECT_TRUE(toggle->isChecked()) << "shown by default";
+    auto pixelsAt = [&](QPointF image) {
+        const QImage shot = view->grab().toImage();
+        const QPoint at = vp->mapTo(view, test::spot(vp, image).widget);
+        return shot.pixelColor(at);
+    };
+    // Red hatch pixels in the band around the stroke on A (the screen pixels of the grab).
+    auto hatchedPixels = [&] {
+        const QImage shot = view->grab().toImage();
+        const QPoint a = vp->mapTo(view, test::spot(vp, *outside).widget);
+        const QPoint b = vp->mapTo(view, test::spot(vp, *outside + QPointF(20, 0)).widget);
+        int n = 0;
+        for (int y = a.y() - 6; y <= a.y() + 6; ++y)
+            for (int x = a.x(); x <= b.x(); ++x) {
+                const QColor q = shot.pixelColor(x, y);
+                n += q.red() > q.green() + 60 && q.red() > q.blue() + 60;
+            }
+        return n;
+    };
+    // The hatch lies over the stroke outside; a captured light is a dot.
+    const int hatched = hatchedPixels();
+    EXPECT_GT(hatched, 20) << "the stroke outside the capture is hatched";
+    const glm::vec2 light = c.positions[c.positions.size() / 2];
+    const QColor on = pixelsAt({light.x, light.y});
+    view->grab().save(QString::fromStdString((test::artifactDir() / "studio-lightpaint-positions.png").string()));
+    toggle->trigger();
+    EXPECT_FALSE(view->tools()->overlayShown("lights"));
+    QTest::qWait(50);
+    EXPECT_EQ(hatchedPixels(), 0);
+    EXPECT_NE(pixelsAt({light.x, light.y}), on) << "the light's dot goes with the overlay";
 }
 
 }  // namespace tl

@@ -18,7 +18,12 @@
 #include <QPointF>
 #include <QString>
 
+class QPainter;
+class QTransform;
+
 #include <nlohmann/json.hpp>
+
+#include "core/document/document.h"
 
 #include <functional>
 #include <optional>
@@ -109,9 +114,31 @@ struct ValuesPreset {
     std::vector<float> values;
 };
 
+/// A multiplier of the document the page's tool bar edits in stops (EV: the value is 2^EV), such
+/// as a light painting's exposure; one undo step per stepping or typing.
+struct StopsField {
+    std::string pointer;  // "/exposure"
+    QString label;
+    QString tip;
+    double defaultValue = 1.0;  // where the file has none
+};
+
+/// A picture a mode draws under the items (light painting's captured light positions), shown or
+/// hidden from the page's tool bar. `draw` paints in widget coordinates through imageToWidget
+/// (image pixels → widget); it runs on every repaint, so it keeps what is slow to make.
+struct OverlayLayer {
+    QString id;     // "lights"
+    QString label;  // "Light positions"
+    QString tip;
+    bool shownByDefault = true;
+    std::function<void(QPainter& painter, const QTransform& imageToWidget, const LoadedDocument& doc)> draw;
+};
+
 struct EditorSpec {
     /// The studio page documents of this mode open on, when it is not the mode's own ("" → own).
     QString page;
+    std::vector<StopsField> stopsFields;
+    std::vector<OverlayLayer> overlays;
     /// Presets the inspector's bar graphs offer (values in [0, 1]) for a count of bars.
     std::function<std::vector<ValuesPreset>(int count)> valuesPresets;
     std::vector<ItemKind> kinds;

@@ -38,6 +38,7 @@ QColor swatchOf(const json& rgb) {
 ToolOptionsBar::ToolOptionsBar(ViewportTools* tools, QWidget* parent) : QWidget(parent), m_tools(tools) {
     m_layout = new QHBoxLayout(this);
     m_layout->setContentsMargins(6, 0, 6, 0);
+    m_layout->setSpacing(4);
     connect(tools, &ViewportTools::toolChanged, this, &ToolOptionsBar::rebuild);
     rebuild();
 }
@@ -83,6 +84,7 @@ void ToolOptionsBar::rebuild() {
             box->setDecimals(f.value("decimals", 2));
             box->setSingleStep(number(f.value("step", json()), 0.1));
             box->setValue(number(v, 0));
+            box->setMaximumWidth(80);
             connect(box, &QDoubleSpinBox::valueChanged, this, [this, key](double x) { m_tools->setOption(key, x); });
             editor = box;
         }

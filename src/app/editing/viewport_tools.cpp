@@ -109,6 +109,19 @@ QString ViewportTools::hint() const {
     return {};
 }
 
+bool ViewportTools::overlayShown(const QString& id) const {
+    if (auto it = m_overlayShown.find(id); it != m_overlayShown.end()) return it.value();
+    if (const EditorSpec* spec = m_session->spec())
+        for (const OverlayLayer& o : spec->overlays)
+            if (o.id == id) return o.shownByDefault;
+    return false;
+}
+
+void ViewportTools::setOverlayShown(const QString& id, bool on) {
+    m_overlayShown[id] = on;
+    m_viewport->update();
+}
+
 json ViewportTools::options() const {
     const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
     json values = json::object();
@@ -652,6 +665,15 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
             else p.drawPolyline(QPolygonF(QList<QPointF>(s.begin(), s.end())));
         }
     };
+    if (spec && !spec->overlays.empty()) {
+        const LoadedDocument doc = m_session->project()->loaded();
+        for (const OverlayLayer& o : spec->overlays)
+            if (o.draw && overlayShown(o.id)) {
+                p.save();
+                o.draw(p, t, doc);
+                p.restore();
+            }
+    }
     if (spec) {
         int kindIndex = 0;
         for (const ItemKind& k : spec->kinds) {

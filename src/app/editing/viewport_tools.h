@@ -44,6 +44,9 @@ public:
     /// The tools this page offers: select and hand always, the creating ones the spec binds.
     QList<ToolId> availableTools() const;
     bool setTool(ToolId t);
+    /// Whether a mode's overlay layer (EditorSpec::overlays) is drawn; each starts as it says.
+    bool overlayShown(const QString& id) const;
+    void setOverlayShown(const QString& id, bool on);
     /// The active tool's option values ({key: value}, each from its binding's default until set).
     nlohmann::json options() const;
     void setOption(const std::string& key, const nlohmann::json& value);
@@ -133,6 +136,7 @@ private:
     std::vector<double> m_times;          // brush: seconds from the press to each point
     QElapsedTimer m_gestureClock;
     std::map<int, nlohmann::json> m_options;  // per tool: the values the user set
+    QHash<QString, bool> m_overlayShown;      // set by the user; else the layer's default
     std::vector<int> m_curved;            // pen: points placed with a drag
     bool m_polygonByClicks = false;       // lasso with Alt: click by click
     QPointF m_pressWidget, m_pressImage, m_lastImage;

@@ -4,8 +4,17 @@
 // [x, y, w, h]. The tool options give a new stroke its light: colour, intensity per light,
 // visible thickness, spacing and trail; the brush's speed mode records when the pointer passed
 // each point, so the slow parts are brighter, as in a real exposure.
+#include <QPainter>
+#include <QPainterPath>
+
+#include <cmath>
+#include <optional>
+
+#include <glm/geometric.hpp>
+
 #include "app/editing/edit_model.h"
 #include "app/editors/editors.h"
+#include "lightpaint/coverage.h"
 
 namespace tl::app::editors {
 
@@ -61,6 +70,70 @@ json strokeOf(const Gesture& g) {
     return s;
 }
 
+/// The capture's coverage for the overlay, looked up again when the capture's fields change, and
+/// at every repaint while it is not prepared yet (a few file checks; the page repaints when the
+/// preparation's preview arrives).
+const lightpaint::CaptureCoverage* coverageFor(const LoadedDocument& doc) {
+    struct Cached {
+        std::string key;
+        std::optional<lightpaint::CaptureCoverage> coverage;
+    };
+    static Cached cached;
+    const std::string key = doc.path + "\n" + doc.root.value("capture", json()).dump();
+    if (key != cached.key || !cached.coverage) {
+        cached.key = key;
+        cached.coverage.reset();
+        if (auto bundle = lightpaint::preparedCapture(doc)) cached.coverage = lightpaint::captureCoverage(**bundle);
+    }
+    return cached.coverage ? &*cached.coverage : nullptr;
+}
+
+/// Every captured light (orange: the person on the left, cyan: on the right), the covered
+/// region's outline, and the parts of strokes outside it hatched: their light is extrapolated.
+void drawLightPositions(QPainter& p, const QTransform& t, const LoadedDocument& doc) {
+    const lightpaint::CaptureCoverage* c = coverageFor(doc);
+    if (!c) return;
+    p.setRenderHint(QPainter::Antialiasing);
+    if (c->hull.size() >= 3) {
+        QPolygonF hull;
+        for (const glm::vec2& q : c->hull) hull << t.map(QPointF(q.x, q.y));
+        p.setBrush(QColor(255, 255, 255, 18));
+        p.setPen(QPen(QColor(255, 255, 255, 150), 1.0, Qt::DashLine));
+        p.drawPolygon(hull);
+    }
+    p.setPen(Qt::NoPen);
+    for (std::size_t i = 0; i < c->positions.size(); ++i) {
+        p.setBrush(c->person[i] == lightpaint::Side::Left ? QColor(255, 150, 40, 200) : QColor(60, 200, 255, 200));
+        p.drawEllipse(t.map(QPointF(c->positions[i].x, c->positions[i].y)), 2.0, 2.0);
+    }
+    // A hatched band over the runs of each stroke outside the covered region (checked every 2 px).
+    QPen hatch(QBrush(QColor(255, 70, 70, 220), Qt::BDiagPattern), 9.0, Qt::SolidLine, Qt::FlatCap, Qt::RoundJoin);
+    p.setBrush(Qt::NoBrush);
+    p.setPen(hatch);
+    for (const json& s : doc.root.value("strokes", json::array())) {
+        const json pts = s.is_object() ? s.value("points", json::array()) : json::array();
+        QPainterPath outside;
+        bool open = false;
+        for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+            const glm::vec2 a(pts[i].value("x", 0.0f), pts[i].value("y", 0.0f));
+            const glm::vec2 b(pts[i + 1].value("x", 0.0f), pts[i + 1].value("y", 0.0f));
+            const int steps = std::max(1, int(std::ceil(glm::distance(a, b) / 2.0f)));
+            for (int k = 0; k <= steps; ++k) {
+                const glm::vec2 q = a + (b - a) * (float(k) / float(steps));
+                const QPointF w = t.map(QPointF(q.x, q.y));
+                if (!c->inside(q)) {
+                    if (!open) outside.moveTo(w);
+                    else outside.lineTo(w);
+                    open = true;
+                } else {
+                    open = false;
+                }
+            }
+        }
+        p.drawPath(outside);
+    }
+}
+
 }  // namespace
 
 void registerLightpaintEditor() {
@@ -77,6 +150,12 @@ void registerLightpaintEditor() {
     brush.live = true;  // lit as it is drawn
     brush.options = strokeOptions(true);
     spec.tools = {pen, brush};
+    spec.stopsFields = {{"/exposure", "Exposure", "The painting's exposure: the ambient image and every light", 1.0},
+                        {"/ambient", "Ambient", "The ambient image's weight, in frames of ambient exposure", 1.0}};
+    spec.overlays = {{"lights", "Light positions",
+                      "Where the light was in the capture (orange: the person on the left, cyan: on the right), the "
+                      "region it covers, and stroke parts outside it hatched (their light is extrapolated)",
+                      true, drawLightPositions}};
     registerEditorSpec("lightpaint", spec);
 }
 
