@@ -1,8 +1,11 @@
 // Light painting (docs/lightpaint.md): capture preparation per frame at 960x540 and 1920x1080
 // (the dissertation's Matlab: 5 s and 20 s per frame; targets here ≤ 0.5 s and ≤ 2 s), adding a
 // 200-sample stroke and redisplaying at 960x540 (target ≤ 30 ms on the CPU), a full re-render of
-// a 5000-sample painting, and the peak resident memory of preparing 10 s and 30 s 1080p captures
-// (each in a child process, getrusage RUSAGE_CHILDREN maxrss; it must not grow with the length).
+// a 5000-sample painting, the studio's incremental preview during a recorded brush drag and when
+// one control point of a 20-stroke painting moves (targets: median ≤ 16 ms, 95th percentile
+// ≤ 33 ms per pointer event; ≤ 100 ms per control-point edit), and the peak resident memory of
+// preparing 10 s and 30 s 1080p captures (each in a child process, getrusage RUSAGE_CHILDREN
+// maxrss; it must not grow with the length).
 //
 //   build-X/bench/lightpaint_bench [--benchmark_filter=...]
 //   TL_LIGHTPAINT_PEAK_SECONDS="10,30" (default) sets the capture lengths of the memory runs.
@@ -12,7 +15,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <cstdlib>
@@ -20,6 +25,8 @@
 #include <sstream>
 #include <string>
 
+#include "core/document/document.h"
+#include "lightpaint/preview.h"
 #include "lightpaint/render.h"
 #include "lightpaint/sample_capture.h"
 #include "lightpaint/strokes.h"
@@ -167,6 +174,96 @@ void BM_FullRerender5000Samples960(benchmark::State& state) {
     state.counters["samples"] = static_cast<double>(n);
 }
 BENCHMARK(BM_FullRerender5000Samples960)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+/// A light painting document on the 960x540 bundle with `strokes` (JSON), as the studio hands it
+/// to its preview: the project's path and its root.
+LoadedDocument paintingOn960(const nlohmann::json& strokes) {
+    static const bool made = relighter960(true) != nullptr;  // makes the bundle, once
+    if (!made) return {};
+    static const std::string project = (benchDir() / "painting.json").string();
+    nlohmann::json root = {{"capture", {{"bundle", (benchDir() / "bundle960").string()}}}, {"strokes", strokes}};
+    if (!fs::exists(project) && !saveDocument(project, "lightpaint", root).ok()) std::fprintf(stderr, "could not save\n");
+    auto doc = loadDocument(project);
+    if (!doc) return {};
+    doc->root = root;
+    doc->root["timelight"] = 1;
+    doc->root["mode"] = "lightpaint";
+    return *doc;
+}
+
+nlohmann::json pointJson(float x, float y) { return {{"x", x}, {"y", y}, {"intensity", 0.05}, {"thickness", 3}}; }
+
+double percentile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+/// The page's preview path for a brush drag: a 2-second freehand drag (120 pointer events at
+/// 60 Hz, 5 px apart, over a painting of 20 strokes), each event's document (the strokes and the
+/// stroke so far) through LightpaintPreview::update to the composed image B shows. Reports the
+/// median and 95th percentile per event (the studio's texture upload and paint come on top).
+void BM_PreviewBrushDrag960(benchmark::State& state) {
+    nlohmann::json strokes = nlohmann::json::array();
+    for (int k = 0; k < 20; ++k) {
+        nlohmann::json pts = nlohmann::json::array();
+        for (int i = 0; i <= 4; ++i) pts.push_back(pointJson(100.0f + 180.0f * i, 60.0f + 20.0f * k + 15.0f * std::sin(float(k + i))));
+        strokes.push_back({{"kind", "spline"}, {"points", pts}});
+    }
+    std::vector<double> perEvent;
+    for (auto _ : state) {
+        LightpaintPreview preview;
+        SilentProgress progress;
+        RenderOptions o;
+        o.gpu = "none";
+        o.quiet = true;
+        if (!preview.update(paintingOn960(strokes), o, progress).ok()) { state.SkipWithError("first update failed"); return; }
+        nlohmann::json drag = nlohmann::json::array();
+        for (int e = 0; e < 120; ++e) {
+            drag.push_back(pointJson(120.0f + 5.0f * e, 270.0f + 60.0f * std::sin(e / 12.0f)));
+            if (drag.size() < 2) continue;
+            nlohmann::json all = strokes;
+            all.push_back({{"kind", "polyline"}, {"points", drag}});
+            const auto t0 = std::chrono::steady_clock::now();
+            auto img = preview.update(paintingOn960(all), o, progress);
+            perEvent.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+            if (!img) { state.SkipWithError("update failed"); return; }
+            benchmark::DoNotOptimize(img->view().data());
+        }
+    }
+    state.counters["median_ms"] = percentile(perEvent, 0.5);
+    state.counters["p95_ms"] = percentile(perEvent, 0.95);
+    state.counters["events"] = static_cast<double>(perEvent.size());
+}
+BENCHMARK(BM_PreviewBrushDrag960)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+/// Moving one control point of a 20-stroke painting, through the preview (the stroke changes
+/// from its first light that moves; the rest is kept).
+void BM_PreviewMoveAControlPoint960(benchmark::State& state) {
+    auto strokesWith = [](float dy) {
+        nlohmann::json strokes = nlohmann::json::array();
+        for (int k = 0; k < 20; ++k) {
+            nlohmann::json pts = nlohmann::json::array();
+            for (int i = 0; i <= 4; ++i)
+                pts.push_back(pointJson(100.0f + 180.0f * i, 60.0f + 20.0f * k + (k == 10 && i == 2 ? dy : 0.0f)));
+            strokes.push_back({{"kind", "spline"}, {"points", pts}});
+        }
+        return strokes;
+    };
+    LightpaintPreview preview;
+    SilentProgress progress;
+    RenderOptions o;
+    o.gpu = "none";
+    o.quiet = true;
+    if (!preview.update(paintingOn960(strokesWith(0)), o, progress).ok()) { state.SkipWithError("first update failed"); return; }
+    float dy = 0;
+    for (auto _ : state) {
+        dy = dy == 0 ? 12.0f : 0.0f;
+        auto img = preview.update(paintingOn960(strokesWith(dy)), o, progress);
+        if (!img) { state.SkipWithError("update failed"); return; }
+        benchmark::DoNotOptimize(img->view().data());
+    }
+}
+BENCHMARK(BM_PreviewMoveAControlPoint960)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 /// Peak RSS (MiB) of preparing a 1080p capture of `seconds` at 30 fps, in a child process.
 double peakPrepareMiB(int seconds) {
