@@ -161,7 +161,10 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     m_readout->setObjectName("pixelReadout");
     m_hint = new QLabel;
     m_hint->setObjectName("toolHint");
+    // A long hint is cut at the footer's width (the tool tip has it whole), never widening the window.
+    m_hint->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     m_hint->setText(m_tools->hint());
+    m_hint->setToolTip(m_tools->hint());
     footerRow->addWidget(m_hint, 3);
     footerRow->addWidget(m_readout, 2);
     auto* zoomLabel = new QLabel;
@@ -180,7 +183,10 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     connect(m_timeline, &Timeline::playingChanged, this, [this](bool playing) {
         if (playing) m_droppedPreviewFrames = 0;
     });
-    connect(m_tools, &editing::ViewportTools::hintChanged, m_hint, &QLabel::setText);
+    connect(m_tools, &editing::ViewportTools::hintChanged, m_hint, [this](const QString& hint) {
+        m_hint->setText(hint);
+        m_hint->setToolTip(hint);
+    });
     // A live tool's item is previewed as it is drawn (light under the brush).
     connect(m_tools, &editing::ViewportTools::liveItemChanged, this, [this] {
         if (canRender()) schedulePreview();

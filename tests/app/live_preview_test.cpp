@@ -15,6 +15,8 @@
 #include <filesystem>
 #include <optional>
 
+#include "app/editing/edit_session.h"
+#include "app/editing/inspector.h"
 #include "app/editing/viewport_tools.h"
 #include "app/project.h"
 #include "app/project_view.h"
@@ -84,12 +86,12 @@ void brushStroke(Viewport* vp, QPointF from, QPointF to) {
 
 /// A light painting on a small synthetic capture (160x90), saved in `dir`, open in the studio
 /// with its capture prepared and its first preview shown; null when that failed.
-ProjectView* openPainting(const test::ScratchDir& dir, test::Studio& studio) {
+ProjectView* openPainting(const test::ScratchDir& dir, test::Studio& studio, float lightHeightPx = 60.0f) {
     lightpaint::SampleCaptureParams cp;
     cp.width = 160;
     cp.height = 90;
     cp.passFrames = 30;
-    cp.heightPx = 60.0f;
+    cp.heightPx = lightHeightPx;  // the light's distance from the wall: how far each light reaches
     EXPECT_TRUE(lightpaint::writeSampleCapture(cp, dir.file("capture.mkv")).ok());
     EXPECT_TRUE(saveDocument(dir.file("painting.json"), "lightpaint",
                              {{"capture", {{"videos", {{{"path", "capture.mkv"}}}},
@@ -386,6 +388,52 @@ TEST(LivePreview, TheLightPositionsOverlayShowsTheCaptureAndHatchesStrokesOutsid
     QTest::qWait(50);
     EXPECT_EQ(hatchedPixels(), 0);
     EXPECT_NE(pixelsAt({light.x, light.y}), on) << "the light's dot goes with the overlay";
+}
+
+TEST(LivePreview, AControlPointsIntensityInTheInspectorChangesTheLightNearIt) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    test::Studio studio;
+    ProjectView* view = openPainting(dir, studio, 15.0f);  // a light close to the wall lights near it
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+    QTest::keyClick(vp, Qt::Key_B);
+    std::vector<QPointF> path;
+    for (int i = 0; i < 5; ++i) path.push_back(QPointF(test::spot(vp, {10.0 + 35 * i, 45}).widget));
+    test::drag(vp, path);
+    test::settlePreview(view);
+    ASSERT_EQ(view->project()->root()["strokes"][0]["points"].size(), 5u);
+    FramePtr before = vp->image(Viewport::B);
+    ASSERT_TRUE(before);
+    // Select the stroke, then its middle control point, as a user clicks them.
+    QTest::keyClick(vp, Qt::Key_V);
+    QTest::mouseClick(vp, Qt::LeftButton, {}, test::spot(vp, {27, 45}).widget);
+    QTest::qWait(30);
+    ASSERT_EQ(view->session()->selection().size(), 1);
+    QTest::mouseClick(vp, Qt::LeftButton, {}, test::spot(vp, {80, 45}).widget);
+    QTest::qWait(60);
+    ASSERT_EQ(view->session()->selectedPoint(), 2);
+    QWidget* editor = view->inspector()->editorFor("/strokes/0/points/2/intensity");
+    ASSERT_NE(editor, nullptr) << "the inspector shows the selected point's fields";
+    auto* box = editor->findChild<QDoubleSpinBox*>();
+    if (!box) box = qobject_cast<QDoubleSpinBox*>(editor);
+    ASSERT_NE(box, nullptr);
+    box->selectAll();
+    QTest::keyClicks(box, "1");
+    QTest::keyClick(box, Qt::Key_Return);
+    test::settlePreview(view);
+    EXPECT_DOUBLE_EQ(view->project()->root()["strokes"][0]["points"][2]["intensity"].get<double>(), 1.0);
+    EXPECT_DOUBLE_EQ(view->project()->root()["strokes"][0]["points"][0]["intensity"].get<double>(), 0.2);
+    FramePtr after = vp->image(Viewport::B);
+    ASSERT_TRUE(after);
+    auto gain = [&](QRect r) { return lightIn(after, r) / lightIn(before, r) - 1.0; };
+    const double near = gain(QRect(70, 55, 20, 15)), far = gain(QRect(2, 55, 12, 15));
+    EXPECT_GT(near, 0.2) << "brighter where the point is";
+    // Measured 113 % and 42 %: the light between points 1 and 3 follows point 2, the rest does not.
+    EXPECT_GT(near, 2 * far) << "near " << near << ", far " << far;
+    std::printf("light gained near the point %.0f %%, near the stroke's start %.0f %%\n", near * 100, far * 100);
+    EXPECT_LE(studio.window->width(), 1280) << "no panel or hint widens the window";
+    view->grab().save(QString::fromStdString((test::artifactDir() / "studio-lightpaint-point.png").string()));
 }
 
 }  // namespace tl

@@ -166,6 +166,7 @@ ItemKind pointObjectListKind(QString id, QString title, std::string pointer, std
     k.id = std::move(id);
     k.title = std::move(title);
     k.pointer = std::move(pointer);
+    k.pointObjectsKey = pointsKey;
     k.geometry = [pointsKey](const json& item, double) {
         Geometry g;
         if (item.is_object()) g.points = pointsFromJson(item.value(pointsKey, json::array()));

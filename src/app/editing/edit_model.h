@@ -83,6 +83,9 @@ struct ItemKind {
     bool single = false;               // true: `pointer` is one item (absent: none yet)
     bool ordered = true;               // list order matters (the outliner offers reordering)
     std::string nameKey;               // field holding the item's name ("id"); "" → "Scribble 3"
+    /// The item's list of point objects ({x, y, colour...}), whose fields the inspector shows for
+    /// a selected control point; "" when its points are bare [x, y].
+    std::string pointObjectsKey;
     std::optional<KeyedProperty> keyed;
     std::function<Geometry(const nlohmann::json& item, double frame)> geometry;
     /// Write a moved or reshaped geometry back (at `frame`: a keyed item sets that key).

@@ -191,6 +191,18 @@ void Inspector::rebuild() {
                 }
             }
             heading = "<b>" + m_session->name(r).toHtmlEscaped() + "</b>";
+            const int point = m_session->selectedPoint();
+            const std::string pointPointer = m_base + "/" + k->pointObjectsKey + "/" + std::to_string(point);
+            if (!k->pointObjectsKey.empty() && point >= 0 && m_project->value(pointPointer).is_object()) {
+                // A selected control point: its own fields (colour, intensity... between points
+                // the engine interpolates them).
+                const json pointFields = schemaFieldsAt(m_schema, pointPointer);
+                if (pointFields.is_array()) {
+                    m_base = pointPointer;
+                    fields = pointFields;
+                    heading += QString(" · point %1").arg(point + 1);
+                }
+            }
         }
     } else if (m_session && m_session->selection().size() > 1) {
         heading = QString("<b>%1 items</b> selected").arg(m_session->selection().size());
