@@ -423,7 +423,7 @@ TEST(LivePreview, AControlPointsIntensityInTheInspectorChangesTheLightNearIt) {
     QTest::keyClick(box, Qt::Key_Return);
     test::settlePreview(view);
     EXPECT_DOUBLE_EQ(view->project()->root()["strokes"][0]["points"][2]["intensity"].get<double>(), 1.0);
-    EXPECT_DOUBLE_EQ(view->project()->root()["strokes"][0]["points"][0]["intensity"].get<double>(), 0.2);
+    EXPECT_DOUBLE_EQ(view->project()->root()["strokes"][0]["points"][0]["intensity"].get<double>(), 0.02);
     FramePtr after = vp->image(Viewport::B);
     ASSERT_TRUE(after);
     auto gain = [&](QRect r) { return lightIn(after, r) / lightIn(before, r) - 1.0; };

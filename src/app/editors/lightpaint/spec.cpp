@@ -28,7 +28,7 @@ json strokeOptions(bool speed) {
     json o = json::array({
         {{"key", "color"}, {"label", "Colour"}, {"kind", "color"}, {"default", {1.0, 1.0, 1.0}},
          {"description", "Tint of the captured light (linear RGB)"}},
-        {{"key", "intensity"}, {"label", "Intensity"}, {"kind", "number"}, {"default", 0.2}, {"min", 0.0}, {"max", 100.0},
+        {{"key", "intensity"}, {"label", "Intensity"}, {"kind", "number"}, {"default", 0.02}, {"min", 0.0}, {"max", 100.0},
          {"step", 0.05}, {"decimals", 3},
          {"description", "Light per sample, in frames of the capture's exposure (a light every spacing px)"}},
         {{"key", "thickness"}, {"label", "Thickness"}, {"kind", "number"}, {"default", 3.0}, {"min", 0.0}, {"max", 500.0},
