@@ -86,13 +86,14 @@ int renderCommand(const Args& args) {
         for (const ModeInfo* m : registeredModes()) known += (known.empty() ? "" : ", ") + m->name;
         return fail(doc->at("/mode").error("is \"" + doc->mode + "\", which this timelight cannot render (it knows: " + known + ")."));
     }
+    if (Status spare = checkOutputSparesInputs(*doc, output); !spare) return fail(spare.error());
     TerminalProgress progress(!options.quiet);
     InterruptGuard guard(progress);
     Status s = mode->render(RenderJob{*doc, output, options}, progress);
     if (!s) {
         if (s.error().kind == ErrorKind::Cancelled) {
             std::fprintf(stderr, "\ntimelight: interrupted; %s was not written.\n", output.c_str());
-            return 130;
+            return InterruptGuard::exitStatus();
         }
         return fail(s.error());
     }

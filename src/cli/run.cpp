@@ -1,4 +1,6 @@
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <string>
 
 #include "cli/commands.h"
@@ -92,7 +94,7 @@ int modeCommand(const ModeInfo& mode, const Args& args) {
         if (s.error().kind == ErrorKind::Usage) return usage(full, s.error().message);
         if (s.error().kind == ErrorKind::Cancelled) {
             std::fprintf(stderr, "\ntimelight %s: interrupted; nothing was left half-written.\n", full.c_str());
-            return 130;
+            return InterruptGuard::exitStatus();
         }
         return fail(s.error());
     }
@@ -104,7 +106,8 @@ bool looksLikeFile(const std::string& arg) {
 }
 }  // namespace
 
-int run(int argc, char** argv, const StudioEntry* studio) {
+namespace {
+int dispatch(int argc, char** argv, const StudioEntry* studio) {
     if (argc < 2) return openStudio(studio, {});
     std::string cmd = argv[1];
     Args rest(argv + 2, argv + argc);
@@ -122,6 +125,22 @@ int run(int argc, char** argv, const StudioEntry* studio) {
     if (cmd[0] != '-' && looksLikeFile(cmd)) return openStudio(studio, Args(argv + 1, argv + argc));
     std::fprintf(stderr, "timelight: unknown command '%s' (see timelight --help)\n", cmd.c_str());
     return 2;
+}
+}  // namespace
+
+int run(int argc, char** argv, const StudioEntry* studio) {
+    // Errors are values inside timelight; an exception reaching here is a bug or an exhausted
+    // resource, and gets the one line and exit status of an internal failure, never an abort.
+    try {
+        return dispatch(argc, argv, studio);
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "timelight: out of memory.\n");
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "timelight: internal error (%s).\n", e.what());
+    } catch (...) {
+        std::fprintf(stderr, "timelight: internal error (an unknown exception).\n");
+    }
+    return 3;
 }
 
 }  // namespace tl::cli

@@ -39,24 +39,29 @@ void TerminalProgress::show(const std::string& stage, double fraction) {
 
 namespace {
 std::atomic<Progress*> g_guarded{nullptr};
-std::atomic<bool> g_interrupted{false};
-void onInterrupt(int) {
-    g_interrupted.store(true);
+std::atomic<int> g_signal{0};
+void onInterrupt(int sig) {
+    int none = 0;
+    g_signal.compare_exchange_strong(none, sig);
     if (Progress* p = g_guarded.load()) p->cancel();
 }
 }  // namespace
 
 InterruptGuard::InterruptGuard(Progress& progress) {
-    g_interrupted.store(false);
+    g_signal.store(0);
     g_guarded.store(&progress);
     std::signal(SIGINT, onInterrupt);
+    std::signal(SIGTERM, onInterrupt);
 }
 
 InterruptGuard::~InterruptGuard() {
     std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     g_guarded.store(nullptr);
 }
 
-bool InterruptGuard::interrupted() { return g_interrupted.load(); }
+bool InterruptGuard::interrupted() { return g_signal.load() != 0; }
+
+int InterruptGuard::exitStatus() { return g_signal.load() == SIGTERM ? 128 + SIGTERM : 130; }
 
 }  // namespace tl

@@ -45,13 +45,17 @@ private:
     std::chrono::steady_clock::time_point m_lastDraw{};
 };
 
-/// Route SIGINT (Ctrl+C) to progress.cancel() for the lifetime of this object.
+/// Route SIGINT (Ctrl+C) and SIGTERM (kill, a render farm stopping a job) to progress.cancel()
+/// for the lifetime of this object: the work stops at its next step and removes its temporaries.
 class InterruptGuard {
 public:
     explicit InterruptGuard(Progress& progress);
     ~InterruptGuard();
     /// True when an interrupt arrived while the guard was alive.
     static bool interrupted();
+    /// The exit status for the signal that arrived: 130 for SIGINT, 143 for SIGTERM (128 + signal
+    /// number, as a shell reports a process the signal ended).
+    static int exitStatus();
 };
 
 }  // namespace tl

@@ -43,8 +43,8 @@ struct ControlPoint {
 
 template <class V, FieldsOf<ControlPoint> Self>
 void visitFields(V& v, Self& p) {
-    v.required("x", p.x, "Position x (px)");
-    v.required("y", p.y, "Position y (px)");
+    v.required("x", p.x, Range{-1e5f, 1e5f}, "Position x (px)");
+    v.required("y", p.y, Range{-1e5f, 1e5f}, "Position y (px)");
     v.field("color", p.color, Range{0.0f, 1000.0f}, "Tint (linear RGB)");
     v.field("intensity", p.intensity, Range{0.0f, 10000.0f}, "Light per sample, in frames of exposure");
     v.field("thickness", p.thickness, Range{0.0f, 500.0f}, "Visible trail width (px)");

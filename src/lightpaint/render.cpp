@@ -5,6 +5,7 @@
 
 #include "core/cache/disk_cache.h"
 #include "core/io/frame_sink.h"
+#include "core/io/regular_file.h"
 #include "core/io/frame_source.h"
 #include "core/parallel.h"
 #include "gpu/select.h"
@@ -68,8 +69,8 @@ Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, c
     }
     const std::vector<std::string> videos = videoPaths(doc, d);
     for (std::size_t i = 0; i < videos.size(); ++i)
-        if (!fs::exists(videos[i]))
-            return doc.at("/capture/videos/" + std::to_string(i) + "/path").error("names " + quoted(videos[i]) + ", which does not exist.");
+        if (Status s = checkRegularFile(videos[i]); !s)
+            return doc.at("/capture/videos/" + std::to_string(i) + "/path").error("names a file that cannot be read: " + s.error().message);
     const PrepareParams params = paramsFor(d);
     const CacheKey key = captureCacheKey(doc, d);
     const fs::path cache = documentCacheFolder(doc);
@@ -208,8 +209,8 @@ Expected<std::vector<std::vector<LightSample>>> staticSamples(const LoadedDocume
     }
     for (std::size_t i = 0; i < d.drawings.size(); ++i) {
         const std::string path = doc.resolve(d.drawings[i].path);
-        if (!fs::exists(path))
-            return doc.at("/drawings/" + std::to_string(i) + "/path").error("names " + quoted(path) + ", which does not exist.");
+        if (Status s = checkRegularFile(path); !s)
+            return doc.at("/drawings/" + std::to_string(i) + "/path").error("names a file that cannot be read: " + s.error().message);
         auto v = sampleDrawing(d.drawings[i], path, w, h, trail);
         if (!v) return v.error();
         all.push_back(std::move(*v));  // thickness 0: no trail of its own (the drawing is its image)
@@ -321,7 +322,7 @@ Status prepareCommand(const std::vector<std::string>& args, Progress& progress) 
     if (videos.empty()) return Error::usage("give at least one capture video.");
     if (out.empty()) return Error::usage("-o CAPTURE_DIR is required.");
     for (const std::string& v : videos)
-        if (!fs::exists(v)) return Error::badInput(quoted(v) + " does not exist.");
+        if (Status s = checkRegularFile(v); !s) return s;
     return exportCapture(videos, p, out, progress);
 }
 

@@ -227,6 +227,14 @@ void visitFields(V& v, Self& d) {
 /// something defines the layers (a rectangle or masks) when objects exist.
 Expected<MotionBlurDocument> readMotionBlurDocument(const LoadedDocument& doc);
 
+/// Every coordinate of the document against the photo it annotates (width × height): points and
+/// rectangle corners lie within the photo and a margin of one photo size on each side (x from −w
+/// to 2w, y from −h to 2h: an object may move in from outside the frame), motion vectors are at
+/// most 3w × 3h (what two such points can span). The work of a blur grows with its length, so
+/// a stray point (y = 468118 on a 1000-pixel photo) is refused here, naming it, rather than
+/// rendering for hours.
+Status checkCoordinatesInPhoto(const MotionBlurDocument& d, int width, int height, const JsonLocation& root);
+
 /// Points of a [[x, y], ...] list.
 std::vector<glm::vec2> toPoints(const std::vector<std::vector<float>>& list);
 inline glm::vec2 toPoint(const std::vector<float>& p) { return {p[0], p[1]}; }

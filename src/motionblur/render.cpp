@@ -383,6 +383,7 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
         if (photo->type() == PixelType::U8 || photo->type() == PixelType::U16) rgb = convert(rgb.view(), photo->type());
     }
     ConstImageView pv = rgb.empty() ? photo->view() : rgb.view();
+    if (Status s = checkCoordinatesInPhoto(d, pv.width(), pv.height(), job.document.at()); !s) return s;
     Image finite = finiteCopy(pv);
     if (!finite.empty()) pv = finite.view();
     std::array<Image, 4> masks;

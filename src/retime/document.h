@@ -32,7 +32,7 @@ struct Stroke {
 };
 template <class V, FieldsOf<Stroke> Self>
 void visitFields(V& v, Self& s) {
-    v.required("points", s.points, "Polyline [[x, y], ...] in px");
+    v.required("points", s.points, Range{-1e5f, 1e5f}, "Polyline [[x, y], ...] in px");
     v.field("width", s.width, Range{0.5f, 1000.f}, "Brush width (px)");
     v.field("erase", s.erase, "Background scribble / remove from the mask");
 }
@@ -46,7 +46,7 @@ struct Correction {
 };
 template <class V, FieldsOf<Correction> Self>
 void visitFields(V& v, Self& c) {
-    v.required("frame", c.frame, "Input frame the stroke corrects");
+    v.required("frame", c.frame, Range{0, 100000000}, "Input frame the stroke corrects");
     v.required("stroke", c.stroke, "The brush stroke");
     v.field("feed_back", c.feedBack, "Propagate the corrected mask to the following frames");
 }
@@ -58,8 +58,8 @@ struct LassoKey {
 };
 template <class V, FieldsOf<LassoKey> Self>
 void visitFields(V& v, Self& k) {
-    v.required("frame", k.frame, "Input frame of this key");
-    v.required("points", k.points, "Polygon [[x, y], ...] (px); every key has the same point count");
+    v.required("frame", k.frame, Range{0, 100000000}, "Input frame of this key");
+    v.required("points", k.points, Range{-1e5f, 1e5f}, "Polygon [[x, y], ...] (px); every key has the same point count");
 }
 
 /// A keyframed lasso: between its first and last key the polygon is interpolated point by point
@@ -84,7 +84,7 @@ struct ShiftKey {
 };
 template <class V, FieldsOf<ShiftKey> Self>
 void visitFields(V& v, Self& k) {
-    v.required("t", k.t, "Output frame");
+    v.required("t", k.t, Range{-1e9, 1e9}, "Output frame");
     v.field("x", k.x, Range{-1e5f, 1e5f}, "Horizontal shift (px, right positive)");
     v.field("y", k.y, Range{-1e5f, 1e5f}, "Vertical shift (px, down positive)");
 }
@@ -160,9 +160,9 @@ struct Anchor {
 };
 template <class V, FieldsOf<Anchor> Self>
 void visitFields(V& v, Self& a) {
-    v.required("dst", a.dst, "Destination [x, y] (px) in the annotated frame");
-    v.required("src", a.src, "Source [x, y] (px)");
-    v.required("src_frame", a.srcFrame, "Source input frame");
+    v.required("dst", a.dst, Range{-1e5f, 1e5f}, "Destination [x, y] (px) in the annotated frame");
+    v.required("src", a.src, Range{-1e5f, 1e5f}, "Source [x, y] (px)");
+    v.required("src_frame", a.srcFrame, Range{0, 100000000}, "Source input frame");
 }
 
 /// A reconstruction tool (5.3.3) annotated on `frame` and applied to frames [frame, last].
@@ -189,7 +189,7 @@ void visitFields(V& v, Self& f) {
              "Reconstruction tool");
     v.field("frame", f.frame, Range{0, 100000000}, "Output frame the tool is annotated on");
     v.field("last", f.last, Range{0, 100000000}, "Last output frame it is propagated to");
-    v.field("region", f.region, "Lasso of the area to fill (empty: every mismatch)");
+    v.field("region", f.region, Range{-1e5f, 1e5f}, "Lasso of the area to fill (empty: every mismatch)");
     v.field("region_keys", f.regionKeys, "Keyframed region for propagation \"lasso\"");
     v.field("src_frame", f.srcFrame, Range{0, 100000000}, "Patch: source input frame");
     v.field("offset", f.offset, Range{-1e5f, 1e5f}, "Patch: source offset [dx, dy] (px)");

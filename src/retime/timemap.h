@@ -29,7 +29,7 @@ struct TimeKey {
 
 template <class V, FieldsOf<TimeKey> Self>
 void visitFields(V& v, Self& k) {
-    v.required("t", k.t, "Output frame where this segment starts");
+    v.required("t", k.t, Range{-1e9, 1e9}, "Output frame where this segment starts");
     v.field("shift", k.shift, Range{-1e7, 1e7}, "Time shift delta (frames)");
     v.field("speed", k.speed, Range{-1000.0, 1000.0}, "Playback speed rho (1: normal, 0: frozen)");
 }

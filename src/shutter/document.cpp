@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "core/geometry/polyline.h"
 #include "shutter/presets.h"
@@ -23,10 +24,10 @@ Status normalizeRadii(nlohmann::json& j, const JsonLocation& at) {
             JsonLocation here = at.child("shutters").child(i).child("annotations").child(k).child("influence_radius");
             if (r.is_string()) {
                 if (r.get<std::string>() != "infinite")
-                    return here.error("is " + r.dump() + "; expected a fraction of the frame diagonal (0 to 100) or \"infinite\".");
+                    return here.error("is " + jsonExcerpt(r) + "; expected a fraction of the frame diagonal (0 to 100) or \"infinite\".");
                 r = kInfiniteRadius;
             } else if (r.is_number() && r.get<double>() < 0) {
-                return here.error("is " + r.dump() + "; expected a fraction of the frame diagonal (0 to 100) or \"infinite\".");
+                return here.error("is " + jsonExcerpt(r) + "; expected a fraction of the frame diagonal (0 to 100) or \"infinite\".");
             }
         }
     }
@@ -92,6 +93,16 @@ Expected<ShutterDocument> parseShutterDocument(const nlohmann::json& fieldsIn, c
     if (Status s = normalizeRadii(fields, at); !s) return s.error();
     ShutterDocument d;
     if (Status s = readFields(fields, d, at); !s) return s.error();
+    if (!d.source.fullyExposed && !d.source.inBetween) {
+        const int k = static_cast<int>(std::ceil(360.0 / d.source.shutterAngle - 1e-9)) - 1;
+        if (k > kMaxInBetween) {
+            std::ostringstream os;
+            os << "is " << d.source.shutterAngle << "°, which needs " << k << " in-between frames per input frame; "
+               << "timelight makes at most " << kMaxInBetween << ": set \"in_between\" (0 to " << kMaxInBetween
+               << ") to choose how many.";
+            return at.child("source").child("shutter_angle").error(os.str());
+        }
+    }
     if (Status s = checkShutter(d.defaultShutter, d.window, at.child("default_shutter"), true); !s) return s.error();
     for (std::size_t i = 0; i < d.shutters.size(); ++i)
         if (Status s = checkShutter(d.shutters[i], d.window, at.child("shutters").child(i), false); !s) return s.error();

@@ -50,7 +50,7 @@ struct AnnotationKey {
 
 template <class V, FieldsOf<AnnotationKey> Self>
 void visitFields(V& v, Self& k) {
-    v.required("t", k.t, "Input frame of this key");
+    v.required("t", k.t, Range{-1e9, 1e9}, "Input frame of this key");
     v.field("points", k.points, Range{-1e6f, 1e6f}, "Shape points [[x, y], ...] in pixels");
     v.field("position", k.position, Range{-1e6f, 1e6f}, "Offset [dx, dy] in pixels");
     v.field("scale", k.scale, Range{0.f, 1000.f}, "Size about the centroid");
@@ -91,7 +91,7 @@ struct WeightKey {
 
 template <class V, FieldsOf<WeightKey> Self>
 void visitFields(V& v, Self& k) {
-    v.required("t", k.t, "Input frame of this key");
+    v.required("t", k.t, Range{-1e9, 1e9}, "Input frame of this key");
     v.field("weights", k.weights, Range{0.f, 1.f}, "Shutter weights at this key");
 }
 
@@ -150,6 +150,11 @@ void visitFields(V& v, Self& s) {
     v.field("aggregate_2x2", s.aggregate2x2, "Coefficients and interpolation per 2x2 block");
 }
 
+/// The most in-between frames made per input frame. Each is a flow-interpolated float frame kept
+/// in memory with its neighbours and written to the cache, so time, memory and disk grow with k:
+/// measured in docs/shutter.md ("Bounds"). 15 is a 22.5° source shutter.
+constexpr int kMaxInBetween = 15;
+
 struct FullExposure {
     bool fullyExposed = true;          // the clip's shutter never closes (high-frame-rate capture)
     double shutterAngle = 180.0;       // the source's shutter angle when not fully exposed (degrees)
@@ -163,7 +168,7 @@ template <class V, FieldsOf<FullExposure> Self>
 void visitFields(V& v, Self& f) {
     v.field("fully_exposed", f.fullyExposed, "The clip's shutter never closes");
     v.field("shutter_angle", f.shutterAngle, Range{1.0, 360.0}, "The source's shutter angle (degrees)");
-    v.field("in_between", f.inBetween, Range{0, 63}, "Synthesized frames per input frame");
+    v.field("in_between", f.inBetween, Range{0, kMaxInBetween}, "Synthesized frames per input frame");
     v.field("fps", f.fps, Range{0.001, 100000.0}, "The source's frame rate");
     v.field("interpolate", f.interpolate, "Frame interpolation settings");
 }

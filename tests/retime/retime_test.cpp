@@ -307,6 +307,45 @@ TEST(RetimeMasks, ACacheMadeForAnotherClipIsNeverUsed) {
     EXPECT_FALSE(renderProject(third, dir.file("three_%04d.exr"), farm).ok());
 }
 
+TEST(RetimeMasks, AnObjectIdNeverReachesOutsideTheCache) {
+    // Ids are the user's text: "q/../../victimdir" once named cache/retime-masks-q/../../victimdir,
+    // the folder beside the project, which the commit of its masks replaced (deleting it).
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    writeScene(dir, p);
+    test::fs::create_directories(dir.path() / "victimdir");
+    std::ofstream(dir.file("victimdir/keep.txt")) << "precious";
+    const glm::vec2 a = sampleObjectA(p, 0);
+    const int r = int(kSampleDiscRadius) + 6;
+    const nlohmann::json rect = {int(a.x) - r, int(a.y) - r, 2 * r, 2 * r};
+    nlohmann::json fields = {{"input", {{"path", "clip.####.exr"}, {"color_space", "linear"}}},
+                             {"static_camera", true},
+                             {"objects", {{{"id", "q"}, {"rect", rect}, {"end_frame", 2}},
+                                          {{"id", "q/../../victimdir"}, {"rect", rect}, {"end_frame", 2}}}}};
+    const std::string project = writeProject(dir, fields);
+    SilentProgress progress;
+    ASSERT_TRUE(findMode("retime")->commands.at(0).run({project, "--quiet"}, progress).ok());
+    // The folder beside the project is untouched, and both objects' masks are in the cache under
+    // names that stay inside it.
+    std::ifstream kept(dir.file("victimdir/keep.txt"));
+    std::string text;
+    std::getline(kept, text);
+    EXPECT_EQ(text, "precious");
+    EXPECT_EQ(test::listFiles(dir.path() / "victimdir").size(), 1u);
+    const test::fs::path cache = projectCacheFolder(project);
+    EXPECT_TRUE(test::fs::is_directory(cache / "retime-masks-q"));
+    EXPECT_TRUE(test::fs::is_directory(cache / pathSafeName("q/../../victimdir")));
+    for (const auto& e : test::fs::directory_iterator(cache)) {
+        const std::string name = e.path().filename().string();
+        EXPECT_EQ(name.find('/'), std::string::npos);
+        EXPECT_NE(name.rfind("retime-masks-", 0), std::string::npos) << name;
+    }
+    // The render reads them back from there.
+    RenderOptions farm;
+    farm.noPrepare = true;
+    EXPECT_TRUE(renderProject(project, dir.file("out_%04d.exr"), farm).ok());
+}
+
 TEST(RetimeDocs, TheExampleProjectInTheFormatDocRenders) {
     std::ifstream in(test::fs::path(TL_TEST_DATA_DIR).parent_path().parent_path() / "docs" / "project-format.md");
     ASSERT_TRUE(in) << "docs/project-format.md is missing";

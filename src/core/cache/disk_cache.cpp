@@ -58,7 +58,7 @@ std::optional<std::pair<std::string, std::string>> entryIdentity(const fs::path&
     Expected<nlohmann::json> m = readCacheManifest(entry);
     if (!m || !m->is_object()) return std::nullopt;
     std::string kind = m->value("kind", ""), key = m->value("key", "");
-    if (kind.empty() || key.empty() || entry.filename() != kind) return std::nullopt;
+    if (!isSafeCacheKind(kind) || key.empty() || entry.filename() != kind) return std::nullopt;
     return std::make_pair(kind, key);
 }
 }  // namespace
@@ -93,6 +93,30 @@ std::string CacheKey::hex() const {
     return buf;
 }
 
+std::string pathSafeName(std::string_view name) {
+    static const char* kHex = "0123456789ABCDEF";
+    std::string out;
+    for (unsigned char c : name) {
+        if ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_') {
+            out += static_cast<char>(c);
+        } else {
+            out += '%';
+            out += kHex[c >> 4];
+            out += kHex[c & 15];
+        }
+    }
+    if (out.size() > 80) out = out.substr(0, 60) + "%" + CacheKey().add(name).hex();
+    return out;
+}
+
+bool isSafeCacheKind(std::string_view kind) {
+    if (kind.empty() || kind.size() > 120) return false;
+    for (unsigned char c : kind)
+        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '%'))
+            return false;
+    return true;
+}
+
 fs::path projectCacheFolder(const fs::path& projectFile) {
     fs::path p = projectFile;
     if (p.extension() == ".json") p.replace_extension();
@@ -117,6 +141,7 @@ Expected<nlohmann::json> readCacheManifest(const fs::path& entry) {
 }
 
 std::optional<fs::path> findCacheEntry(const fs::path& cacheFolder, const std::string& kind, const CacheKey& key) {
+    if (!isSafeCacheKind(kind)) return std::nullopt;
     const fs::path entry = cacheFolder / kind;
     std::error_code ec;
     if (!fs::is_directory(entry, ec)) return std::nullopt;
@@ -129,6 +154,8 @@ std::optional<fs::path> findCacheEntry(const fs::path& cacheFolder, const std::s
 
 Expected<CacheEntryWriter> CacheEntryWriter::begin(const fs::path& cacheFolder, const std::string& kind,
                                                    const CacheKey& key) {
+    if (!isSafeCacheKind(kind))
+        return Error::internal(quoted(cacheFolder.string()) + ": \"" + kind + "\" cannot name a cache entry.");
     std::error_code ec;
     fs::create_directories(cacheFolder, ec);
     if (ec)
@@ -165,6 +192,7 @@ Expected<fs::path> CacheEntryWriter::commit(nlohmann::json info) {
 }
 
 std::optional<fs::path> findCacheEntryBeside(const fs::path& cacheFolder, const std::string& kind, const CacheKey& key) {
+    if (!isSafeCacheKind(kind)) return std::nullopt;
     const fs::path parent = cacheFolder.parent_path().empty() ? fs::path(".") : cacheFolder.parent_path();
     std::vector<fs::path> others;
     std::error_code ec;

@@ -38,6 +38,17 @@ private:
     std::uint64_t m_hash = 0xcbf29ce484222325ull;
 };
 
+/// Any name (an object id a user typed: "car/../../x", "my car") as one safe file name: ASCII
+/// letters, digits, '-' and '_' are kept, every other byte becomes %XX (so "." and "/" cannot
+/// survive, and different names stay different); a result over 80 characters keeps its first 60
+/// and adds a hash of the whole name.
+std::string pathSafeName(std::string_view name);
+
+/// True when `kind` can name an entry folder: 1 to 120 characters of letters, digits, '-', '_'
+/// and '%' (what pathSafeName makes). Every function below refuses other kinds, so no name from
+/// a document can reach outside the cache folder.
+bool isSafeCacheKind(std::string_view kind);
+
 /// The cache folder for a project file: its path without ".json", plus ".cache".
 std::filesystem::path projectCacheFolder(const std::filesystem::path& projectFile);
 

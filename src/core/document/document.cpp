@@ -1,12 +1,15 @@
 #include "core/document/document.h"
 
-#include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <sstream>
+#include <vector>
 
 #include "core/io/atomic_file.h"
 #include "core/io/frame_source.h"
+#include "core/io/regular_file.h"
 
 namespace tl {
 
@@ -24,6 +27,54 @@ std::string jsonTypeName(const nlohmann::json& j) {
         case nlohmann::json::value_t::number_float: return "a number";
         default: return "an unknown value";
     }
+}
+
+namespace {
+/// Appends a short rendering of j to out, never descending more than two levels and stopping
+/// once out holds about kExcerptChars: a message quotes a value, never a whole (or a hostile) tree.
+constexpr std::size_t kExcerptChars = 60;
+void appendExcerpt(std::string& out, const nlohmann::json& j, int depth) {
+    if (out.size() > kExcerptChars) return;
+    if (j.is_string()) {
+        const std::string& s = j.get_ref<const std::string&>();
+        if (s.size() <= kExcerptChars) out += nlohmann::json(s).dump();
+        else out += nlohmann::json(s.substr(0, kExcerptChars)).dump() + "...";
+        return;
+    }
+    if (!j.is_structured()) {
+        out += j.dump();
+        return;
+    }
+    const bool object = j.is_object();
+    if (j.empty()) {
+        out += object ? "{}" : "[]";
+        return;
+    }
+    if (depth >= 2) {
+        out += object ? "{...}" : "[...]";
+        return;
+    }
+    out += object ? "{" : "[";
+    bool first = true;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        if (out.size() > kExcerptChars) {
+            out += ", ...";
+            break;
+        }
+        if (!first) out += ", ";
+        first = false;
+        if (object) out += nlohmann::json(it.key()).dump() + ": ";
+        appendExcerpt(out, *it, depth + 1);
+    }
+    out += object ? "}" : "]";
+}
+}  // namespace
+
+std::string jsonExcerpt(const nlohmann::json& j) {
+    std::string out;
+    appendExcerpt(out, j, 0);
+    if (out.size() > kExcerptChars + 20) out = out.substr(0, kExcerptChars + 17) + "...";
+    return out;
 }
 
 namespace {
@@ -54,26 +105,144 @@ std::string LoadedDocument::resolve(const std::string& relative) const {
     return (folder / p).lexically_normal().string();
 }
 
-Expected<LoadedDocument> parseDocument(const std::string& text, const std::string& path) {
-    nlohmann::json root;
-    try {
-        root = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+namespace {
+
+/// A JSON pointer token: "~" and "/" escaped (RFC 6901).
+std::string pointerToken(const std::string& key) {
+    std::string t;
+    for (char c : key) {
+        if (c == '~') t += "~0";
+        else if (c == '/') t += "~1";
+        else t += c;
+    }
+    return t;
+}
+
+/// Builds the DOM as nlohmann's own parser does, and refuses what it would accept silently or
+/// could not survive: a key given twice in one object (the parser keeps the last), nesting deeper
+/// than kMaxJsonDepth (later recursive walks, the serializer among them, would overflow the
+/// stack), and numbers beyond a double (nlohmann reports those as out_of_range, not as a parse
+/// error). It knows the JSON pointer of every value it sees, so each error names where.
+class StrictSax {
+public:
+    using Json = nlohmann::json;
+    explicit StrictSax(Json& root) : m_dom(root, false) {}
+
+    std::optional<Error> error;
+    std::size_t errorByte = 0;
+    const std::string* text = nullptr;
+    const std::string* path = nullptr;
+
+    bool null() { return value() && m_dom.null(); }
+    bool boolean(bool b) { return value() && m_dom.boolean(b); }
+    bool number_integer(Json::number_integer_t v) { return value() && m_dom.number_integer(v); }
+    bool number_unsigned(Json::number_unsigned_t v) { return value() && m_dom.number_unsigned(v); }
+    bool number_float(Json::number_float_t v, const Json::string_t& s) { return value() && m_dom.number_float(v, s); }
+    bool string(Json::string_t& v) { return value() && m_dom.string(v); }
+    bool binary(Json::binary_t& v) { return value() && m_dom.binary(v); }
+    bool start_object(std::size_t n) { return open(true) && m_dom.start_object(n); }
+    bool start_array(std::size_t n) { return open(false) && m_dom.start_array(n); }
+    bool end_object() { m_stack.pop_back(); return m_dom.end_object(); }
+    bool end_array() { m_stack.pop_back(); return m_dom.end_array(); }
+    bool key(Json::string_t& k) {
+        Frame& f = m_stack.back();
+        f.key = k;
+        if (!f.keys.insert(k).second) {
+            error = JsonLocation{*path, pointer()}.error("is given twice; a key may appear once in an object.");
+            return false;
+        }
+        return m_dom.key(k);
+    }
+    bool parse_error(std::size_t byte, const std::string& token, const nlohmann::detail::exception& e) {
+        if (error) return false;
+        errorByte = byte;
+        if (e.id == 406) {  // out_of_range.406: a number overflowing a double
+            std::string shown = token.size() > 40 ? token.substr(0, 37) + "..." : token;
+            error = JsonLocation{*path, pointerOfNext()}.error(
+                "is " + shown + ", beyond the range of numbers a project may hold (about ±1.8e308).");
+            return false;
+        }
         std::string what = e.what();
-        auto colon = what.find("parse error");
         std::string reason = what.substr(what.find_last_of(':') + 1);
         while (!reason.empty() && reason.front() == ' ') reason.erase(0, 1);
-        (void)colon;
-        return Error::badInput(quoted(path) + ": is not valid JSON at " + lineColumn(text, e.byte > 0 ? e.byte - 1 : 0) +
-                               " (" + reason + ").");
+        error = Error::badInput(quoted(*path) + ": is not valid JSON at " + lineColumn(*text, byte > 0 ? byte - 1 : 0) +
+                                " (" + reason + ").");
+        return false;
     }
+
+private:
+    struct Frame {
+        bool object = false;
+        std::size_t count = 0;  // arrays: elements begun
+        std::string key;        // objects: the key of the value being read
+        std::set<std::string> keys;
+    };
+
+    /// A value begins: arrays count it, so the pointer names it.
+    bool value() {
+        if (!m_stack.empty() && !m_stack.back().object) ++m_stack.back().count;
+        return true;
+    }
+    bool open(bool object) {
+        value();
+        if (m_stack.size() >= kMaxJsonDepth) {
+            error = JsonLocation{*path, pointer()}.error("nests lists and objects deeper than " +
+                                                         std::to_string(kMaxJsonDepth) + " levels.");
+            return false;
+        }
+        m_stack.push_back(Frame{object, 0, {}, {}});
+        return true;
+    }
+    /// The pointer of the value being read.
+    std::string pointer() const {
+        std::string p;
+        for (const Frame& f : m_stack) p += "/" + (f.object ? pointerToken(f.key) : std::to_string(f.count - 1));
+        return p;
+    }
+    /// The pointer of the value the lexer stopped in (not yet counted).
+    std::string pointerOfNext() const {
+        std::string p;
+        for (std::size_t i = 0; i < m_stack.size(); ++i) {
+            const Frame& f = m_stack[i];
+            const bool last = i + 1 == m_stack.size();
+            p += "/" + (f.object ? pointerToken(f.key) : std::to_string(last ? f.count : f.count - 1));
+        }
+        return p;
+    }
+
+    nlohmann::detail::json_sax_dom_parser<Json> m_dom;
+    std::vector<Frame> m_stack;
+};
+
+}  // namespace
+
+Expected<nlohmann::json> parseJsonStrictly(const std::string& text, const std::string& path) {
+    nlohmann::json root;
+    StrictSax sax(root);
+    sax.text = &text;
+    sax.path = &path;
+    bool ok = false;
+    try {
+        ok = nlohmann::json::sax_parse(text, &sax, nlohmann::json::input_format_t::json, true);
+    } catch (const nlohmann::json::exception& e) {
+        return Error::badInput(quoted(path) + ": is not valid JSON (" + e.what() + ").");
+    }
+    if (sax.error) return *sax.error;
+    if (!ok) return Error::badInput(quoted(path) + ": is not valid JSON.");
+    return root;
+}
+
+Expected<LoadedDocument> parseDocument(const std::string& text, const std::string& path) {
+    auto parsed = parseJsonStrictly(text, path);
+    if (!parsed) return parsed.error();
+    nlohmann::json root = std::move(*parsed);
     JsonLocation at{path, ""};
     if (!root.is_object()) return at.error("must be a JSON object; found " + jsonTypeName(root) + ".");
     if (!root.contains("timelight"))
         return Error::badInput(quoted(path) + ": is not a timelight project (it has no \"timelight\" format field).");
     const auto& v = root["timelight"];
     if (!v.is_number_integer() || v.get<long long>() < 1)
-        return at.child("timelight").error("must be a format version (a whole number from 1); found " + v.dump() + ".");
+        return at.child("timelight").error("must be a format version (a whole number from 1); found " + jsonExcerpt(v) + ".");
     long long format = v.get<long long>();
     if (format > kFormatVersion)
         return Error::badInput(quoted(path) + " was saved by a newer timelight (format " + std::to_string(format) +
@@ -110,18 +279,15 @@ Expected<LoadedDocument> parseDocument(const std::string& text, const std::strin
 }
 
 Expected<LoadedDocument> loadDocument(const std::string& path) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) return Error::badInput(quoted(path) + ": no such file.");
-    if (fs::is_directory(path, ec)) return Error::badInput(quoted(path) + ": is a folder, not a project file.");
-    auto size = fs::file_size(path, ec);
-    if (!ec && size > (std::uintmax_t(64) << 20))
-        return Error::badInput(quoted(path) + ": is " + std::to_string(size >> 20) +
-                               " MiB; a project file is under 64 MiB (media belong in their own files).");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Error::badInput(quoted(path) + ": could not be opened for reading.");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return parseDocument(ss.str(), path);
+    // A regular file only, read through one descriptor with the size limit applied to what is
+    // read: a device or FIFO named as a project has no size to check beforehand.
+    auto text = readRegularFile(path, kMaxProjectBytes, "a project file is under 64 MiB (media belong in their own files)");
+    if (!text) {
+        std::error_code ec;
+        if (fs::is_directory(path, ec)) return Error::badInput(quoted(path) + ": is a folder, not a project file.");
+        return text.error();
+    }
+    return parseDocument(*text, path);
 }
 
 Status saveDocument(const std::string& path, const std::string& mode, const nlohmann::json& fields) {

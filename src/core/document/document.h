@@ -9,6 +9,7 @@
 // are relative to the project file. Saving is atomic (temporary file, fsync, rename).
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -35,8 +36,17 @@ struct LoadedDocument {
     std::string resolve(const std::string& relative) const;
 };
 
-/// Read and check a project file. Errors: missing or unreadable file, invalid JSON (line and
-/// column), not an object, no "timelight" or "mode", a format newer than this build reads.
+/// The largest project file read (media belong in their own files).
+constexpr std::uint64_t kMaxProjectBytes = std::uint64_t(64) << 20;
+/// The deepest nesting of lists and objects a project may have (real ones need under 10).
+constexpr std::size_t kMaxJsonDepth = 256;
+
+/// Parse JSON text, refusing a key repeated in one object, nesting deeper than kMaxJsonDepth and
+/// numbers beyond a double, each with the JSON pointer where it happens; `path` names the text.
+Expected<nlohmann::json> parseJsonStrictly(const std::string& text, const std::string& path);
+
+/// Read and check a project file. Errors: missing or unreadable file, not a regular file, over
+/// 64 MiB, invalid JSON (line and column), a duplicate key, nesting too deep, not an object, no "timelight" or "mode", a format newer than this build reads.
 Expected<LoadedDocument> loadDocument(const std::string& path);
 
 /// Parse already-read text as a project (the same checks); `path` names it in messages.

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <concepts>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -48,6 +49,9 @@ struct JsonLocation {
 
 /// JSON's own name for a value's type, for "expected a number, found a string".
 std::string jsonTypeName(const nlohmann::json& j);
+/// A value as a message quotes it: at most about 60 characters and two levels deep, so a huge or
+/// deeply nested value never makes a huge message (nor overflows the stack formatting one).
+std::string jsonExcerpt(const nlohmann::json& j);
 
 class FieldReader;
 class FieldWriter;
@@ -71,6 +75,8 @@ public:
     }
     template <class T>
     void required(const char* key, T& v, const char* /*description*/ = "") { read(key, v, true, static_cast<const Range<double>*>(nullptr)); }
+    template <class T, class R>
+    void required(const char* key, T& v, Range<R> range, const char* /*description*/ = "") { read(key, v, true, &range); }
     /// An enum stored as one of a few strings.
     template <class E>
     void choice(const char* key, E& v, std::initializer_list<std::pair<const char*, E>> names, const char* = "") {
@@ -107,6 +113,8 @@ public:
     void field(const char* key, const T& v, Range<R>, const char* = "") { m_j[key] = toJson(v); }
     template <class T>
     void required(const char* key, const T& v, const char* = "") { m_j[key] = toJson(v); }
+    template <class T, class R>
+    void required(const char* key, const T& v, Range<R>, const char* = "") { m_j[key] = toJson(v); }
     template <class E>
     void choice(const char* key, const E& v, std::initializer_list<std::pair<const char*, E>> names, const char* = "") {
         for (auto& [n, e] : names)
@@ -158,12 +166,20 @@ Status FieldReader::readValue(const nlohmann::json& x, T& v, const JsonLocation&
     } else if constexpr (std::is_arithmetic_v<T>) {
         if (!x.is_number()) return at.error("must be a number; found " + jsonTypeName(x) + ".");
         if constexpr (std::is_integral_v<T>) {
-            if (!x.is_number_integer()) return at.error("must be a whole number; found " + x.dump() + ".");
+            if (!x.is_number_integer()) return at.error("must be a whole number; found " + jsonExcerpt(x) + ".");
         }
         double d = x.get<double>();
         if (range && (d < double(range->lo) || d > double(range->hi))) {
             std::ostringstream os;
-            os << "is " << x.dump() << "; expected " << range->lo << " to " << range->hi << ".";
+            os << "is " << jsonExcerpt(x) << "; expected " << range->lo << " to " << range->hi << ".";
+            return at.error(os.str());
+        }
+        // Without a range of its own a value must still fit its type (no wrapped integer, no
+        // float overflowing to infinity).
+        if (d < double(std::numeric_limits<T>::lowest()) || d > double(std::numeric_limits<T>::max())) {
+            std::ostringstream os;
+            os << "is " << jsonExcerpt(x) << "; expected " << +std::numeric_limits<T>::lowest() << " to "
+               << +std::numeric_limits<T>::max() << ".";
             return at.error(os.str());
         }
         v = x.get<T>();
@@ -172,12 +188,12 @@ Status FieldReader::readValue(const nlohmann::json& x, T& v, const JsonLocation&
         v = x.get<std::string>();
     } else if constexpr (std::is_same_v<T, ColorSpace>) {
         auto cs = x.is_string() ? parseColorSpace(x.get<std::string>()) : std::nullopt;
-        if (!cs) return at.error("must be a colour space (\"srgb\", \"rec709\", \"linear\", \"gamma2.2\"); found " + x.dump() + ".");
+        if (!cs) return at.error("must be a colour space (\"srgb\", \"rec709\", \"linear\", \"gamma2.2\"); found " + jsonExcerpt(x) + ".");
         v = *cs;
     } else if constexpr (IsOptional<T>::value) {
         if (x.is_null()) { v.reset(); return {}; }
         typename T::value_type inner{};
-        Status s = readValue(x, inner, at, static_cast<const Range<R>*>(nullptr));
+        Status s = readValue(x, inner, at, range);  // an optional value keeps its field's range
         if (!s) return s;
         v = std::move(inner);
     } else if constexpr (IsVector<T>::value) {

@@ -4,8 +4,15 @@
 #include <map>
 #include <mutex>
 #include <regex>
+#include <set>
+
+#include <sys/stat.h>
+
+#include "core/io/sequence.h"
 
 namespace tl {
+
+namespace fs = std::filesystem;
 
 namespace {
 std::map<std::string, ModeInfo>& modes() {
@@ -65,6 +72,78 @@ std::optional<FrameRange> parseFrameRange(const std::string& text) {
     r.last = m[3].matched ? std::stoi(m[3].str()) : r.first;
     if (r.last < r.first) return std::nullopt;
     return r;
+}
+
+namespace {
+
+struct InputFile {
+    std::string path;
+    std::string pointer;
+};
+
+using FileId = std::pair<dev_t, ino_t>;
+
+std::optional<FileId> fileId(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
+    return FileId{st.st_dev, st.st_ino};
+}
+
+/// The existing files of a sequence pattern (or of a plain path: itself).
+std::vector<std::string> filesOf(const std::string& path) {
+    auto pattern = parseSequencePattern(path);
+    if (!pattern) return {path};
+    std::vector<std::string> files;
+    const fs::path dir = fs::path(pattern->prefix + "0").parent_path();
+    std::error_code ec;
+    for (fs::directory_iterator it(dir.empty() ? fs::path(".") : dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string p = dir.empty() ? it->path().filename().string() : (dir / it->path().filename()).string();
+        if (pattern->numberOf(p)) files.push_back(p);
+    }
+    return files;
+}
+
+void collectInputs(const LoadedDocument& doc, const nlohmann::json& j, const std::string& pointer,
+                   std::vector<InputFile>& out) {
+    if (j.is_object()) {
+        for (auto it = j.begin(); it != j.end(); ++it) {
+            const std::string here = pointer + "/" + it.key();
+            if (it.key() == "path" && it->is_string()) {
+                for (const std::string& f : filesOf(doc.resolve(it->get<std::string>()))) out.push_back({f, here});
+            } else if (it.key() == "bundle" && it->is_string()) {
+                std::error_code ec;
+                for (fs::recursive_directory_iterator d(doc.resolve(it->get<std::string>()), ec), end; !ec && d != end;
+                     d.increment(ec))
+                    out.push_back({d->path().string(), here});
+            } else {
+                collectInputs(doc, *it, here, out);
+            }
+        }
+    } else if (j.is_array()) {
+        for (std::size_t i = 0; i < j.size(); ++i) collectInputs(doc, j[i], pointer + "/" + std::to_string(i), out);
+    }
+}
+
+}  // namespace
+
+Status checkOutputSparesInputs(const LoadedDocument& doc, const std::string& output) {
+    std::vector<InputFile> inputs{{doc.path, ""}};
+    collectInputs(doc, doc.root, "", inputs);
+    std::map<FileId, const InputFile*> byId;
+    for (const InputFile& f : inputs)
+        if (auto id = fileId(f.path)) byId.emplace(*id, &f);
+    for (const std::string& target : filesOf(output)) {
+        auto id = fileId(target);
+        if (!id) continue;
+        auto hit = byId.find(*id);
+        if (hit == byId.end()) continue;
+        const InputFile& in = *hit->second;
+        const std::string what = in.pointer.empty() ? "the project file itself"
+                                                    : "an input of " + quoted(doc.path) + " (" + in.pointer + ")";
+        return Error::badInput(quoted(output) + ": would overwrite " + quoted(target) + ", " + what +
+                               "; choose another output.");
+    }
+    return {};
 }
 
 }  // namespace tl

@@ -82,6 +82,13 @@ struct ModeRegistrar {
 Expected<FrameRange> outputFrameRange(const RenderJob& job, bool stillOutput, int outputCount, int stillFrame,
                                       const std::string& stillPointer = "/still_frame");
 
+/// An error when writing `output` (a still, a movie or a sequence pattern) would replace a file
+/// the document reads: the project file, a file any "path" in it names (every existing frame of
+/// a sequence pattern) or a file inside a folder a "bundle" names. Files are compared by identity
+/// (device and inode), so another spelling, a symbolic link or a hard link is caught too. The
+/// message names the output, the input and the JSON pointer that names it.
+Status checkOutputSparesInputs(const LoadedDocument& doc, const std::string& output);
+
 /// Parse "A-B" (or "A") into a range; nullopt when malformed or B < A.
 std::optional<FrameRange> parseFrameRange(const std::string& text);
 

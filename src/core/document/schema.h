@@ -45,6 +45,10 @@ public:
     void required(const char* key, const T& v, const char* description = "") {
         add(key, v, description, true, static_cast<const Range<double>*>(nullptr));
     }
+    template <class T, class R>
+    void required(const char* key, const T& v, Range<R> range, const char* description = "") {
+        add(key, v, description, true, &range);
+    }
     template <class E>
     void choice(const char* key, const E& v, std::initializer_list<std::pair<const char*, E>> names,
                 const char* description = "") {

@@ -47,16 +47,35 @@ Status commitTemporary(const std::string& tmp, const std::string& target) {
     return {};
 }
 
-Status writeFileAtomically(const std::string& target, const std::string& bytes) {
+Status writeFileAtomically(const std::string& target, const std::string_view bytes) {
     std::string tmp = temporaryPathFor(target);
     TemporaryFileGuard guard(tmp);
-    FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) return Error::badInput(quoted(target) + ": could not create a file there (" + std::strerror(errno) + ").");
-    bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-    ok = (std::fclose(f) == 0) && ok;
-    if (!ok) return Error::badInput(quoted(target) + ": could not write (disk full?).");
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0) return Error::badInput(quoted(target) + ": could not create a file there (" + std::strerror(errno) + ").");
+    // Every write, the fsync and the close are checked: a full disk shows in any of them (NFS
+    // and some FUSE file systems report it only at close).
+    auto failed = [&](int e) {
+        ::close(fd);
+        return Error::badInput(quoted(target) + ": could not write (" + std::strerror(e) + ").");
+    };
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) return failed(errno);
+        if (n == 0) return failed(ENOSPC);
+        done += static_cast<std::size_t>(n);
+    }
+    if (::fsync(fd) != 0) return failed(errno);
+    if (::close(fd) != 0) return Error::badInput(quoted(target) + ": could not write (" + std::strerror(errno) + ").");
     guard.release();
     return commitTemporary(tmp, target);
+}
+
+bool closeSynced(std::FILE* f) {
+    bool ok = std::fflush(f) == 0;
+    ok = ::fsync(::fileno(f)) == 0 && ok;
+    return std::fclose(f) == 0 && ok;
 }
 
 TemporaryFileGuard::~TemporaryFileGuard() {

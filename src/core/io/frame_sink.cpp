@@ -15,6 +15,7 @@ namespace tl {
 namespace fs = std::filesystem;
 
 Expected<OutputKind> outputKindOf(const std::string& path) {
+    if (Status s = checkSequenceSyntax(path); !s) return s.error();
     if (isSequencePattern(path)) {
         if (!isStillImagePath(path))
             return Error::usage(quoted(path) + ": a sequence pattern needs an image extension (.exr .png .tif .jpg).");
@@ -46,7 +47,8 @@ namespace {
 
 Status checkFolder(const std::string& path) {
     fs::path parent = fs::path(path).parent_path();
-    if (!parent.empty() && !fs::is_directory(parent))
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec))
         return Error::badInput(quoted(path) + ": the folder " + quoted(parent.string()) + " does not exist.");
     return {};
 }
@@ -117,6 +119,16 @@ private:
 Expected<std::unique_ptr<FrameSink>> FrameSink::open(const std::string& path, int width, int height, double fps) {
     auto kind = outputKindOf(path);
     if (!kind) return kind.error();
+    if (*kind == OutputKind::Sequence) {
+        // A sequence is a folder's worth of files: its folder is made when missing (a still or a
+        // movie into a folder that does not exist stays an error: more likely a typo).
+        const fs::path parent = fs::path(path).parent_path();
+        std::error_code ec;
+        if (!parent.empty() && !fs::is_directory(parent, ec)) {
+            fs::create_directories(parent, ec);
+            if (ec) return Error::badInput(quoted(path) + ": could not create the folder " + quoted(parent.string()) + " (" + ec.message() + ").");
+        }
+    }
     if (Status s = checkFolder(path); !s) return s.error();
     switch (*kind) {
         case OutputKind::Still: return std::unique_ptr<FrameSink>(new StillSink(path));

@@ -43,6 +43,7 @@ private:
 }  // namespace
 
 Expected<std::unique_ptr<FrameSource>> openFrameSource(const std::string& path, const ReadLimits& limits) {
+    if (Status s = checkSequenceSyntax(path); !s) return Error::badInput(s.error().message);
     if (isSequencePattern(path)) {
         auto s = ImageSequence::open(path, limits);
         if (!s) return s.error();

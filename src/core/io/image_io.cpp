@@ -1,11 +1,13 @@
 #include "core/io/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <filesystem>
 
 #include "core/io/atomic_file.h"
+#include "core/io/regular_file.h"
 
 namespace tl {
 
@@ -73,7 +75,8 @@ bool isStillImagePath(const std::string& path) {
 }
 
 Expected<ImageSpec> readImageSpec(const std::string& path) {
-    if (!fs::exists(path)) return Error::badInput(quoted(path) + ": no such file.");
+    // A device or FIFO would send OpenImageIO's format probe reading forever.
+    if (Status s = checkRegularFile(path); !s) return s.error();
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::open(path, &config);
@@ -83,7 +86,7 @@ Expected<ImageSpec> readImageSpec(const std::string& path) {
 }
 
 Expected<Image> readImage(const std::string& path, const ReadLimits& limits) {
-    if (!fs::exists(path)) return Error::badInput(quoted(path) + ": no such file.");
+    if (Status s = checkRegularFile(path); !s) return s.error();
     // Keep straight alpha as stored (OIIO would premultiply PNG/TIFF on read otherwise).
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
@@ -125,20 +128,24 @@ Status writeImage(const std::string& path, ConstImageView image, bool alphaAssoc
         return Error::badInput(quoted(path) + ": this format cannot hold " + std::to_string(image.channels()) +
                                " channels.");
     fs::path parent = fs::path(path).parent_path();
-    if (!parent.empty() && !fs::is_directory(parent))
+    std::error_code ec;
+    if (!parent.empty() && !fs::is_directory(parent, ec))
         return Error::badInput(quoted(path) + ": the folder " + quoted(parent.string()) + " does not exist.");
 
     PixelType fileType = fileTypeFor(ext, options.type.value_or(image.type()));
-    std::string tmp = temporaryPathFor(path);
-    TemporaryFileGuard guard(tmp);
-    auto out = OIIO::ImageOutput::create(tmp);
+    // OpenImageIO encodes into memory and timelight writes the bytes: its file writers do not
+    // all report a failed write (PNG went on, truncated, on a full disk) and libjpeg's calls
+    // exit(); writeFileAtomically checks every write, fsyncs and renames.
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput proxy(encoded);
+    auto out = OIIO::ImageOutput::create(path, &proxy);
     if (!out) return Error::internal(quoted(path) + ": no writer for this format (" + oiioMessage(OIIO::geterror()) + ").");
     OIIO::ImageSpec spec(image.width(), image.height(), image.channels(), toOiio(fileType));
     if (image.channels() == 4 || image.channels() == 2) spec.alpha_channel = image.channels() - 1;
     if (!alphaAssociated) spec.attribute("oiio:UnassociatedAlpha", 1);
     if (jpeg) spec.attribute("Compression", "jpeg:" + std::to_string(options.jpegQuality));
     if (ext == "exr") spec.attribute("compression", "zip");
-    if (!out->open(tmp, spec)) return Error::badInput(quoted(path) + ": could not create the file (" + oiioMessage(out->geterror()) + ").");
+    if (!out->open(path, spec)) return Error::badInput(quoted(path) + ": could not create the file (" + oiioMessage(out->geterror()) + ").");
     // Integer formats hold 0…1: clamp float data before OIIO quantizes it.
     Image clamped;
     ConstImageView src = image;
@@ -152,8 +159,8 @@ Status writeImage(const std::string& path, ConstImageView image, bool alphaAssoc
     std::string err = ok ? "" : oiioMessage(out->geterror());
     ok = out->close() && ok;
     if (!ok) return Error::badInput(quoted(path) + ": writing failed (" + (err.empty() ? oiioMessage(out->geterror()) : err) + ").");
-    guard.release();
-    return commitTemporary(tmp, path);
+    out.reset();
+    return writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 }  // namespace tl

@@ -64,6 +64,16 @@ std::optional<SequencePattern> parseSequencePattern(const std::string& path) {
 
 bool isSequencePattern(const std::string& path) { return parseSequencePattern(path).has_value(); }
 
+Status checkSequenceSyntax(const std::string& path) {
+    if (isSequencePattern(path)) return {};
+    const std::size_t slash = path.find_last_of('/');
+    const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    static const std::regex printfLike("%[0-9]*d");
+    if (std::regex_search(name, printfLike) || name.find('#') != std::string::npos)
+        return Error::usage(quoted(path) + ": not a sequence pattern timelight reads: use %d or %0Nd, or N '#', with N from 1 to 9 digits.");
+    return {};
+}
+
 Expected<SequenceScan> scanSequence(const SequencePattern& pattern, const std::string& shownPath) {
     fs::path dir = fs::path(pattern.prefix + "0").parent_path();
     fs::path listDir = dir.empty() ? fs::path(".") : dir;
@@ -71,11 +81,14 @@ Expected<SequenceScan> scanSequence(const SequencePattern& pattern, const std::s
     if (!fs::is_directory(listDir, ec))
         return Error::badInput(quoted(shownPath) + ": the folder " + quoted(listDir.string()) + " does not exist.");
     std::set<int> numbers;
-    for (auto& e : fs::directory_iterator(listDir, ec)) {
-        if (!e.is_regular_file()) continue;
+    for (fs::directory_iterator it(listDir, ec), end; !ec && it != end; it.increment(ec)) {
+        const fs::directory_entry& e = *it;
+        std::error_code fileEc;
+        if (!e.is_regular_file(fileEc)) continue;  // folders, devices, dangling links, link loops
         std::string p = dir.empty() ? e.path().filename().string() : (dir / e.path().filename()).string();
         if (auto n = pattern.numberOf(p)) numbers.insert(*n);
     }
+    if (ec) return Error::badInput(quoted(shownPath) + ": the folder " + quoted(listDir.string()) + " cannot be listed (" + ec.message() + ").");
     if (numbers.empty()) return Error::badInput(quoted(shownPath) + ": no frames of this sequence exist.");
     SequenceScan s;
     s.first = *numbers.begin();

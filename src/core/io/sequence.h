@@ -21,6 +21,11 @@ struct SequencePattern {
     std::optional<int> numberOf(const std::string& path) const;
 };
 
+/// An error (usage) when the file name holds what looks like a pattern but is not one timelight
+/// reads: "%010d" (over 9 digits), two runs of '#', more than 9 '#'. Without it
+/// such a path would be taken as one file of that literal name.
+Status checkSequenceSyntax(const std::string& path);
+
 /// The pattern in a path, or nullopt when it has none.
 std::optional<SequencePattern> parseSequencePattern(const std::string& path);
 bool isSequencePattern(const std::string& path);

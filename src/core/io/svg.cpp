@@ -1,5 +1,7 @@
 #include "core/io/svg.h"
 
+#include "core/io/regular_file.h"
+
 #include <librsvg/rsvg.h>
 
 #include <cairo.h>
@@ -88,11 +90,9 @@ Expected<Image> rasterizeSvgData(const std::string& svgText, int width, int heig
 }
 
 Expected<Image> rasterizeSvg(const std::string& path, int width, int height) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Error::badInput(quoted(path) + ": cannot open the SVG file.");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return rasterizeSvgData(ss.str(), width, height, path);
+    auto text = readRegularFile(path, std::uint64_t(64) << 20, "a drawing is under 64 MiB");
+    if (!text) return text.error();
+    return rasterizeSvgData(*text, width, height, path);
 }
 
 }  // namespace tl

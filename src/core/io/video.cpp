@@ -16,6 +16,8 @@
 // TODO(open GOPs without times): an AVI of MPEG-4 with B-frames, whose GOPs are open, numbers
 // the pictures after a seek wrongly; it would need decoding from the previous key frame.
 #include "core/io/video.h"
+#include "core/io/atomic_file.h"
+#include "core/io/regular_file.h"
 
 #include "core/parallel.h"
 
@@ -532,9 +534,8 @@ Expected<std::unique_ptr<VideoReader>> VideoReader::open(const std::string& path
     auto impl = std::make_unique<Impl>();
     impl->path = path;
     impl->limits = limits;
-    std::error_code ec;
-    if (!fs::exists(path, ec)) return impl->fail("the file does not exist.");
-    if (fs::is_directory(path, ec)) return impl->fail("is a folder, not a movie.");
+    // Regular files only: FFmpeg would read a device or FIFO without end.
+    if (Status s = checkRegularFile(path); !s) return s.error();
     impl->id = mediaIdentity(path);
 
     clearLog();
@@ -915,11 +916,15 @@ Status VideoWriter::finish() {
     if (auto s = m.drain(); !s) return s;
     r = av_write_trailer(m.oc);
     if (r < 0) return m.ffFail("finish the movie", r);
+    // avio_close does not return the error of a failed buffered write (a full disk): flush, ask
+    // the context, then close.
+    avio_flush(m.oc->pb);
+    if (m.oc->pb->error < 0) return m.ffFail("write the movie", m.oc->pb->error);
     r = avio_closep(&m.oc->pb);
     if (r < 0) return m.ffFail("close the movie", r);
-    std::error_code ec;
-    fs::rename(m.tmpPath, m.path, ec);
-    if (ec) return m.fail("could not move the finished movie into place (" + ec.message() + ").");
+    // fsync, rename into place, fsync the folder; on failure the temporary is removed.
+    if (Status s = commitTemporary(m.tmpPath, m.path); !s) return s;
+    m.tmpPath.clear();
     m.finished = true;
     return {};
 }

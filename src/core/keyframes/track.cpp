@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/document/fields.h"
+
 namespace tl {
 
 const char* interpName(Interp i) {
@@ -206,9 +208,7 @@ namespace {
 using nlohmann::json;
 
 std::string describe(const json& j) {
-    std::string s = j.dump();
-    if (s.size() > 40) s = s.substr(0, 37) + "...";
-    return s;
+    return jsonExcerpt(j);
 }
 
 Error expected(const std::string& pointer, const std::string& what, const json& got) {

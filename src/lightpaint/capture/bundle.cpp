@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/io/atomic_file.h"
 #include "core/io/image_io.h"
 
 namespace tl::lightpaint {
@@ -40,7 +41,7 @@ Status writeLightFile(const fs::path& path, ConstImageView rgb) {
         }
         ok = std::fwrite(row.data(), sizeof(half), row.size(), f) == row.size();
     }
-    ok = (std::fclose(f) == 0) && ok;
+    ok = closeSynced(f) && ok;
     if (!ok) return Error::badInput(quoted(path.string()) + ": could not write the lighting image (disk full?).");
     return {};
 }

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/cache/disk_cache.h"
+#include "core/io/atomic_file.h"
 #include "core/io/frame_source.h"
 #include "core/io/image_io.h"
 #include "core/parallel.h"
@@ -352,7 +353,7 @@ Status prepareCapture(const std::vector<std::string>& videos, const PrepareParam
     if (!f) return Error::badInput(quoted((folder / "bundle.json").string()) + ": cannot write.");
     const std::string text = j.dump(1);
     const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if ((std::fclose(f) != 0) || !ok) return Error::badInput(quoted((folder / "bundle.json").string()) + ": cannot write.");
+    if (!closeSynced(f) || !ok) return Error::badInput(quoted((folder / "bundle.json").string()) + ": cannot write.");
     return {};
 }
 

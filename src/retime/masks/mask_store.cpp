@@ -29,7 +29,8 @@ Expected<FramePtr> RetimeClip::frame(int i) {
     return linearFrame(*m_source, i, m_cs, PixelType::Float);
 }
 
-std::string maskKind(const RetimeObject& o) { return "retime-masks-" + o.id; }
+// The id is the user's text: encoded, it names one folder inside the cache whatever it holds.
+std::string maskKind(const RetimeObject& o) { return "retime-masks-" + pathSafeName(o.id); }
 
 int objectLastFrame(const RetimeObject& o, int frameCount) {
     return std::min(frameCount - 1, o.endFrame.value_or(frameCount - 1));

@@ -49,6 +49,34 @@ TEST(ProjectCacheFolder, SitsBesideTheProject) {
     EXPECT_EQ(projectCacheFolder("/p/shot"), fs::path("/p/shot.cache"));
 }
 
+TEST(PathSafeName, KeepsPlainNamesAndEncodesEverythingElse) {
+    EXPECT_EQ(pathSafeName("obj-2_b"), "obj-2_b");
+    EXPECT_EQ(pathSafeName("q/../../victimdir"), "q%2F%2E%2E%2F%2E%2E%2Fvictimdir");
+    EXPECT_EQ(pathSafeName(".."), "%2E%2E");
+    EXPECT_EQ(pathSafeName("my car"), "my%20car");
+    EXPECT_NE(pathSafeName("a/b"), pathSafeName("a%2Fb"));  // '%' is encoded too: no two names meet
+    const std::string longName(500, 'x');
+    EXPECT_LE(pathSafeName(longName).size(), 80u);
+    EXPECT_NE(pathSafeName(longName), pathSafeName(longName + "y"));
+    for (const std::string& n : {std::string("q/../../v"), std::string(".."), longName, std::string("\xff\n")})
+        EXPECT_TRUE(isSafeCacheKind("retime-masks-" + pathSafeName(n))) << n;
+}
+
+TEST(DiskCache, AKindThatIsNotOneSafeNameIsRefused) {
+    test::ScratchDir dir;
+    const fs::path cache = dir.path() / "shot.cache";
+    fs::create_directories(dir.path() / "victim");
+    std::ofstream(dir.path() / "victim" / "keep.txt") << "keep";
+    CacheKey key;
+    key.add(std::string_view("k"));
+    for (const std::string& kind : {std::string("x/../../victim"), std::string(".."), std::string(""), std::string("a b")}) {
+        auto w = CacheEntryWriter::begin(cache, kind, key);
+        EXPECT_FALSE(w.ok()) << kind;
+        EXPECT_FALSE(findCacheEntry(cache, kind, key).has_value()) << kind;
+    }
+    EXPECT_TRUE(fs::exists(dir.path() / "victim" / "keep.txt"));
+}
+
 TEST(DiskCache, FindsACommittedEntryOnlyUnderItsOwnKey) {
     test::ScratchDir dir;
     const CacheKey a = CacheKey().add("inputs A"), b = CacheKey().add("inputs B");
