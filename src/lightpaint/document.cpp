@@ -45,6 +45,11 @@ Expected<LightpaintDocument> readLightpaintDocument(const LoadedDocument& doc) {
     visitRoot(r, d);
     if (!r.status()) return r.status().error();
     const JsonLocation at = doc.at();
+    // Every field is read (types, ranges) before anything is checked across fields.
+    AnimationFields animation;
+    const bool animated = doc.root.contains("animation") && !doc.root["animation"].is_null();
+    if (animated)
+        if (Status s = readFields(doc.root["animation"], animation, at.child("animation")); !s) return s.error();
     if (d.capture.videos.empty() && !d.capture.bundle)
         return at.child("capture").error("needs \"videos\" (capture videos) or \"bundle\" (a prepared capture folder).");
     std::set<std::string> ids;
@@ -68,11 +73,10 @@ Expected<LightpaintDocument> readLightpaintDocument(const LoadedDocument& doc) {
             return ga.child("rect").error("must be [x, y, w, h] with w, h > 0.");
         if (g.color.size() != 3) return ga.child("color").error("must be [r, g, b].");
     }
-    if (doc.root.contains("animation") && !doc.root["animation"].is_null()) {
+    if (animated) {
         const auto& j = doc.root["animation"];
         const JsonLocation aa = at.child("animation");
-        AnimationFields f;
-        if (Status s = readFields(j, f, aa); !s) return s.error();
+        const AnimationFields& f = animation;
         Animation a;
         a.stroke = f.stroke;
         a.frames = f.frames;

@@ -17,7 +17,9 @@
 #include <thread>
 
 #include "cli/cli_support.h"
+#include "core/cache/disk_cache.h"
 #include "core/document/document.h"
+#include "core/document/mode_registry.h"
 #include "support/test_support.h"
 
 extern char** environ;
@@ -204,16 +206,15 @@ TEST(CliReliability, AFullDiskFailsTheRenderAndLeavesNothing) {
     EXPECT_EQ(ok.status, 0) << ok.err;
 }
 
-TEST(CliReliability, SigtermStopsARenderLikeCtrlCAndRemovesItsTemporaries) {
-    test::ScratchDir dir;
-    writeClip(dir);
-    writeText(dir.file("p.json"), R"({"timelight": 1, "mode": "mix", "input": {"path": "in_%03d.png"}, "window": 1, "step": 1})");
-    // Writes to the movie's temporary crawl (TL_ENOSPC_MATCH matches nothing), so the signal
-    // arrives mid-render whatever the machine's speed.
-    const std::string exe = TL_EXE, project = dir.file("p.json"), out = dir.file("clip.mkv");
-    std::vector<std::string> args = {exe, "render", project, "-o", out, "--quiet"};
+/// Runs timelight with `args`, its writes to temporaries slowed by the shim (so it is caught in
+/// the middle whatever the machine's speed), sends SIGTERM once a temporary appears under `watch`,
+/// and returns the exit status (-1: ended by a signal) and stderr.
+CliRun terminateMidway(const std::vector<std::string>& args, const fs::path& watch, const fs::path& stderrFile) {
+    CliRun r;
+    std::vector<std::string> all = {TL_EXE};
+    all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
+    for (auto& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);
     std::vector<std::string> envStrings = {std::string("LD_PRELOAD=") + TL_ENOSPC_SHIM, "TL_SLOW_WRITE_MATCH=.tmp-",
                                            "TL_SLOW_WRITE_MS=200"};
@@ -224,28 +225,62 @@ TEST(CliReliability, SigtermStopsARenderLikeCtrlCAndRemovesItsTemporaries) {
     envp.push_back(nullptr);
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 2, dir.file("stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, stderrFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), envp.data()), 0);
+    const int spawned = posix_spawn(&pid, TL_EXE, &actions, nullptr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&actions);
-    // Wait for the temporary to appear, then stop the render the way a farm or `kill` does.
+    if (spawned != 0) return r;
     bool started = false;
-    for (int i = 0; i < 400 && !started; ++i) {
-        started = !temporaries(dir.path()).empty();
+    for (int i = 0; i < 600 && !started; ++i) {
+        started = !temporaries(watch).empty();
         if (!started) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    EXPECT_TRUE(started) << "the render made no temporary";
+    EXPECT_TRUE(started) << "no temporary appeared";
     ::kill(pid, SIGTERM);
     int status = 0;
-    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-    ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-    EXPECT_EQ(WEXITSTATUS(status), 143);
-    std::ifstream err(dir.file("stderr.txt"));
+    if (::waitpid(pid, &status, 0) != pid) return r;
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream err(stderrFile);
     std::stringstream ss;
     ss << err.rdbuf();
-    EXPECT_NE(ss.str().find("interrupted"), std::string::npos) << ss.str();
+    r.err = ss.str();
+    return r;
+}
+
+TEST(CliReliability, SigtermStopsARenderLikeCtrlCAndRemovesItsTemporaries) {
+    test::ScratchDir dir;
+    writeClip(dir);
+    writeText(dir.file("p.json"), R"({"timelight": 1, "mode": "mix", "input": {"path": "in_%03d.png"}, "window": 1, "step": 1})");
+    fs::create_directories(dir.path() / "out");
+    CliRun r = terminateMidway({"render", dir.file("p.json"), "-o", dir.file("out/clip.mkv"), "--quiet"}, dir.path() / "out",
+                               dir.path() / "stderr.txt");
+    EXPECT_EQ(r.status, 143) << r.err;
+    EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
     EXPECT_TRUE(temporaries(dir.path()).empty());
-    EXPECT_FALSE(fs::exists(out));
+    EXPECT_TRUE(test::listFiles(dir.path() / "out").empty());
+}
+
+TEST(CliReliability, SigtermDuringPreparationLeavesNoTemporaryCacheFolder) {
+    test::ScratchDir dir;
+    const ModeInfo* retime = findMode("retime");
+    ASSERT_TRUE(retime && retime->makeDemo);
+    SilentProgress progress;
+    auto projects = retime->makeDemo(dir.path(), progress);
+    ASSERT_TRUE(projects.ok()) << projects.error().message;
+    const std::string project = projects->at(0).project;
+    const fs::path cache = projectCacheFolder(project);
+    CliRun r = terminateMidway({"retime", "segment", project, "--quiet"}, cache, dir.path() / "stderr.txt");
+    EXPECT_EQ(r.status, 143) << r.err;
+    EXPECT_NE(r.err.find("interrupted"), std::string::npos) << r.err;
+    EXPECT_TRUE(temporaries(dir.path()).empty());
+    // Nothing half-made was committed: the masks are still missing.
+    auto doc = loadDocument(project);
+    ASSERT_TRUE(doc.ok());
+    RenderOptions farm;
+    farm.noPrepare = true;
+    farm.quiet = true;
+    Status s = retime->render(RenderJob{*doc, dir.file("x.png"), farm}, progress);
+    EXPECT_FALSE(s.ok());
 }
 #endif
 

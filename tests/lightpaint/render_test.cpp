@@ -2,6 +2,8 @@
 // errors, the prepare command and the GPU twin of the accumulation.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <fstream>
 #include <sstream>
 
@@ -449,6 +451,22 @@ TEST(LightpaintErrors, ABundleOfAnotherVersionSaysToPrepareAgain) {
     j["version"] = 1;
     std::ofstream(dir.file("old/bundle.json")) << j.dump();
     fs::resize_file(dir.file("old/L/000003.half"), 100);
+    b = CaptureBundle::open(dir.file("old"));
+    ASSERT_FALSE(b.ok());
+    EXPECT_NE(b.error().message.find("000003.half"), std::string::npos) << b.error().message;
+    // A manifest naming a file outside its folder, or a FIFO in place of a lighting image, is
+    // refused (the open does not wait for a writer).
+    fs::copy(s.dir.file("bundle/L/000003.half"), dir.file("old/L/000003.half"), fs::copy_options::overwrite_existing);
+    ASSERT_TRUE(CaptureBundle::open(dir.file("old")).ok());
+    nlohmann::json outside = j;
+    outside["lights"][0]["file"] = "../../etc/passwd";
+    std::ofstream(dir.file("old/bundle.json")) << outside.dump();
+    b = CaptureBundle::open(dir.file("old"));
+    ASSERT_FALSE(b.ok());
+    EXPECT_NE(b.error().message.find("outside its folder"), std::string::npos) << b.error().message;
+    std::ofstream(dir.file("old/bundle.json")) << j.dump();
+    fs::remove(dir.file("old/L/000003.half"));
+    ASSERT_EQ(::mkfifo(dir.file("old/L/000003.half").c_str(), 0600), 0);
     b = CaptureBundle::open(dir.file("old"));
     ASSERT_FALSE(b.ok());
     EXPECT_NE(b.error().message.find("000003.half"), std::string::npos) << b.error().message;

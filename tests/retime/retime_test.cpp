@@ -334,7 +334,9 @@ TEST(RetimeMasks, AnObjectIdNeverReachesOutsideTheCache) {
     EXPECT_EQ(test::listFiles(dir.path() / "victimdir").size(), 1u);
     const test::fs::path cache = projectCacheFolder(project);
     EXPECT_TRUE(test::fs::is_directory(cache / "retime-masks-q"));
-    EXPECT_TRUE(test::fs::is_directory(cache / pathSafeName("q/../../victimdir")));
+    std::string listing;
+    for (const auto& e : test::fs::directory_iterator(cache)) listing += e.path().filename().string() + " ";
+    EXPECT_TRUE(test::fs::is_directory(cache / ("retime-masks-" + pathSafeName("q/../../victimdir")))) << listing;
     for (const auto& e : test::fs::directory_iterator(cache)) {
         const std::string name = e.path().filename().string();
         EXPECT_EQ(name.find('/'), std::string::npos);

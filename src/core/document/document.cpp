@@ -30,7 +30,7 @@ std::string jsonTypeName(const nlohmann::json& j) {
 }
 
 namespace {
-/// Appends a short rendering of j to out, never descending more than two levels and stopping
+/// Appends a short rendering of j to out (compact, as dump() writes it), never descending more than two levels and stopping
 /// once out holds about kExcerptChars: a message quotes a value, never a whole (or a hostile) tree.
 constexpr std::size_t kExcerptChars = 60;
 void appendExcerpt(std::string& out, const nlohmann::json& j, int depth) {
@@ -58,12 +58,12 @@ void appendExcerpt(std::string& out, const nlohmann::json& j, int depth) {
     bool first = true;
     for (auto it = j.begin(); it != j.end(); ++it) {
         if (out.size() > kExcerptChars) {
-            out += ", ...";
+            out += ",...";
             break;
         }
-        if (!first) out += ", ";
+        if (!first) out += ",";
         first = false;
-        if (object) out += nlohmann::json(it.key()).dump() + ": ";
+        if (object) out += nlohmann::json(it.key()).dump() + ":";
         appendExcerpt(out, *it, depth + 1);
     }
     out += object ? "}" : "]";
@@ -196,7 +196,10 @@ private:
     /// The pointer of the value being read.
     std::string pointer() const {
         std::string p;
-        for (const Frame& f : m_stack) p += "/" + (f.object ? pointerToken(f.key) : std::to_string(f.count - 1));
+        for (const Frame& f : m_stack) {
+            p += '/';
+            p += f.object ? pointerToken(f.key) : std::to_string(f.count - 1);
+        }
         return p;
     }
     /// The pointer of the value the lexer stopped in (not yet counted).
@@ -205,7 +208,8 @@ private:
         for (std::size_t i = 0; i < m_stack.size(); ++i) {
             const Frame& f = m_stack[i];
             const bool last = i + 1 == m_stack.size();
-            p += "/" + (f.object ? pointerToken(f.key) : std::to_string(last ? f.count : f.count - 1));
+            p += '/';
+            p += f.object ? pointerToken(f.key) : std::to_string(last ? f.count : f.count - 1);
         }
         return p;
     }

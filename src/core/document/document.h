@@ -46,7 +46,8 @@ constexpr std::size_t kMaxJsonDepth = 256;
 Expected<nlohmann::json> parseJsonStrictly(const std::string& text, const std::string& path);
 
 /// Read and check a project file. Errors: missing or unreadable file, not a regular file, over
-/// 64 MiB, invalid JSON (line and column), a duplicate key, nesting too deep, not an object, no "timelight" or "mode", a format newer than this build reads.
+/// 64 MiB, invalid JSON (line and column), a duplicate key, nesting too deep, a number beyond a
+/// double, not an object, no "timelight" or "mode", a format newer than this build reads.
 Expected<LoadedDocument> loadDocument(const std::string& path);
 
 /// Parse already-read text as a project (the same checks); `path` names it in messages.

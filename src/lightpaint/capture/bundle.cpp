@@ -115,6 +115,21 @@ Expected<std::shared_ptr<CaptureBundle>> CaptureBundle::open(const fs::path& fol
     }
     if (b->m_layers.empty() || b->m_width <= 0 || b->m_height <= 0)
         return Error::badInput(where + " describes no capture; run `timelight lightpaint prepare` again.");
+    // The manifest names files inside the bundle folder ("L/000003.half"): an absolute name or
+    // one with ".." would read outside it.
+    auto plain = [](const std::string& n) {
+        const fs::path p(n);
+        if (n.empty() || p.is_absolute()) return false;
+        for (const fs::path& part : p)
+            if (part == "..") return false;
+        return true;
+    };
+    for (const auto& l : b->m_layers)
+        if (!plain(l.ambient))
+            return Error::badInput(where + " names a file outside its folder; run `timelight lightpaint prepare` again.");
+    for (const auto& l : b->m_lights)
+        if (!plain(l.file))
+            return Error::badInput(where + " names a file outside its folder; run `timelight lightpaint prepare` again.");
     auto amb = readImage((folder / b->m_layers[0].ambient).string());
     if (!amb) return amb.error();
     if (amb->width() != b->m_width || amb->height() != b->m_height || amb->channels() != 3)
@@ -124,10 +139,15 @@ Expected<std::shared_ptr<CaptureBundle>> CaptureBundle::open(const fs::path& fol
     b->m_maps.resize(b->m_lights.size());
     for (std::size_t i = 0; i < b->m_lights.size(); ++i) {
         const fs::path p = folder / b->m_lights[i].file;
-        const int fd = ::open(p.c_str(), O_RDONLY);
+        // Non-blocking: a FIFO in the bundle must not stall the open; it fails the S_ISREG test.
+        const int fd = ::open(p.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
         if (fd < 0) return Error::badInput(quoted(p.string()) + ": a lighting image of the bundle is missing.");
         struct stat st {};
-        if (fstat(fd, &st) != 0 || static_cast<std::size_t>(st.st_size) != bytes) {
+        if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+            ::close(fd);
+            return Error::badInput(quoted(p.string()) + ": a lighting image of the bundle is not a regular file.");
+        }
+        if (static_cast<std::size_t>(st.st_size) != bytes) {
             ::close(fd);
             return Error::badInput(quoted(p.string()) + ": the lighting image has " + std::to_string(st.st_size) +
                                    " bytes; the bundle says " + std::to_string(bytes) + ".");

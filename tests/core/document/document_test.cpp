@@ -93,6 +93,73 @@ TEST(Fields, ErrorsNameFilePointerAndExpectation) {
               "\"shot.json\": /input must be an object; found a number.");
 }
 
+namespace {
+struct Timing {
+    std::optional<double> fps;
+    std::optional<int> count;
+    int frames = 1;
+    float gain = 1.0f;
+    bool operator==(const Timing&) const = default;
+};
+template <class V, FieldsOf<Timing> Self>
+void visitFields(V& v, Self& t) {
+    v.field("fps", t.fps, Range{0.001, 1000.0});
+    v.field("count", t.count, Range{1, 1000});
+    v.field("frames", t.frames);
+    v.field("gain", t.gain);
+}
+std::string timingError(const std::string& fields) {
+    auto doc = parseDocument(R"({"timelight": 1, "mode": "x", )" + fields + "}", "t.json");
+    if (!doc) return doc.error().message;
+    Timing t;
+    Status s = readFields(doc->root, t, doc->at());
+    return s ? "" : s.error().message;
+}
+}  // namespace
+
+TEST(Fields, OptionalFieldsKeepTheirRange) {
+    EXPECT_EQ(timingError(R"("fps": 24, "count": 3)"), "");
+    EXPECT_EQ(timingError(R"("fps": 0)"), "\"t.json\": /fps is 0; expected 0.001 to 1000.");
+    EXPECT_EQ(timingError(R"("fps": -24)"), "\"t.json\": /fps is -24; expected 0.001 to 1000.");
+    EXPECT_EQ(timingError(R"("count": -1)"), "\"t.json\": /count is -1; expected 1 to 1000.");
+    EXPECT_EQ(timingError(R"("fps": null)"), "");  // null: the default
+}
+
+TEST(Fields, AValueWithoutARangeMustFitItsType) {
+    EXPECT_NE(timingError(R"("frames": 4294967297)").find("/frames is 4294967297; expected -2147483648 to 2147483647"),
+              std::string::npos);
+    EXPECT_NE(timingError(R"("gain": 1e300)").find("/gain is 1e+300"), std::string::npos) << timingError(R"("gain": 1e300)");
+}
+
+TEST(Document, StrictParsingRefusesDuplicatesDepthAndOverflowWithTheirPointer) {
+    auto err = [](const std::string& text) {
+        auto doc = parseDocument(text, "s.json");
+        return doc ? std::string() : doc.error().message;
+    };
+    EXPECT_EQ(err(R"({"timelight": 1, "mode": "x", "a": {"b": 1, "b": 2}})"),
+              "\"s.json\": /a/b is given twice; a key may appear once in an object.");
+    EXPECT_EQ(err(R"({"timelight": 1, "mode": "x", "a/b": [0, {"~k": 1, "~k": 1}]})"),
+              "\"s.json\": /a~1b/1/~0k is given twice; a key may appear once in an object.");
+    EXPECT_EQ(err(R"({"timelight": 1, "mode": "x", "w": [1, 2, 1e309]})"),
+              "\"s.json\": /w/2 is 1e309, beyond the range of numbers a project may hold (about ±1.8e308).");
+    const std::string deep = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+    EXPECT_NE(err(R"({"timelight": 1, "mode": "x", "d": )" + deep + "}").find("deeper than 256 levels"), std::string::npos);
+    const std::string fits = std::string(kMaxJsonDepth - 1, '[') + std::string(kMaxJsonDepth - 1, ']');
+    EXPECT_EQ(err(R"({"timelight": 1, "mode": "x", "d": )" + fits.substr(1, fits.size() - 2) + "}"), "");
+    // The same key in two objects is no duplicate.
+    EXPECT_EQ(err(R"({"timelight": 1, "mode": "x", "a": {"k": 1}, "b": {"k": 1}})"), "");
+}
+
+TEST(Document, QuotedValuesAreShortWhateverTheirSize) {
+    EXPECT_EQ(jsonExcerpt(nlohmann::json::parse("[[[[1]]]]")), "[[[...]]]");
+    EXPECT_LE(jsonExcerpt(nlohmann::json(std::string(100000, 'x'))).size(), 80u);
+    nlohmann::json many = nlohmann::json::array();
+    for (int i = 0; i < 10000; ++i) many.push_back(i);
+    const std::string e = jsonExcerpt(many);
+    EXPECT_LE(e.size(), 80u);
+    EXPECT_EQ(e.rfind("[0,1,2", 0), 0u) << e;
+}
+
 TEST(Document, MalformedJsonGivesLineAndColumn) {
     auto d = parseDocument("{\n  \"timelight\": 1,\n  \"mode\": \"x\",,\n}", "p.json");
     ASSERT_FALSE(d.ok());
