@@ -256,6 +256,11 @@ void visitFields(V& v, Self& d) {
 /// permutation of (a subset of) the ids, shutter weights not all 0.
 Expected<RetimeDocument> readRetimeDocument(const LoadedDocument& doc);
 
+/// Every point and rectangle of the document against the clip's frame (width × height): within
+/// the frame and a margin of one frame size on each side (x from −w to 2w, y from −h to 2h), as in
+/// motion blur; a patch offset at most 3w × 3h. The error names the field's pointer.
+Status checkCoordinatesInFrame(const RetimeDocument& d, int width, int height, const JsonLocation& root);
+
 /// Compositing order as indices into objects, front to back.
 std::vector<int> compositingOrder(const RetimeDocument& d);
 

@@ -44,6 +44,7 @@ Status renderRetime(const RenderJob& job, Progress& progress) {
     if (!clip) return clip.error();
     const SourceInfo& info = (*clip)->info();
     const int n = info.frameCount;
+    if (Status s = checkCoordinatesInFrame(d, info.width, info.height, job.document.at()); !s) return s;
     for (std::size_t i = 0; i < d.objects.size(); ++i)
         if (d.objects[i].startFrame >= n && !d.objects[i].masks && d.objects[i].source.empty())
             return job.document.at("/objects/" + std::to_string(i) + "/start_frame")
@@ -92,6 +93,7 @@ Status segmentCommand(const std::vector<std::string>& args, Progress& progress) 
     if (!d) return d.error();
     auto clip = RetimeClip::open(*doc, *d);
     if (!clip) return clip.error();
+    if (Status s = checkCoordinatesInFrame(*d, (*clip)->info().width, (*clip)->info().height, doc->at()); !s) return s;
     auto count = segmentObjects(*doc, *d, **clip, force, progress);
     if (!count) return count.error();
     if (!quiet)

@@ -348,6 +348,36 @@ TEST(RetimeMasks, AnObjectIdNeverReachesOutsideTheCache) {
     EXPECT_TRUE(renderProject(project, dir.file("out_%04d.exr"), farm).ok());
 }
 
+TEST(RetimeRender, CoordinatesFarOutsideTheFrameAreNamedBeforeAnythingRuns) {
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();  // 240x136
+    writeScene(dir, p);
+    auto project = [&](nlohmann::json object, nlohmann::json fills = nlohmann::json::array()) {
+        nlohmann::json fields = {{"input", {{"path", "clip.####.exr"}, {"color_space", "linear"}}},
+                                 {"static_camera", true},
+                                 {"objects", {object}},
+                                 {"fills", fills}};
+        return writeProject(dir, fields);
+    };
+    const std::string far = project({{"id", "a"}, {"rect", {10, 10, 20, 90000}}, {"end_frame", 2}});
+    Status s = renderProject(far, dir.file("out_%04d.exr"));
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("/objects/0/rect is [30, 90010], outside the 240x136 frame"), std::string::npos)
+        << s.error().message;
+    SilentProgress progress;
+    Status seg = findMode("retime")->commands.at(0).run({far, "--quiet"}, progress);
+    ASSERT_FALSE(seg.ok());
+    EXPECT_NE(seg.error().message.find("/objects/0/rect "), std::string::npos) << seg.error().message;
+    const std::string anchor = project({{"id", "a"}, {"rect", {10, 10, 20, 20}}, {"end_frame", 2}},
+                                       {{{"kind", "anchors"}, {"anchors", {{{"dst", {5, 5}}, {"src", {-300, 5}}, {"src_frame", 1}}}}}});
+    s = renderProject(anchor, dir.file("out_%04d.exr"));
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("/fills/0/anchors/0/src is [-300, 5]"), std::string::npos) << s.error().message;
+    EXPECT_TRUE(test::listFiles(dir.path()).size() > 0);
+    EXPECT_FALSE(test::fs::exists(dir.file("out_0000.exr")));
+    EXPECT_FALSE(test::fs::exists(projectCacheFolder(far)));
+}
+
 TEST(RetimeDocs, TheExampleProjectInTheFormatDocRenders) {
     std::ifstream in(test::fs::path(TL_TEST_DATA_DIR).parent_path().parent_path() / "docs" / "project-format.md");
     ASSERT_TRUE(in) << "docs/project-format.md is missing";
