@@ -307,6 +307,77 @@ TEST(RetimeMasks, ACacheMadeForAnotherClipIsNeverUsed) {
     EXPECT_FALSE(renderProject(third, dir.file("three_%04d.exr"), farm).ok());
 }
 
+TEST(RetimeMasks, AnObjectIdNeverReachesOutsideTheCache) {
+    // Ids are the user's text: "q/../../victimdir" once named cache/retime-masks-q/../../victimdir,
+    // the folder beside the project, which the commit of its masks replaced (deleting it).
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();
+    writeScene(dir, p);
+    test::fs::create_directories(dir.path() / "victimdir");
+    std::ofstream(dir.file("victimdir/keep.txt")) << "precious";
+    const glm::vec2 a = sampleObjectA(p, 0);
+    const int r = int(kSampleDiscRadius) + 6;
+    const nlohmann::json rect = {int(a.x) - r, int(a.y) - r, 2 * r, 2 * r};
+    nlohmann::json fields = {{"input", {{"path", "clip.####.exr"}, {"color_space", "linear"}}},
+                             {"static_camera", true},
+                             {"objects", {{{"id", "q"}, {"rect", rect}, {"end_frame", 2}},
+                                          {{"id", "q/../../victimdir"}, {"rect", rect}, {"end_frame", 2}}}}};
+    const std::string project = writeProject(dir, fields);
+    SilentProgress progress;
+    ASSERT_TRUE(findMode("retime")->commands.at(0).run({project, "--quiet"}, progress).ok());
+    // The folder beside the project is untouched, and both objects' masks are in the cache under
+    // names that stay inside it.
+    std::ifstream kept(dir.file("victimdir/keep.txt"));
+    std::string text;
+    std::getline(kept, text);
+    EXPECT_EQ(text, "precious");
+    EXPECT_EQ(test::listFiles(dir.path() / "victimdir").size(), 1u);
+    const test::fs::path cache = projectCacheFolder(project);
+    EXPECT_TRUE(test::fs::is_directory(cache / "retime-masks-q"));
+    std::string listing;
+    for (const auto& e : test::fs::directory_iterator(cache)) listing += e.path().filename().string() + " ";
+    EXPECT_TRUE(test::fs::is_directory(cache / ("retime-masks-" + pathSafeName("q/../../victimdir")))) << listing;
+    for (const auto& e : test::fs::directory_iterator(cache)) {
+        const std::string name = e.path().filename().string();
+        EXPECT_EQ(name.find('/'), std::string::npos);
+        EXPECT_NE(name.rfind("retime-masks-", 0), std::string::npos) << name;
+    }
+    // The render reads them back from there.
+    RenderOptions farm;
+    farm.noPrepare = true;
+    EXPECT_TRUE(renderProject(project, dir.file("out_%04d.exr"), farm).ok());
+}
+
+TEST(RetimeRender, CoordinatesFarOutsideTheFrameAreNamedBeforeAnythingRuns) {
+    test::ScratchDir dir;
+    const SampleSceneParams p = tinyScene();  // 240x136
+    writeScene(dir, p);
+    auto project = [&](nlohmann::json object, nlohmann::json fills = nlohmann::json::array()) {
+        nlohmann::json fields = {{"input", {{"path", "clip.####.exr"}, {"color_space", "linear"}}},
+                                 {"static_camera", true},
+                                 {"objects", {object}},
+                                 {"fills", fills}};
+        return writeProject(dir, fields);
+    };
+    const std::string far = project({{"id", "a"}, {"rect", {10, 10, 20, 90000}}, {"end_frame", 2}});
+    Status s = renderProject(far, dir.file("out_%04d.exr"));
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("/objects/0/rect is [30, 90010], outside the 240x136 frame"), std::string::npos)
+        << s.error().message;
+    SilentProgress progress;
+    Status seg = findMode("retime")->commands.at(0).run({far, "--quiet"}, progress);
+    ASSERT_FALSE(seg.ok());
+    EXPECT_NE(seg.error().message.find("/objects/0/rect "), std::string::npos) << seg.error().message;
+    const std::string anchor = project({{"id", "a"}, {"rect", {10, 10, 20, 20}}, {"end_frame", 2}},
+                                       {{{"kind", "anchors"}, {"anchors", {{{"dst", {5, 5}}, {"src", {-300, 5}}, {"src_frame", 1}}}}}});
+    s = renderProject(anchor, dir.file("out_%04d.exr"));
+    ASSERT_FALSE(s.ok());
+    EXPECT_NE(s.error().message.find("/fills/0/anchors/0/src is [-300, 5]"), std::string::npos) << s.error().message;
+    EXPECT_TRUE(test::listFiles(dir.path()).size() > 0);
+    EXPECT_FALSE(test::fs::exists(dir.file("out_0000.exr")));
+    EXPECT_FALSE(test::fs::exists(projectCacheFolder(far)));
+}
+
 TEST(RetimeDocs, TheExampleProjectInTheFormatDocRenders) {
     std::ifstream in(test::fs::path(TL_TEST_DATA_DIR).parent_path().parent_path() / "docs" / "project-format.md");
     ASSERT_TRUE(in) << "docs/project-format.md is missing";
