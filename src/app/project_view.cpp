@@ -615,6 +615,8 @@ bool ProjectView::renderTo(const QString& output, std::function<void(const Statu
     const LoadedDocument doc = m_project->loaded();
     const std::string gpu = Preferences::load().gpuChoice();
     return m_jobs->start("Rendering " + QFileInfo(output).fileName(), [mode, doc, output, gpu](Progress& p) -> Status {
+        // As on the command line: never over the project, its media or a frame of its sequence.
+        if (Status spare = checkOutputSparesInputs(doc, output.toStdString()); !spare) return spare;
         RenderOptions o;
         o.quiet = true;
         o.gpu = gpu;

@@ -4,6 +4,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/document/frame_bounds.h"
+
 namespace tl::motionblur {
 
 std::vector<glm::vec2> toPoints(const std::vector<std::vector<float>>& list) {
@@ -64,47 +66,30 @@ Status checkMotion(const Motion& m, const JsonLocation& at) {
 }  // namespace
 
 Status checkCoordinatesInPhoto(const MotionBlurDocument& d, int width, int height, const JsonLocation& root) {
-    const double w = width, h = height;
+    const FrameBounds bounds{width, height, "photo"};
     auto point = [&](const std::vector<float>& p, const JsonLocation& at) -> Status {
-        if (p.size() < 2) return {};
-        if (p[0] < -w || p[0] > 2 * w || p[1] < -h || p[1] > 2 * h) {
-            std::ostringstream os;
-            os << "is [" << p[0] << ", " << p[1] << "], outside the " << width << "x" << height
-               << " photo and its margin of one photo size (x from " << -width << " to " << 2 * width << ", y from "
-               << -height << " to " << 2 * height << ").";
-            return at.error(os.str());
-        }
-        return {};
-    };
-    auto points = [&](const std::vector<std::vector<float>>& ps, const JsonLocation& at) -> Status {
-        for (std::size_t i = 0; i < ps.size(); ++i)
-            if (Status s = point(ps[i], at.child(i)); !s) return s;
-        return {};
+        return p.size() < 2 ? Status{} : bounds.point(p[0], p[1], at);
     };
     auto rect = [&](const std::vector<float>& r, const JsonLocation& at) -> Status {
         if (r.size() != 4) return {};
-        if (Status s = point({r[0], r[1]}, at); !s) return s;
-        return point({r[2], r[3]}, at);
+        if (Status s = bounds.point(r[0], r[1], at); !s) return s;
+        return bounds.point(r[2], r[3], at);
     };
     auto motion = [&](const Motion& m, const JsonLocation& at) -> Status {
-        if (m.vector.size() == 2 && (std::abs(m.vector[0]) > 3 * w || std::abs(m.vector[1]) > 3 * h)) {
-            std::ostringstream os;
-            os << "is [" << m.vector[0] << ", " << m.vector[1] << "], longer than the " << width << "x" << height
-               << " photo allows (at most " << 3 * width << " by " << 3 * height << " pixels).";
-            return at.child("vector").error(os.str());
-        }
-        if (Status s = points(m.path, at.child("path")); !s) return s;
+        if (m.vector.size() == 2)
+            if (Status s = bounds.displacement(m.vector[0], m.vector[1], at.child("vector")); !s) return s;
+        if (Status s = bounds.points(m.path, at.child("path")); !s) return s;
         for (std::size_t i = 0; i < m.segments.size(); ++i) {
             const JsonLocation seg = at.child("segments").child(i);
             if (Status s = point(m.segments[i].from, seg.child("from")); !s) return s;
             if (Status s = point(m.segments[i].to, seg.child("to")); !s) return s;
-            if (Status s = points(m.segments[i].brush, seg.child("brush")); !s) return s;
+            if (Status s = bounds.points(m.segments[i].brush, seg.child("brush")); !s) return s;
         }
         return {};
     };
     if (Status s = rect(d.rect, root.child("rect")); !s) return s;
     for (std::size_t i = 0; i < d.scribbles.size(); ++i)
-        if (Status s = points(d.scribbles[i].points, root.child("scribbles").child(i).child("points")); !s) return s;
+        if (Status s = bounds.points(d.scribbles[i].points, root.child("scribbles").child(i).child("points")); !s) return s;
     for (std::size_t i = 0; i < d.objects.size(); ++i) {
         const JsonLocation at = root.child("objects").child(i);
         if (Status s = point(d.objects[i].at, at.child("at")); !s) return s;

@@ -5,6 +5,8 @@
 #include <set>
 #include <sstream>
 
+#include "core/document/frame_bounds.h"
+
 namespace tl::retime {
 
 namespace {
@@ -117,40 +119,25 @@ Expected<RetimeDocument> readRetimeDocument(const LoadedDocument& doc) {
 }
 
 Status checkCoordinatesInFrame(const RetimeDocument& d, int width, int height, const JsonLocation& root) {
-    const double w = width, h = height;
-    auto outside = [&](double x, double y, const JsonLocation& at) {
-        std::ostringstream os;
-        os << "is [" << x << ", " << y << "], outside the " << width << "x" << height
-           << " frame and its margin of one frame size (x from " << -width << " to " << 2 * width << ", y from " << -height
-           << " to " << 2 * height << ").";
-        return at.error(os.str());
-    };
-    auto point = [&](double x, double y, const JsonLocation& at) -> Status {
-        if (x < -w || x > 2 * w || y < -h || y > 2 * h) return outside(x, y, at);
-        return {};
-    };
-    auto points = [&](const Points& ps, const JsonLocation& at) -> Status {
-        for (std::size_t i = 0; i < ps.size(); ++i)
-            if (ps[i].size() == 2)
-                if (Status s = point(ps[i][0], ps[i][1], at.child(i)); !s) return s;
-        return {};
-    };
+    const FrameBounds bounds{width, height, "frame"};
     auto keys = [&](const std::vector<LassoKey>& ks, const JsonLocation& at) -> Status {
         for (std::size_t i = 0; i < ks.size(); ++i)
-            if (Status s = points(ks[i].points, at.child(i).child("points")); !s) return s;
+            if (Status s = bounds.points(ks[i].points, at.child(i).child("points")); !s) return s;
         return {};
     };
     for (std::size_t i = 0; i < d.objects.size(); ++i) {
         const RetimeObject& o = d.objects[i];
         const JsonLocation at = root.child("objects").child(i);
         if (o.rect.size() == 4) {
-            if (Status s = point(o.rect[0], o.rect[1], at.child("rect")); !s) return s;
-            if (Status s = point(double(o.rect[0]) + o.rect[2], double(o.rect[1]) + o.rect[3], at.child("rect")); !s) return s;
+            if (Status s = bounds.point(o.rect[0], o.rect[1], at.child("rect")); !s) return s;
+            if (Status s = bounds.point(double(o.rect[0]) + o.rect[2], double(o.rect[1]) + o.rect[3], at.child("rect")); !s)
+                return s;
         }
         for (std::size_t k = 0; k < o.scribbles.size(); ++k)
-            if (Status s = points(o.scribbles[k].points, at.child("scribbles").child(k).child("points")); !s) return s;
+            if (Status s = bounds.points(o.scribbles[k].points, at.child("scribbles").child(k).child("points")); !s) return s;
         for (std::size_t k = 0; k < o.corrections.size(); ++k)
-            if (Status s = points(o.corrections[k].stroke.points, at.child("corrections").child(k).child("stroke").child("points")); !s)
+            if (Status s = bounds.points(o.corrections[k].stroke.points, at.child("corrections").child(k).child("stroke").child("points"));
+                !s)
                 return s;
         for (std::size_t k = 0; k < o.lassos.size(); ++k)
             if (Status s = keys(o.lassos[k].keys, at.child("lassos").child(k).child("keys")); !s) return s;
@@ -158,21 +145,17 @@ Status checkCoordinatesInFrame(const RetimeDocument& d, int width, int height, c
     for (std::size_t i = 0; i < d.fills.size(); ++i) {
         const Fill& f = d.fills[i];
         const JsonLocation at = root.child("fills").child(i);
-        if (Status s = points(f.region, at.child("region")); !s) return s;
+        if (Status s = bounds.points(f.region, at.child("region")); !s) return s;
         if (Status s = keys(f.regionKeys, at.child("region_keys")); !s) return s;
-        if (f.offset.size() == 2 && (std::abs(f.offset[0]) > 3 * w || std::abs(f.offset[1]) > 3 * h)) {
-            std::ostringstream os;
-            os << "is [" << f.offset[0] << ", " << f.offset[1] << "], longer than the " << width << "x" << height
-               << " frame allows (at most " << 3 * width << " by " << 3 * height << " pixels).";
-            return at.child("offset").error(os.str());
-        }
+        if (f.offset.size() == 2)
+            if (Status s = bounds.displacement(f.offset[0], f.offset[1], at.child("offset")); !s) return s;
         for (std::size_t k = 0; k < f.anchors.size(); ++k) {
             const Anchor& a = f.anchors[k];
             const JsonLocation aa = at.child("anchors").child(k);
             if (a.dst.size() == 2)
-                if (Status s = point(a.dst[0], a.dst[1], aa.child("dst")); !s) return s;
+                if (Status s = bounds.point(a.dst[0], a.dst[1], aa.child("dst")); !s) return s;
             if (a.src.size() == 2)
-                if (Status s = point(a.src[0], a.src[1], aa.child("src")); !s) return s;
+                if (Status s = bounds.point(a.src[0], a.src[1], aa.child("src")); !s) return s;
         }
     }
     return {};

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/document/frame_bounds.h"
 #include "core/geometry/polyline.h"
 #include "shutter/presets.h"
 
@@ -240,6 +241,22 @@ int outputFrameCount(const ShutterDocument& d, int inputFrames) {
 int outputToInput(const ShutterDocument& d, int i) {
     if (!d.output.frames.empty()) return d.output.frames[static_cast<std::size_t>(i)];
     return d.output.first + i * d.output.step;
+}
+
+Status checkCoordinatesInFrame(const ShutterDocument& d, int width, int height, const JsonLocation& root) {
+    const FrameBounds bounds{width, height, "frame"};
+    for (std::size_t i = 0; i < d.shutters.size(); ++i)
+        for (std::size_t a = 0; a < d.shutters[i].annotations.size(); ++a) {
+            const JsonLocation at = root.child("shutters").child(i).child("annotations").child(a).child("keys");
+            const std::vector<AnnotationKey>& keys = d.shutters[i].annotations[a].keys;
+            for (std::size_t k = 0; k < keys.size(); ++k) {
+                if (Status s = bounds.points(keys[k].points, at.child(k).child("points")); !s) return s;
+                if (keys[k].position.size() == 2)
+                    if (Status s = bounds.displacement(keys[k].position[0], keys[k].position[1], at.child(k).child("position")); !s)
+                        return s;
+            }
+        }
+    return {};
 }
 
 }  // namespace tl::shutter

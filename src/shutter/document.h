@@ -208,6 +208,10 @@ Expected<ShutterDocument> readShutterDocument(const LoadedDocument& doc);
 Expected<ShutterDocument> parseShutterDocument(const nlohmann::json& fields, const JsonLocation& at);
 /// The document's fields as JSON (saved files list every field; radii < 0 as "infinite").
 nlohmann::json shutterDocumentJson(const ShutterDocument& d);
+/// Every annotation key's points within the width × height frame and its margin, and its
+/// position offset at most three frame sizes (core/document/frame_bounds.h); the error names the
+/// pointer. The render checks it once the input's size is known.
+Status checkCoordinatesInFrame(const ShutterDocument& d, int width, int height, const JsonLocation& root);
 
 /// An annotation as it is at time t: its outline in pixels, thickness, radius in pixels.
 struct AnnotationShape {

@@ -43,6 +43,8 @@ Status renderShutter(const RenderJob& job, Progress& progress) {
     {
         auto probe = openFrameSource(job.document.resolve(d.input.path));
         if (!probe) return probe.error();
+        const SourceInfo& in = (*probe)->info();
+        if (Status s = checkCoordinatesInFrame(d, in.width, in.height, job.document.at()); !s) return s;
     }
     auto prepared = prepareFullExposure(job.document, d, job.options.noPrepare, job.options.quiet, progress);
     if (!prepared) return prepared.error();

@@ -76,6 +76,20 @@ QAction* shortcutAction(const test::Studio& studio, QKeySequence::StandardKey ke
     return nullptr;
 }
 
+/// Text typed into a number box and confirmed, as a user does.
+void typeInto(QDoubleSpinBox* box, const QString& text) {
+    box->selectAll();
+    QTest::keyClicks(box, text);
+    QTest::keyClick(box, Qt::Key_Return);
+}
+
+/// The mouse moved to an image point with the left button held (a drag in progress).
+void moveHeld(Viewport* vp, QPointF image) {
+    const QPoint w = test::spot(vp, image).widget;
+    QMouseEvent move(QEvent::MouseMove, QPointF(w), vp->mapToGlobal(QPointF(w)), Qt::NoButton, Qt::LeftButton, {});
+    QApplication::sendEvent(vp, &move);
+}
+
 void brushStroke(Viewport* vp, QPointF from, QPointF to) {
     std::vector<QPointF> path;
     for (int i = 0; i <= 12; ++i) path.push_back(QPointF(test::spot(vp, from + (to - from) * (i / 12.0)).widget));
@@ -128,11 +142,7 @@ TEST(LivePreview, ALightPaintingIsRepaintedIncrementallyAndEqualsTheRender) {
     ASSERT_TRUE(ambientOnly);
     QTest::keyClick(vp, Qt::Key_B);
     // While the brush moves, B shows its light before the release; the document is untouched.
-    auto moveTo = [&](QPointF image) {
-        const QPoint w = test::spot(vp, image).widget;
-        QMouseEvent move(QEvent::MouseMove, QPointF(w), vp->mapToGlobal(QPointF(w)), Qt::NoButton, Qt::LeftButton, {});
-        QApplication::sendEvent(vp, &move);
-    };
+    auto moveTo = [&](QPointF image) { moveHeld(vp, image); };
     QTest::mousePress(vp, Qt::LeftButton, {}, test::spot(vp, {30, 30}).widget);
     for (int i = 1; i <= 4; ++i) moveTo(QPointF(30 + 10 * i, 30 + i));
     test::settlePreview(view);
@@ -246,13 +256,8 @@ TEST(LivePreview, TheBrushsOptionsLightTheNextStrokeAndSpeedModeMakesSlowBrighte
     auto* thickness = view->findChild<QDoubleSpinBox*>("option-thickness");
     auto* speed = view->findChild<QCheckBox*>("option-speed");
     ASSERT_TRUE(intensity && thickness && speed);
-    auto type = [](QDoubleSpinBox* box, const QString& text) {
-        box->selectAll();
-        QTest::keyClicks(box, text);
-        QTest::keyClick(box, Qt::Key_Return);
-    };
-    type(intensity, "0.05");
-    type(thickness, "6");
+    typeInto(intensity, "0.05");
+    typeInto(thickness, "6");
     QTest::mouseClick(speed, Qt::LeftButton);
     ASSERT_TRUE(speed->isChecked());
     FramePtr ambient = vp->image(Viewport::B);
@@ -260,11 +265,7 @@ TEST(LivePreview, TheBrushsOptionsLightTheNextStrokeAndSpeedModeMakesSlowBrighte
     // One stroke along y = 45: its left half drawn slowly, its right half fast.
     const QPoint start = test::spot(vp, {20, 45}).widget;
     QTest::mousePress(vp, Qt::LeftButton, {}, start);
-    auto moveTo = [&](double x) {
-        const QPoint w = test::spot(vp, {x, 45}).widget;
-        QMouseEvent move(QEvent::MouseMove, QPointF(w), vp->mapToGlobal(QPointF(w)), Qt::NoButton, Qt::LeftButton, {});
-        QApplication::sendEvent(vp, &move);
-    };
+    auto moveTo = [&](double x) { moveHeld(vp, {x, 45}); };
     // Slow: 100 ms per 5 px (the window repaints meanwhile); fast: the moves at once.
     for (int i = 1; i <= 12; ++i) {
         moveTo(20 + 5 * i);
@@ -296,7 +297,7 @@ TEST(LivePreview, TheBrushsOptionsLightTheNextStrokeAndSpeedModeMakesSlowBrighte
     std::printf("light below the slow half %.1f, below the fast half %.1f\n", slow, fast);
     view->grab().save(QString::fromStdString((test::artifactDir() / "studio-lightpaint-speed.png").string()));
     // The next stroke takes the options as they are now; the drawn one keeps its own.
-    type(intensity, "0.5");
+    typeInto(intensity, "0.5");
     std::vector<QPointF> path;
     for (int i = 0; i <= 6; ++i) path.push_back(QPointF(test::spot(vp, {30.0 + 10 * i, 75}).widget));
     test::drag(vp, path);
@@ -319,9 +320,7 @@ TEST(LivePreview, TheExposureInStopsOnTheToolBarScalesThePaintingInOneUndoStep) 
     ASSERT_NE(exposure, nullptr);
     EXPECT_DOUBLE_EQ(exposure->value(), 0.0) << "exposure 1 is 0 EV";
     const int steps = view->project()->undoStack()->count();
-    exposure->selectAll();
-    QTest::keyClicks(exposure, "-1");
-    QTest::keyClick(exposure, Qt::Key_Return);
+    typeInto(exposure, "-1");
     test::settlePreview(view);
     EXPECT_DOUBLE_EQ(view->project()->root()["exposure"].get<double>(), 0.5);
     EXPECT_EQ(view->project()->undoStack()->count(), steps + 1) << "typing is one undo step";
@@ -418,9 +417,7 @@ TEST(LivePreview, AControlPointsIntensityInTheInspectorChangesTheLightNearIt) {
     auto* box = editor->findChild<QDoubleSpinBox*>();
     if (!box) box = qobject_cast<QDoubleSpinBox*>(editor);
     ASSERT_NE(box, nullptr);
-    box->selectAll();
-    QTest::keyClicks(box, "1");
-    QTest::keyClick(box, Qt::Key_Return);
+    typeInto(box, "1");
     test::settlePreview(view);
     EXPECT_DOUBLE_EQ(view->project()->root()["strokes"][0]["points"][2]["intensity"].get<double>(), 1.0);
     EXPECT_DOUBLE_EQ(view->project()->root()["strokes"][0]["points"][0]["intensity"].get<double>(), 0.02);

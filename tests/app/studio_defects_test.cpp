@@ -14,6 +14,8 @@
 #include <QUndoStack>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 
 #include "app/commands/set_field.h"
@@ -125,6 +127,29 @@ TEST(StudioDefects, RenderToFileProposesTheMovieFormatForAClipAndWritesAMovie) {
     ASSERT_EQ(s.saveAsked.size(), 2);
     EXPECT_TRUE(s.saveAsked[1].proposed.endsWith("/render.exr")) << s.saveAsked[1].proposed.toStdString();
     app::Preferences{}.save();
+}
+
+TEST(StudioDefects, RenderToFileNeverReplacesTheProjectsInput) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    ASSERT_TRUE(writeImage(dir.file("photo.png"), frameOf(0)).ok());
+    ASSERT_TRUE(saveDocument(dir.file("blur.json"), "motionblur", {{"photo", {{"path", "photo.png"}}}}).ok());
+    auto readBytes = [](const std::string& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    const std::string before = readBytes(dir.file("photo.png"));
+    Studio s;
+    ProjectView* v = s.window->openFile(QString::fromStdString(dir.file("blur.json")));
+    ASSERT_NE(v, nullptr) << s.errors.join("; ").toStdString();
+    settle(*s.window);
+    // The user picks the photo itself as the render's file.
+    s.saveAnswer = [&](const QString&) { return QString::fromStdString(dir.file("photo.png")); };
+    s.action("Render to &File…")->trigger();
+    settle(*s.window);
+    ASSERT_EQ(s.errors.size(), 1);
+    EXPECT_TRUE(s.errors[0].contains("photo.png")) << s.errors[0].toStdString();
+    EXPECT_EQ(readBytes(dir.file("photo.png")), before) << "the photo is untouched";
 }
 
 TEST(StudioDefects, CtrlShiftSIsSaveAs) {

@@ -277,6 +277,26 @@ TEST(ShutterRender, MalformedOrMissingInputWritesNothing) {
     EXPECT_TRUE(tl::test::listFiles(dir.path()).size() == 3 + 5) << "nothing written";
 }
 
+TEST(ShutterRender, AnnotationPointsFarOutsideTheFrameAreRefusedBeforeRendering) {
+    tl::test::ScratchDir dir;
+    auto clip = writeExrClip(dir, 16, 8, 6);
+    auto fields = project(clip, 4, std::vector<float>(4, 1.f));
+    auto lasso = [](double y) {
+        return nlohmann::json{{"kind", "lasso"}, {"keys", {{{"t", 0}, {"points", {{0, 0}, {8, 0}, {8, y}}}}}}};
+    };
+    // One frame size of margin: y = 16 on an 8-pixel-high frame is accepted (it renders).
+    fields["shutters"] = {{{"weights", {1, 0, 0, 0}}, {"annotations", {lasso(16)}}}};
+    ASSERT_TRUE(render(writeProject(dir, fields, "edge.json"), dir.file("edge.exr")));
+    const std::size_t files = tl::test::listFiles(dir.path()).size();
+    fields["shutters"] = {{{"weights", {1, 0, 0, 0}}, {"annotations", {lasso(468118)}}}};
+    auto e = render(writeProject(dir, fields, "far.json"), dir.file("far.exr"));
+    ASSERT_FALSE(e);
+    EXPECT_NE(e.error().message.find("/shutters/0/annotations/0/keys/0/points/2 is [8, 468118], outside the 16x8 frame"),
+              std::string::npos)
+        << e.error().message;
+    EXPECT_EQ(tl::test::listFiles(dir.path()).size(), files + 1) << "only the project was written";
+}
+
 TEST(ShutterRender, FullExposurePreparationIsCachedAndWarns) {
     FullExposure f;
     f.fullyExposed = false;
