@@ -110,6 +110,11 @@ Expected<Image> readImage(const std::string& path, const ReadLimits& limits) {
         return Error::badInput(quoted(path) + ": the image data is damaged or truncated (" +
                                oiioMessage(in->geterror()) + ").");
     }
+    // libjpeg fills what a cut file is missing with grey, reports it and still succeeds: a
+    // damaged file, not an image. (Other formats' readers report harmless warnings this way.)
+    if (std::string(in->format_name()) == "jpeg" && in->has_error())
+        return Error::badInput(quoted(path) + ": the image data is damaged or truncated (" +
+                               oiioMessage(in->geterror()) + ").");
     in->close();
     std::string fmt = in->format_name();
     // EXR stores premultiplied colour; PNG, TIFF (as read here) and JPEG store straight colour.

@@ -146,6 +146,21 @@ TEST(ImageIoBadInput, TruncatedPngIsAClearError) {
     EXPECT_NE(r.error().message.find("cut.png"), std::string::npos);
 }
 
+TEST(ImageIoBadInput, ATruncatedJpegIsDamagedNotGreyFilled) {
+    // libjpeg fills a cut file's missing rows with grey and only warns; the warning is an error here.
+    test::ScratchDir dir;
+    ASSERT_TRUE(writeImage(dir.file("full.jpg"), ramp(200, 100, 3, PixelType::U8)).ok());
+    ASSERT_TRUE(readImage(dir.file("full.jpg")).ok());
+    std::ifstream in(dir.file("full.jpg"), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(dir.file("cut.jpg"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    auto r = readImage(dir.file("cut.jpg"));
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().kind, ErrorKind::BadInput);
+    EXPECT_NE(r.error().message.find("cut.jpg\": the image data is damaged or truncated"), std::string::npos)
+        << r.error().message;
+}
+
 TEST(ImageIoBadInput, TextFileNamedPngIsRefused) {
     test::ScratchDir dir;
     std::ofstream(dir.file("notes.png")) << "this is not an image\n";
