@@ -1,9 +1,14 @@
 #include "lightpaint/coverage.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/cache/disk_cache.h"
 #include "lightpaint/render.h"
+#include "lightpaint/strokes.h"
 
 namespace tl::lightpaint {
 
@@ -39,6 +44,27 @@ CaptureCoverage captureCoverage(const CaptureBundle& bundle) {
             for (const cv::Point2f& q : hull) c.hull.emplace_back(q.x, q.y);
     }
     return c;
+}
+
+std::vector<std::vector<glm::vec2>> runsOutside(const CaptureCoverage& coverage, const Stroke& stroke) {
+    std::vector<std::vector<glm::vec2>> runs;
+    const Polyline path = strokePath(stroke);
+    bool open = false;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+        const glm::vec2 a = path[i], b = path[i + 1];
+        const int steps = std::max(1, static_cast<int>(std::ceil(glm::distance(a, b) / 2.0f)));
+        for (int k = i == 0 ? 0 : 1; k <= steps; ++k) {
+            const glm::vec2 q = a + (b - a) * (static_cast<float>(k) / static_cast<float>(steps));
+            if (coverage.inside(q)) {
+                open = false;
+                continue;
+            }
+            if (!open) runs.emplace_back();
+            runs.back().push_back(q);
+            open = true;
+        }
+    }
+    return runs;
 }
 
 std::optional<std::shared_ptr<CaptureBundle>> preparedCapture(const LoadedDocument& doc) {

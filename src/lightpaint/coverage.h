@@ -11,6 +11,7 @@
 
 #include "core/document/document.h"
 #include "lightpaint/capture/bundle.h"
+#include "lightpaint/document.h"
 
 namespace tl::lightpaint {
 
@@ -22,6 +23,10 @@ struct CaptureCoverage {
 };
 
 CaptureCoverage captureCoverage(const CaptureBundle& bundle);
+
+/// The runs of a stroke's path (its polyline, or its spline as the render flattens it) that lie
+/// outside the covered region, checked every 2 px: where its light is extrapolated.
+std::vector<std::vector<glm::vec2>> runsOutside(const CaptureCoverage& coverage, const Stroke& stroke);
 
 /// The capture a document paints with when it is ready — its exported bundle, or its preparation
 /// in the project's cache — without preparing anything; nullopt when it is not prepared yet.

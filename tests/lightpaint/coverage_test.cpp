@@ -30,6 +30,31 @@ TEST(CaptureCoverage, HoldsEveryLightAndTellsInsideFromOutside) {
     EXPECT_LT(left, int(c.person.size()));
 }
 
+TEST(CaptureCoverage, TheRunsOfAStrokeOutsideTheRegionAreFoundAlongItsPath) {
+    const auto& gt = test::groundTruth();
+    ASSERT_TRUE(gt.bundle);
+    const CaptureCoverage c = captureCoverage(*gt.bundle);
+    glm::vec2 centre(0.0f);
+    for (const glm::vec2& p : c.positions) centre += p / float(c.positions.size());
+    auto strokeThrough = [](std::vector<glm::vec2> pts, StrokeKind kind) {
+        Stroke s;
+        s.kind = kind;
+        for (glm::vec2 q : pts) s.points.push_back(ControlPoint{q.x, q.y});
+        return s;
+    };
+    // Wholly inside: no run.
+    EXPECT_TRUE(runsOutside(c, strokeThrough({centre, centre + glm::vec2(2, 1)}, StrokeKind::Polyline)).empty());
+    // From the centre out past the frame's left edge: one run, every point of it outside, ending there.
+    const glm::vec2 far(-30.0f, centre.y);
+    for (StrokeKind kind : {StrokeKind::Polyline, StrokeKind::Spline}) {
+        const auto runs = runsOutside(c, strokeThrough({centre, 0.5f * (centre + far), far}, kind));
+        ASSERT_EQ(runs.size(), 1u);
+        for (const glm::vec2& q : runs[0]) EXPECT_FALSE(c.inside(q));
+        EXPECT_NEAR(runs[0].back().x, far.x, 1e-3);
+        EXPECT_GT(runs[0].size(), 3u);
+    }
+}
+
 TEST(CaptureCoverage, APreparedCaptureIsFoundAndAnUnpreparedOneIsNotPrepared) {
     tl::test::ScratchDir dir;
     const auto& gt = test::groundTruth();

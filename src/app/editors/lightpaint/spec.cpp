@@ -5,12 +5,10 @@
 // visible thickness, spacing and trail; the brush's speed mode records when the pointer passed
 // each point, so the slow parts are brighter, as in a real exposure.
 #include <QPainter>
-#include <QPainterPath>
 
 #include <cmath>
 #include <optional>
 
-#include <glm/geometric.hpp>
 
 #include "app/editing/edit_model.h"
 #include "app/editors/editors.h"
@@ -106,32 +104,18 @@ void drawLightPositions(QPainter& p, const QTransform& t, const LoadedDocument& 
         p.setBrush(c->person[i] == lightpaint::Side::Left ? QColor(255, 150, 40, 200) : QColor(60, 200, 255, 200));
         p.drawEllipse(t.map(QPointF(c->positions[i].x, c->positions[i].y)), 2.0, 2.0);
     }
-    // A hatched band over the runs of each stroke outside the covered region (checked every 2 px).
+    // A hatched band over the runs of each stroke outside the covered region.
+    auto d = lightpaint::readLightpaintDocument(doc);
+    if (!d) return;
     QPen hatch(QBrush(QColor(255, 70, 70, 220), Qt::BDiagPattern), 9.0, Qt::SolidLine, Qt::FlatCap, Qt::RoundJoin);
     p.setBrush(Qt::NoBrush);
     p.setPen(hatch);
-    for (const json& s : doc.root.value("strokes", json::array())) {
-        const json pts = s.is_object() ? s.value("points", json::array()) : json::array();
-        QPainterPath outside;
-        bool open = false;
-        for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-            const glm::vec2 a(pts[i].value("x", 0.0f), pts[i].value("y", 0.0f));
-            const glm::vec2 b(pts[i + 1].value("x", 0.0f), pts[i + 1].value("y", 0.0f));
-            const int steps = std::max(1, int(std::ceil(glm::distance(a, b) / 2.0f)));
-            for (int k = 0; k <= steps; ++k) {
-                const glm::vec2 q = a + (b - a) * (float(k) / float(steps));
-                const QPointF w = t.map(QPointF(q.x, q.y));
-                if (!c->inside(q)) {
-                    if (!open) outside.moveTo(w);
-                    else outside.lineTo(w);
-                    open = true;
-                } else {
-                    open = false;
-                }
-            }
+    for (const lightpaint::Stroke& s : d->strokes)
+        for (const std::vector<glm::vec2>& run : lightpaint::runsOutside(*c, s)) {
+            QPolygonF line;
+            for (const glm::vec2& q : run) line << t.map(QPointF(q.x, q.y));
+            p.drawPolyline(line);
         }
-        p.drawPath(outside);
-    }
 }
 
 }  // namespace
