@@ -2,9 +2,11 @@
 // One open project on its mode's page: the skeleton every mode editor shares — a tool bar with the
 // viewport tools, the central viewport, the outliner and the inspector on the right and, for
 // clips, a timeline with the selected item's keyframe lanes (app/editing/). Slot A shows the
-// project's input at the timeline's frame, slot B the render of the document (its still: the
-// mode's `render` to an EXR in the project's cache folder, on the worker thread, started at once
-// after each edit, a stale one cancelled), side by side, as an A/B toggle or as a split wipe.
+// project's input at the timeline's frame, slot B the render of the document (its still, or a
+// clip's frame at the timeline: the mode's `render` to an EXR in the project's cache folder, on
+// the worker thread, started at once after each edit, a stale one cancelled; a mode's proxy
+// first where it has one, or its incremental update instead: ModeInfo::proxyScale,
+// ::incrementalPreview), side by side, as an A/B toggle or as a split wipe.
 //
 // Preview renders go to <project folder>/.timelight-cache/preview/ (untitled projects: the user
 // cache folder), one file per project, replaced atomically by each render.
