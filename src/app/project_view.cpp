@@ -6,6 +6,7 @@
 #include <QCryptographicHash>
 #include <QDir>
 #include <QDoubleSpinBox>
+#include <QSpinBox>
 #include <QFile>
 #include <QFileInfo>
 #include <QKeyEvent>
@@ -109,6 +110,17 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
                 auto* button = new QToolButton;
                 button->setDefaultAction(a);
                 row->addWidget(button);
+                if (o.adjustableOpacity) {
+                    // The layer's opacity in percent, beside its toggle.
+                    auto* opacity = new QSpinBox;
+                    opacity->setObjectName("overlay-opacity-" + o.id);
+                    opacity->setRange(0, 100);
+                    opacity->setSuffix(" %");
+                    opacity->setValue(int(std::lround(m_tools->overlayOpacity(o.id) * 100)));
+                    opacity->setToolTip("Opacity of " + o.label.toLower());
+                    connect(opacity, &QSpinBox::valueChanged, this, [this, id = o.id](int v) { m_tools->setOverlayOpacity(id, v / 100.0); });
+                    row->addWidget(opacity);
+                }
             }
         }
     }
@@ -249,19 +261,18 @@ void ProjectView::buildToolBar() {
     // The viewport tools this page offers, one active at a time (their keys work in the viewer).
     auto* tools = new QActionGroup(this);
     tools->setExclusive(true);
-    static const char* titles[] = {"Select", "Rectangle", "Brush", "Erase", "Pen", "Lasso", "Hand"};
-    for (editing::ToolId t : m_tools->availableTools()) {
-        auto* a = new QAction(titles[int(t)], tools);
+    for (const editing::ViewportTools::ToolEntry& t : m_tools->toolEntries()) {
+        auto* a = new QAction(t.title, tools);
         a->setCheckable(true);
-        a->setChecked(t == m_tools->tool());
-        a->setObjectName(QString("tool-") + editing::toolName(t));
-        a->setToolTip(QString("%1  (%2)").arg(titles[int(t)]).arg(editing::toolKey(t)));
-        connect(a, &QAction::triggered, this, [this, t] { m_tools->setTool(t); });
+        a->setChecked(t.name == m_tools->toolNamed());
+        a->setObjectName("tool-" + t.name);
+        a->setToolTip(QString("%1  (%2)").arg(t.title).arg(t.key));
+        connect(a, &QAction::triggered, this, [this, name = t.name] { m_tools->setToolNamed(name); });
         m_toolBar->addAction(a);
     }
-    connect(m_tools, &editing::ViewportTools::toolChanged, this, [tools](editing::ToolId t) {
+    connect(m_tools, &editing::ViewportTools::toolChanged, this, [this, tools] {
         for (QAction* a : tools->actions())
-            if (a->objectName() == QString("tool-") + editing::toolName(t)) a->setChecked(true);
+            if (a->objectName() == "tool-" + m_tools->toolNamed()) a->setChecked(true);
     });
     m_toolBar->addSeparator();
     // Plain keys (F, 1, A, B, S, T, the transport keys) are handled in keyPressEvent, so a text or

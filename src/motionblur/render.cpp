@@ -14,6 +14,7 @@
 #include "motionblur/effects.h"
 #include "motionblur/fields.h"
 #include "motionblur/sample_photo.h"
+#include "motionblur/selection_session.h"
 
 namespace tl::motionblur {
 
@@ -204,8 +205,10 @@ std::optional<Polyline> effectiveTrajectory(const MotionBlurDocument& d, int spe
     return anchorTrajectory(rel, anchorOf(d, spec, m));
 }
 
-Expected<Image> documentLabels(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
-                               const JsonLocation& at, Progress& progress) {
+namespace {
+
+/// What the segmentation reads of a document; nullopt when it defines no layers (all background).
+std::optional<LayerInput> layerInputOf(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks) {
     LayerInput li;
     li.photo = photo;
     if (!d.rect.empty()) li.rect = rectOf(d.rect);
@@ -215,12 +218,35 @@ Expected<Image> documentLabels(const MotionBlurDocument& d, ConstImageView photo
     li.edgeGrowPx = d.edgeGrowPx;
     bool anyLayerInput = !d.rect.empty() || !d.scribbles.empty();
     for (const Image& m : li.importedMasks) anyLayerInput |= !m.empty();
-    if (!anyLayerInput) return Image(photo.width(), photo.height(), 1, PixelType::U8);
-    auto labels = segmentLayers(li, progress);
+    if (!anyLayerInput) return std::nullopt;
+    return li;
+}
+
+Expected<Image> labelsOrError(Expected<Image> labels, const JsonLocation& at) {
     if (!labels)
         return labels.error().kind == ErrorKind::Cancelled ? labels.error()
                                                            : Error::badInput(quoted(at.file) + ": " + labels.error().message);
     return labels;
+}
+
+/// The key of everything the segmentation reads but the scribbles: the session's key.
+std::uint64_t segmentationInputsKey(const MotionBlurDocument& d, const LoadedDocument& doc) {
+    CacheKey key;
+    key.add(std::string_view("motionblur-segmentation-inputs 1"));
+    key.addMedia(doc.resolve(d.photo.path));
+    nlohmann::json j = writeFields(d);
+    for (const char* field : {"rect", "masks", "segmentation", "edge_grow_px"}) key.addJson(j[field]);
+    for (const MaskImport& m : d.masks) key.addMedia(doc.resolve(m.mask.path));
+    return key.value();
+}
+
+}  // namespace
+
+Expected<Image> documentLabels(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
+                               const JsonLocation& at, Progress& progress) {
+    auto li = layerInputOf(d, photo, std::move(masks));
+    if (!li) return Image(photo.width(), photo.height(), 1, PixelType::U8);
+    return labelsOrError(segmentLayers(*li, progress), at);
 }
 
 Expected<Scene> buildScene(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
@@ -450,7 +476,11 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
     }
     if (labels.empty()) {
         bool segments = !d.rect.empty() || !d.scribbles.empty();
-        auto made = documentLabels(d, pv, std::move(masks), job.document.at(), progress);
+        // Through the editing session: a document that only adds scribbles to the last one
+        // segmented in this process updates it incrementally (selection_session.h).
+        auto li = layerInputOf(d, pv, std::move(masks));
+        auto made = li ? labelsOrError(sessionLayers(*li, segmentationInputsKey(d, job.document), progress), job.document.at())
+                       : Expected<Image>(Image(pv.width(), pv.height(), 1, PixelType::U8));
         if (!made) return made.error();
         labels = std::move(*made);
         if (segments) {  // imported masks alone are cheaper to read than a cache entry
@@ -460,6 +490,7 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
             }
         }
     }
+    keepSelection(key.value(), labels);  // the studio's selection overlay shows these
     // A proxy: the full-size labels (the user's selection, cached for the full render that
     // follows) and the photo shrunk, the motions scaled with them.
     const double scale = std::clamp(job.options.scale, 1e-3, 1.0);

@@ -18,14 +18,24 @@ const char* toolName(ToolId t) {
     case ToolId::Pen: return "pen";
     case ToolId::Lasso: return "lasso";
     case ToolId::Hand: return "hand";
+    case ToolId::Line: return "line";
     }
     return "";
 }
 
 QChar toolKey(ToolId t) {
-    static const char keys[] = {'V', 'R', 'B', 'E', 'P', 'Q', 'H'};
+    static const char keys[] = {'V', 'R', 'B', 'E', 'P', 'Q', 'H', 'M'};
     return QChar(keys[int(t)]);
 }
+
+QString toolTitle(ToolId t) {
+    static const char* titles[] = {"Select", "Rectangle", "Brush", "Erase", "Pen", "Lasso", "Hand", "Line"};
+    return titles[int(t)];
+}
+
+QChar ToolBinding::shortcut() const { return key.isNull() ? toolKey(tool) : key; }
+QString ToolBinding::toolName() const { return name.isEmpty() ? QString(editing::toolName(tool)) : name; }
+QString ToolBinding::toolTitle() const { return title.isEmpty() ? editing::toolTitle(tool) : title; }
 
 const ItemKind* EditorSpec::kind(const QString& id) const {
     for (const ItemKind& k : kinds)

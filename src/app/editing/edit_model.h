@@ -32,12 +32,14 @@ class QTransform;
 
 namespace tl::app::editing {
 
-/// The viewport tools of the toolkit; each mode binds the creating ones to its item kinds.
-enum class ToolId { Select, Rectangle, Brush, Erase, Pen, Lasso, Hand };
+/// The viewport tools of the toolkit (the gestures); each mode binds the creating ones to its
+/// item kinds. Line: a drag from one point to another (an arrow: a motion, a direction).
+enum class ToolId { Select, Rectangle, Brush, Erase, Pen, Lasso, Hand, Line };
 
-/// "select", "rectangle", ... and the key that picks the tool (V R B E P Q H).
+/// "select", "rectangle", ..., the key that picks the tool (V R B E P Q H M) and its title.
 const char* toolName(ToolId t);
 QChar toolKey(ToolId t);
+QString toolTitle(ToolId t);
 
 enum class Shape { Rect, Polyline, Polygon, Point };
 
@@ -47,6 +49,7 @@ struct Geometry {
     Shape shape = Shape::Polyline;
     std::vector<QPointF> points;
     double width = 0.0;
+    bool arrow = false;  // a polyline drawn with an arrowhead at its last point (a motion)
     bool operator==(const Geometry&) const = default;
 };
 
@@ -64,6 +67,27 @@ struct Gesture {
     std::vector<double> times;
     /// The tool's options as the user set them (ToolBinding::options: {key: value}).
     nlohmann::json options = nlohmann::json::object();
+};
+
+/// One item of a document: which kind, its index in the kind's list (0 for a single item) and,
+/// for a kind nested in another's items, the index of the item it belongs to.
+struct ItemRef {
+    QString kind;
+    int index = 0;
+    int parent = -1;
+    bool operator==(const ItemRef&) const = default;
+    auto operator<=>(const ItemRef&) const = default;
+};
+inline size_t qHash(const ItemRef& r, size_t seed = 0) { return qHashMulti(seed, r.kind, r.index, r.parent); }
+
+/// What a tool's gesture does to a document when it is not adding an item (ToolBinding::edit):
+/// the value at `pointer` becomes `value` (null: removed), as one undo step named `text`;
+/// `select` is selected afterwards when given.
+struct DocumentEdit {
+    std::string pointer;
+    nlohmann::json value;
+    QString text;
+    std::optional<ItemRef> select;
 };
 
 /// A keyframed property of an item: its keys are the objects of `keysKey`, each with a time under
@@ -108,6 +132,23 @@ struct ToolBinding {
     /// Gesture::options: [{"key", "label", "kind": "number" | "bool" | "color", "default",
     /// "min", "max", "step", "description"}] (a colour is linear [r, g, b]).
     nlohmann::json options = nlohmann::json::array();
+    // A page may bind one gesture more than once (R: GrabCut's rectangle, G: an HDR region);
+    // each binding is then a tool of its own, with its key, name and title.
+    QChar key;      // null: toolKey(tool)
+    QString name;   // "": toolName(tool); the tool bar's action is "tool-<name>"
+    QString title;  // "": toolTitle(tool)
+    /// A key that steps the "choice" option `cycleOption` to its next value (the label of the
+    /// next scribble). An option of kind "choice" lists "values": [{"value", "label"}].
+    QChar cycleKey;
+    std::string cycleOption;
+    /// A gesture that changes the document otherwise than by adding an item of `kind` (a motion
+    /// drawn from an object sets that object's motion): the edit, or an error for the status
+    /// line (nothing changes then).
+    std::function<Expected<DocumentEdit>(const Gesture& g, const LoadedDocument& doc)> edit;
+
+    QChar shortcut() const;
+    QString toolName() const;
+    QString toolTitle() const;
 };
 
 /// A preset of a bar graph's values (shutter weights), for `n` bars.
@@ -135,6 +176,12 @@ struct OverlayLayer {
     QString tip;
     bool shownByDefault = true;
     std::function<void(QPainter& painter, const QTransform& imageToWidget, const LoadedDocument& doc)> draw;
+    /// The tool bar offers the layer's opacity (0–1) beside its toggle; it starts at this.
+    bool adjustableOpacity = false;
+    double defaultOpacity = 1.0;
+    /// Called once by each page with a function that repaints it, for a layer whose picture
+    /// changes without an edit (a selection whose segmentation finished); may be empty.
+    std::function<void(std::function<void()> repaint)> subscribe;
 };
 
 struct EditorSpec {
@@ -146,24 +193,17 @@ struct EditorSpec {
     std::function<std::vector<ValuesPreset>(int count)> valuesPresets;
     std::vector<ItemKind> kinds;
     std::vector<ToolBinding> tools;
+    /// The item a click at an image point selects when no item's drawn geometry is under it (an
+    /// object's segmented region); may be empty.
+    std::function<std::optional<ItemRef>(const LoadedDocument& doc, QPointF imagePoint)> pick;
     const ItemKind* kind(const QString& id) const;
+    /// The first binding of a gesture.
     const ToolBinding* binding(ToolId t) const;
 };
 
 /// Register the spec of a document mode (app/editors/<mode>/ does it at start-up; tests too).
 void registerEditorSpec(const QString& mode, EditorSpec spec);
 const EditorSpec* editorSpec(const QString& mode);
-
-/// One item of a document: which kind, its index in the kind's list (0 for a single item) and,
-/// for a kind nested in another's items, the index of the item it belongs to.
-struct ItemRef {
-    QString kind;
-    int index = 0;
-    int parent = -1;
-    bool operator==(const ItemRef&) const = default;
-    auto operator<=>(const ItemRef&) const = default;
-};
-inline size_t qHash(const ItemRef& r, size_t seed = 0) { return qHashMulti(seed, r.kind, r.index, r.parent); }
 
 // A kind's pointer may hold one "*": the kind then lives in every item of a list, e.g.
 // "/objects/*/scribbles" (each object's scribbles) or "/objects/*/rect" (a single rectangle per

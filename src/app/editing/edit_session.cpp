@@ -137,6 +137,15 @@ void EditSession::setList(const ItemKind& k, int parent, const json& after, cons
     m_project->undoStack()->push(c);
 }
 
+void EditSession::apply(const DocumentEdit& edit) {
+    const json before = m_project->value(edit.pointer);
+    if (before == edit.value) return;
+    auto* c = new SetFieldCommand(m_project, edit.pointer, before, edit.value, newGestureId());
+    if (!edit.text.isEmpty()) c->setText(edit.text);
+    m_project->undoStack()->push(c);
+    if (edit.select) setSelection({*edit.select});
+}
+
 void EditSession::replaceItem(const ItemRef& r, const json& after, int gesture) { replaceItems({r}, {after}, gesture); }
 
 void EditSession::replaceItems(const QList<ItemRef>& refs, const QList<json>& after, int gesture) {

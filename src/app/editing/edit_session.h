@@ -68,6 +68,8 @@ public:
     /// Move an item to another place in its kind's list (order matters: back to front).
     void moveItem(const ItemRef& r, int toIndex);
     void rename(const ItemRef& r, const QString& name);
+    /// A tool's edit of the document (ToolBinding::edit): one undo step; selects edit.select.
+    void apply(const DocumentEdit& edit);
     /// Set a key of the item's keyed property at the session's frame from the shown geometry.
     void setKeyHere(const ItemRef& r);
 

@@ -2,6 +2,8 @@
 
 #include <QCheckBox>
 #include <QColorDialog>
+#include <QComboBox>
+#include <QSignalBlocker>
 #include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -40,6 +42,18 @@ ToolOptionsBar::ToolOptionsBar(ViewportTools* tools, QWidget* parent) : QWidget(
     m_layout->setContentsMargins(6, 0, 6, 0);
     m_layout->setSpacing(4);
     connect(tools, &ViewportTools::toolChanged, this, &ToolOptionsBar::rebuild);
+    // A choice stepped by its key shows its new value (the other editors set their own).
+    connect(tools, &ViewportTools::optionsChanged, this, [this] {
+        const json values = m_tools->options();
+        for (QComboBox* box : findChildren<QComboBox*>()) {
+            const std::string key = box->objectName().mid(7).toStdString();  // "option-..."
+            const int i = box->findData(QString::fromStdString(values.value(key, json()).dump()));
+            if (i >= 0 && i != box->currentIndex()) {
+                QSignalBlocker quiet(box);
+                box->setCurrentIndex(i);
+            }
+        }
+    });
     rebuild();
 }
 
@@ -49,7 +63,7 @@ void ToolOptionsBar::rebuild() {
         delete item;
     }
     const EditorSpec* spec = m_tools->session()->spec();
-    const ToolBinding* b = spec ? spec->binding(m_tools->tool()) : nullptr;
+    const ToolBinding* b = spec ? m_tools->activeBinding() : nullptr;
     const json values = m_tools->options();
     // Empty for a tool without options (a tool bar's widget is not hidden by hide()).
     if (!b || !b->options.is_array() || b->options.empty()) return;
@@ -64,6 +78,16 @@ void ToolOptionsBar::rebuild() {
             auto* box = new QCheckBox(label);
             box->setChecked(v.is_boolean() && v.get<bool>());
             connect(box, &QCheckBox::toggled, this, [this, key](bool on) { m_tools->setOption(key, on); });
+            editor = box;
+        } else if (kind == "choice") {
+            m_layout->addWidget(new QLabel(label));
+            auto* box = new QComboBox;
+            for (const json& c : f.value("values", json::array()))
+                box->addItem(QString::fromStdString(c.value("label", "")), QString::fromStdString(c.value("value", json()).dump()));
+            box->setCurrentIndex(std::max(0, box->findData(QString::fromStdString(v.dump()))));
+            connect(box, &QComboBox::currentIndexChanged, this, [this, key, box](int) {
+                m_tools->setOption(key, json::parse(box->currentData().toString().toStdString()));
+            });
             editor = box;
         } else if (kind == "color") {
             m_layout->addWidget(new QLabel(label));

@@ -4,6 +4,7 @@
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QPointer>
 
 #include <algorithm>
 #include <cmath>
@@ -52,6 +53,13 @@ ViewportTools::ViewportTools(Viewport* viewport, EditSession* session, QObject* 
     m_overlayId = m_viewport->addOverlay([this](QPainter& p, const QTransform& t) { paint(p, t); });
     connect(session, &EditSession::selectionChanged, this, &ViewportTools::changed);
     connect(session, &EditSession::viewStateChanged, this, &ViewportTools::changed);
+    if (const EditorSpec* spec = session->spec())
+        for (const OverlayLayer& o : spec->overlays)
+            if (o.subscribe)
+                o.subscribe([viewport = QPointer<Viewport>(viewport)] {
+                    // From any thread: the repaint is queued to the viewport's.
+                    if (viewport) QMetaObject::invokeMethod(viewport, [viewport] { if (viewport) viewport->update(); }, Qt::QueuedConnection);
+                });
     setTool(ToolId::Select);
 }
 
@@ -62,14 +70,53 @@ ViewportTools::~ViewportTools() {
 
 QList<ToolId> ViewportTools::availableTools() const {
     QList<ToolId> out{ToolId::Select};
-    for (ToolId t : {ToolId::Rectangle, ToolId::Brush, ToolId::Erase, ToolId::Pen, ToolId::Lasso})
+    for (ToolId t : {ToolId::Rectangle, ToolId::Brush, ToolId::Erase, ToolId::Pen, ToolId::Lasso, ToolId::Line})
         if (m_session->spec() && m_session->spec()->binding(t)) out.push_back(t);
     out.push_back(ToolId::Hand);
     return out;
 }
 
+QList<ViewportTools::ToolEntry> ViewportTools::toolEntries() const {
+    QList<ToolEntry> out{{ToolId::Select, -1, toolName(ToolId::Select), toolTitle(ToolId::Select), toolKey(ToolId::Select)}};
+    if (const EditorSpec* spec = m_session->spec())
+        for (int i = 0; i < int(spec->tools.size()); ++i) {
+            const ToolBinding& b = spec->tools[std::size_t(i)];
+            out.push_back({b.tool, i, b.toolName(), b.toolTitle(), b.shortcut()});
+        }
+    out.push_back({ToolId::Hand, -1, toolName(ToolId::Hand), toolTitle(ToolId::Hand), toolKey(ToolId::Hand)});
+    return out;
+}
+
+const ToolBinding* ViewportTools::activeBinding() const {
+    const EditorSpec* spec = m_session->spec();
+    return spec && m_binding >= 0 && m_binding < int(spec->tools.size()) ? &spec->tools[std::size_t(m_binding)] : nullptr;
+}
+
+QString ViewportTools::toolNamed() const {
+    if (const ToolBinding* b = activeBinding()) return b->toolName();
+    return toolName(m_tool);
+}
+
+bool ViewportTools::setToolNamed(const QString& name) {
+    for (const ToolEntry& e : toolEntries())
+        if (e.name == name) {
+            cancelGesture();
+            m_tool = e.tool;
+            m_binding = e.binding;
+            m_viewport->setLeftButtonPans(m_tool == ToolId::Hand);
+            updateCursor();
+            emit toolChanged(m_tool);
+            emit hintChanged(hint());
+            changed();
+            return true;
+        }
+    return false;
+}
+
 bool ViewportTools::setTool(ToolId t) {
     if (!availableTools().contains(t)) return false;
+    for (const ToolEntry& e : toolEntries())
+        if (e.tool == t) return setToolNamed(e.name);
     cancelGesture();
     m_tool = t;
     m_viewport->setLeftButtonPans(t == ToolId::Hand);
@@ -87,7 +134,7 @@ void ViewportTools::setBrushWidth(double px) {
 }
 
 QString ViewportTools::hint() const {
-    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
+    const ToolBinding* b = activeBinding();
     const QString what = b && !b->hint.isEmpty() ? b->hint : QString();
     switch (m_tool) {
     case ToolId::Select:
@@ -105,6 +152,7 @@ QString ViewportTools::hint() const {
     case ToolId::Lasso:
         return (what.isEmpty() ? "Drag around an area" : what) + " · Alt: click by click, Enter finishes · Esc cancels";
     case ToolId::Hand: return "Drag to pan · wheel zooms";
+    case ToolId::Line: return (what.isEmpty() ? "Drag from one point to another" : what) + " · Esc cancels";
     }
     return {};
 }
@@ -122,11 +170,24 @@ void ViewportTools::setOverlayShown(const QString& id, bool on) {
     m_viewport->update();
 }
 
+double ViewportTools::overlayOpacity(const QString& id) const {
+    if (auto it = m_overlayOpacity.find(id); it != m_overlayOpacity.end()) return it.value();
+    if (const EditorSpec* spec = m_session->spec())
+        for (const OverlayLayer& o : spec->overlays)
+            if (o.id == id) return o.defaultOpacity;
+    return 1.0;
+}
+
+void ViewportTools::setOverlayOpacity(const QString& id, double opacity) {
+    m_overlayOpacity[id] = std::clamp(opacity, 0.0, 1.0);
+    m_viewport->update();
+}
+
 json ViewportTools::options() const {
-    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
+    const ToolBinding* b = activeBinding();
     json values = json::object();
     if (!b || !b->options.is_array()) return values;
-    const auto set = m_options.find(int(m_tool));
+    const auto set = m_options.find(m_binding);
     for (const json& f : b->options) {
         const std::string key = f.value("key", "");
         if (key.empty()) continue;
@@ -136,7 +197,7 @@ json ViewportTools::options() const {
 }
 
 void ViewportTools::setOption(const std::string& key, const json& value) {
-    m_options[int(m_tool)][key] = value;
+    m_options[m_binding][key] = value;
     emit optionsChanged();
 }
 
@@ -152,6 +213,20 @@ void ViewportTools::cancelGesture() {
     m_polygonByClicks = false;
     changed();
     if (wasLive) emit liveItemChanged();
+}
+
+void ViewportTools::stepChoice(const ToolBinding& b, const std::string& key) {
+    for (const json& f : b.options) {
+        if (f.value("key", "") != key || !f.contains("values") || !f["values"].is_array() || f["values"].empty()) continue;
+        const json& values = f["values"];
+        const json now = options().value(key, json());
+        std::size_t next = 0;
+        for (std::size_t i = 0; i < values.size(); ++i)
+            if (values[i].value("value", json()) == now) next = (i + 1) % values.size();
+        setOption(key, values[next].value("value", json()));
+        emit hintChanged(QString::fromStdString(f.value("label", key) + ": " + values[next].value("label", "")));
+        return;
+    }
 }
 
 void ViewportTools::updateCursor() {
@@ -209,6 +284,7 @@ void ViewportTools::press(QMouseEvent* e) {
     m_dragged = false;
     switch (m_tool) {
     case ToolId::Rectangle:
+    case ToolId::Line:
         m_mode = Mode::Drawing;
         m_points = {m_pressImage, m_pressImage};
         break;
@@ -277,7 +353,7 @@ void ViewportTools::move(QMouseEvent* e) {
     if (QLineF(e->position(), m_pressWidget).length() > kDragPx) m_dragged = true;
     switch (m_mode) {
     case Mode::Drawing:
-        if (m_tool == ToolId::Rectangle) {
+        if (m_tool == ToolId::Rectangle || m_tool == ToolId::Line) {
             m_points[1] = ip;
         } else {
             // A new point once the cursor has moved a screen pixel: as fine as the user can see.
@@ -319,9 +395,9 @@ void ViewportTools::release(QMouseEvent* e) {
     const QPointF ip = toImage(e->position());
     switch (m_mode) {
     case Mode::Drawing:
-        if (m_tool == ToolId::Rectangle) {
+        if (m_tool == ToolId::Rectangle || m_tool == ToolId::Line) {
             m_points[1] = ip;
-            if (!m_dragged) return cancelGesture();  // a click draws no rectangle
+            if (!m_dragged) return cancelGesture();  // a click draws no rectangle or line
         } else if (m_tool == ToolId::Lasso) {
             if (m_points.size() < 3) return cancelGesture();
         } else if (m_points.size() == 1) {
@@ -389,15 +465,15 @@ json ViewportTools::itemOf(const ToolBinding& b, const ItemKind& k, const Gestur
 
 std::optional<ViewportTools::LiveItem> ViewportTools::liveItem() const {
     if (m_mode != Mode::Drawing || m_points.size() < 2) return std::nullopt;
-    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
-    const ItemKind* k = b && b->live ? m_session->kind(b->kind) : nullptr;
+    const ToolBinding* b = activeBinding();
+    const ItemKind* k = b && b->live && !b->edit ? m_session->kind(b->kind) : nullptr;
     if (!k || isNested(*k)) return std::nullopt;
     return LiveItem{k->id, itemOf(*b, *k, gesture())};
 }
 
 void ViewportTools::finishCreating() {
-    const ToolBinding* b = m_session->spec() ? m_session->spec()->binding(m_tool) : nullptr;
-    const ItemKind* k = b ? m_session->kind(b->kind) : nullptr;
+    const ToolBinding* b = activeBinding();
+    const ItemKind* k = b && !b->edit ? m_session->kind(b->kind) : nullptr;
     const Gesture g = gesture();
     const bool enough = m_tool == ToolId::Lasso ? g.points.size() >= 3 : g.points.size() >= 2;
     m_mode = Mode::Idle;
@@ -406,7 +482,12 @@ void ViewportTools::finishCreating() {
     m_curved.clear();
     m_polygonByClicks = false;
     if (b && b->live) emit liveItemChanged();
-    if (k && enough) {
+    if (b && b->edit && enough) {
+        // The mode changes the document itself (a motion drawn from an object).
+        auto edit = b->edit(g, m_session->project()->loaded());
+        if (!edit) emit hintChanged(QString::fromStdString(edit.error().message) + " · Esc cancels");
+        else m_session->apply(*edit);
+    } else if (k && enough) {
         const json item = itemOf(*b, *k, g);
         const int parent = m_session->activeParent(*k);
         if (isNested(*k) && parent < 0) {
@@ -541,8 +622,12 @@ bool ViewportTools::handleKey(QKeyEvent* e) {
         return true;
     }
     if (mods == Qt::NoModifier) {
-        for (ToolId t : availableTools())
-            if (key == toolKey(t).unicode()) return setTool(t), true;
+        if (const ToolBinding* b = activeBinding(); b && !b->cycleKey.isNull() && key == b->cycleKey.unicode()) {
+            stepChoice(*b, b->cycleOption);
+            return true;
+        }
+        for (const ToolEntry& t : toolEntries())
+            if (key == t.key.unicode()) return setToolNamed(t.name), true;
     }
     return false;
 }
@@ -605,6 +690,11 @@ std::optional<ItemRef> ViewportTools::itemAt(QPointF w) const {
         for (std::size_t i = 0; i < segments; ++i)
             if (distanceToSegment(w, s[i], s[(i + 1) % s.size()]) <= reach) return r;
     }
+    // No drawn item there: the mode may know one (an object's region).
+    if (const EditorSpec* spec = m_session->spec(); spec && spec->pick)
+        if (auto r = spec->pick(m_session->project()->loaded(), t.inverted().map(w));
+            r && m_session->exists(*r) && !m_session->isHidden(*r) && !m_session->isLocked(*r))
+            return r;
     return std::nullopt;
 }
 
@@ -663,6 +753,15 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
             else if (g.shape == Shape::Polygon) p.drawPolygon(QPolygonF(QList<QPointF>(s.begin(), s.end())));
             else if (s.size() == 1) p.drawEllipse(s[0], 3.0, 3.0);
             else p.drawPolyline(QPolygonF(QList<QPointF>(s.begin(), s.end())));
+            if (g.arrow && s.size() >= 2 && QLineF(s[s.size() - 2], s.back()).length() > 1.0) {
+                // The head: two strokes back from the tip, at a constant screen size.
+                const QLineF last(s.back(), s[s.size() - 2]);
+                for (double turn : {-28.0, 28.0}) {
+                    QLineF barb = QLineF::fromPolar(std::min(12.0, last.length() * 0.6), last.angle() + turn);
+                    barb.translate(s.back());
+                    p.drawLine(barb);
+                }
+            }
         }
     };
     if (spec && !spec->overlays.empty()) {
@@ -670,6 +769,7 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
         for (const OverlayLayer& o : spec->overlays)
             if (o.draw && overlayShown(o.id)) {
                 p.save();
+                p.setOpacity(overlayOpacity(o.id));
                 o.draw(p, t, doc);
                 p.restore();
             }
@@ -706,6 +806,7 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
         g.points = m_tool == ToolId::Pen && !m_curved.empty() ? fromGlm(sampleCatmullRomAt(toGlm(m_points), m_curved, {.maxDeviationPx = 0.25f}))
                                                              : m_points;
         g.shape = m_tool == ToolId::Rectangle ? Shape::Rect : m_tool == ToolId::Lasso && m_mode == Mode::Drawing ? Shape::Polygon : Shape::Polyline;
+        g.arrow = m_tool == ToolId::Line;
         g.width = (m_tool == ToolId::Brush || m_tool == ToolId::Erase) ? m_brushWidth : 0.0;
         if (m_mode == Mode::Pen && m_hover) g.points.push_back(toImage(overA(*m_hover)));  // the next segment follows the cursor
         drawGeometry(g, m_tool == ToolId::Erase ? QColor(255, 120, 120) : live, true, m_mode == Mode::Pen);

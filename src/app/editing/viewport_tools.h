@@ -1,6 +1,6 @@
 #pragma once
 // The tools on the viewport: one active tool per page (V select/move, R rectangle, B brush,
-// E erase, P pen, Q lasso, H hand), the overlay that draws the document's items, the selection,
+// E erase, P pen, Q lasso, M line, H hand, and each further binding of a mode under its own key), the overlay that draws the document's items, the selection,
 // the handles and the gesture in progress over the GL image, and the status line's hint.
 //
 // Tools work in image coordinates at any zoom (the viewport's widgetToImage); lines and handles
@@ -39,14 +39,31 @@ public:
     ViewportTools(Viewport* viewport, EditSession* session, QObject* parent = nullptr);
     ~ViewportTools() override;
 
+    /// The active tool's gesture.
     ToolId tool() const { return m_tool; }
     EditSession* session() const { return m_session; }
-    /// The tools this page offers: select and hand always, the creating ones the spec binds.
+    /// The gestures this page offers: select and hand always, the creating ones the spec binds.
     QList<ToolId> availableTools() const;
+    /// Pick a gesture's tool (its first binding).
     bool setTool(ToolId t);
+    /// The tools in tool-bar order: select, every binding of the spec, hand.
+    struct ToolEntry {
+        ToolId tool;
+        int binding = -1;  // index into EditorSpec::tools; −1: select or hand
+        QString name;      // "select", "brush", "vector"...
+        QString title;
+        QChar key;
+    };
+    QList<ToolEntry> toolEntries() const;
+    bool setToolNamed(const QString& name);
+    QString toolNamed() const;
+    /// The active tool's binding (null for select and hand).
+    const ToolBinding* activeBinding() const;
     /// Whether a mode's overlay layer (EditorSpec::overlays) is drawn; each starts as it says.
     bool overlayShown(const QString& id) const;
     void setOverlayShown(const QString& id, bool on);
+    double overlayOpacity(const QString& id) const;
+    void setOverlayOpacity(const QString& id, double opacity);
     /// The active tool's option values ({key: value}, each from its binding's default until set).
     nlohmann::json options() const;
     void setOption(const std::string& key, const nlohmann::json& value);
@@ -123,20 +140,24 @@ private:
     void insertPointAt(const ItemRef& r, QPointF imagePoint);
     void deleteSelection();
     void updateCursor();
+    /// Step a "choice" option of the binding to its next value (the binding's cycle key).
+    void stepChoice(const ToolBinding& b, const std::string& key);
     void changed();
 
     Viewport* m_viewport;
     EditSession* m_session;
     int m_overlayId = 0;
     ToolId m_tool = ToolId::Select;
+    int m_binding = -1;  // the active binding (EditorSpec::tools), −1 for select and hand
     double m_brushWidth = 12.0;
     Mode m_mode = Mode::Idle;
     // The gesture in progress.
     std::vector<QPointF> m_points;        // image points drawn so far
     std::vector<double> m_times;          // brush: seconds from the press to each point
     QElapsedTimer m_gestureClock;
-    std::map<int, nlohmann::json> m_options;  // per tool: the values the user set
+    std::map<int, nlohmann::json> m_options;  // per binding: the values the user set
     QHash<QString, bool> m_overlayShown;      // set by the user; else the layer's default
+    QHash<QString, double> m_overlayOpacity;
     std::vector<int> m_curved;            // pen: points placed with a drag
     bool m_polygonByClicks = false;       // lasso with Alt: click by click
     QPointF m_pressWidget, m_pressImage, m_lastImage;

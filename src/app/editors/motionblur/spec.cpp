@@ -1,15 +1,281 @@
-// The motion blur page's items (docs/project-format.md, mode "motionblur"): GrabCut's rectangle,
-// the segmentation scribbles (a brush for layer 1, the erasing brush for background), the HDR
-// regions and the objects' picked points. Motions get their editor with the mode's issue.
+// The motion blur page (mode "motionblur", docs/motionblur.md "Editing in the studio").
+//
+// Selection: R GrabCut's rectangle, B scribbles with the label the tool options name (L steps
+// it: layer 1 … 4, background), E background scribbles. The layers the last render segmented
+// (motionblur/selection_session.h: incremental after each added scribble) are drawn as a tinted
+// overlay with outlines and the objects' ids; its opacity is set beside its toggle.
+//
+// Motion: M drags a vector from an object (or from the background), P clicks a path from it, D
+// drags a direction segment of a field motion (spins, zooms). The object is the segmented
+// component under the gesture's first point: the document's object that picks it, else a new
+// object picking it there. The arrow of a vector is drawn where its anchor puts the photo's
+// object on it: from the object (start), through it (middle) or onto it (end).
+//
+// Effects: G draws an HDR region, X the mirror axis; Harris, trail and mirror_of are the
+// selected object's fields in the inspector.
+#include <QPainter>
+
 #include <algorithm>
+#include <cmath>
 
 #include "app/editing/edit_model.h"
 #include "app/editors/editors.h"
+#include "motionblur/document.h"
+#include "motionblur/render.h"
+#include "motionblur/selection_session.h"
 
 namespace tl::app::editors {
 
 using namespace editing;
 using nlohmann::json;
+
+namespace {
+
+/// Background red, the layers from far (cool) to near (warm).
+QColor labelColour(int layer) {
+    static const QColor colours[] = {QColor(255, 90, 90), QColor(90, 220, 120), QColor(90, 190, 255),
+                                     QColor(200, 140, 255), QColor(255, 170, 60)};
+    return colours[std::clamp(layer, 0, 4)];
+}
+
+int layerOfLabel(const std::string& label) {
+    if (label.size() == 6 && label.rfind("layer", 0) == 0 && label[5] >= '1' && label[5] <= '4') return label[5] - '0';
+    return label == "background" ? 0 : 1;
+}
+
+double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
+json pointJson(QPointF p) { return json::array({round3(p.x()), round3(p.y())}); }
+QPointF pointOf(const json& j, QPointF fallback = {}) {
+    return j.is_array() && j.size() == 2 && j[0].is_number() && j[1].is_number() ? QPointF(j[0].get<double>(), j[1].get<double>())
+                                                                                : fallback;
+}
+
+/// Where a vector's arrow starts, for the point `at` the photo shows the object at.
+QPointF arrowBase(QPointF at, QPointF v, const std::string& anchor) {
+    if (anchor == "start") return at;
+    if (anchor == "end") return at - v;
+    return at - v / 2.0;
+}
+
+/// The object a gesture starting at an image point is about.
+struct Target {
+    int object = -1;  // index into /objects; −1: a new object (layer > 0) or the background
+    int layer = 0;    // 0: the background
+};
+
+/// The document object that picks component `c` of the snapshot (by its point, or a whole-layer
+/// object of its layer when no point picks it); −1 if none.
+int objectPicking(const json& root, const motionblur::SelectionSnapshot& s, int c) {
+    const json objects = root.value("objects", json::array());
+    if (!objects.is_array()) return -1;
+    const int layer = motionblur::componentInfo(s, c).layer;
+    int wholeLayer = -1;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+        const json& o = objects[i];
+        if (!o.is_object()) continue;
+        const int l = o.value("layer", 1);
+        if (!o.contains("at") || o["at"].is_null()) {
+            if (l == layer && wholeLayer < 0) wholeLayer = int(i);
+            continue;
+        }
+        const QPointF at = pointOf(o["at"], QPointF(-1e9, -1e9));
+        if (motionblur::pickedComponent(s, l, glm::vec2(float(at.x()), float(at.y()))) == c) return int(i);
+    }
+    return wholeLayer;
+}
+
+Target targetAt(const json& root, QPointF p) {
+    const auto s = motionblur::lastSelection();
+    if (!s) return {};
+    const int c = motionblur::componentUnder(*s, int(std::floor(p.x())), int(std::floor(p.y())));
+    if (c < 0) return {};
+    return {objectPicking(root, *s, c), motionblur::componentInfo(*s, c).layer};
+}
+
+/// An id no object has yet: "object1", "object2"...
+std::string newObjectId(const json& objects) {
+    for (int n = 1;; ++n) {
+        const std::string id = "object" + std::to_string(n);
+        bool taken = false;
+        for (const json& o : objects) taken = taken || (o.is_object() && o.value("id", "") == id);
+        if (!taken) return id;
+    }
+}
+
+/// Set the motion of what lies under `from`: the object there, a new object picking the
+/// component there, or the background.
+DocumentEdit motionEdit(const json& root, QPointF from, const std::function<json(const json& old)>& motion,
+                        const QString& what) {
+    const Target t = targetAt(root, from);
+    if (t.layer == 0) {
+        json bg = root.value("background", json::object());
+        if (!bg.is_object()) bg = json::object();
+        bg["motion"] = motion(bg.value("motion", json()));
+        return {"/background", bg, what + " of the background", std::nullopt};
+    }
+    json objects = root.value("objects", json::array());
+    if (!objects.is_array()) objects = json::array();
+    if (t.object >= 0) {
+        json o = objects[std::size_t(t.object)];
+        o["motion"] = motion(o.value("motion", json()));
+        objects[std::size_t(t.object)] = o;
+        return {"/objects", objects, what + " of " + QString::fromStdString(o.value("id", "")), ItemRef{"object", t.object, -1}};
+    }
+    const std::string id = newObjectId(objects);
+    objects.push_back({{"id", id}, {"layer", t.layer}, {"at", pointJson(from)}, {"motion", motion(json())}});
+    return {"/objects", objects, what + " of a new object " + QString::fromStdString(id),
+            ItemRef{"object", int(objects.size()) - 1, -1}};
+}
+
+/// The object kind: its vector's arrow or its path, else the point that picks its component.
+ItemKind objectKind() {
+    ItemKind k;
+    k.id = "object";
+    k.title = "Objects";
+    k.pointer = "/objects";
+    k.nameKey = "id";
+    k.geometry = [](const json& o, double) {
+        Geometry g;
+        g.shape = Shape::Point;
+        if (!o.is_object()) return g;
+        const json m = o.value("motion", json::object());
+        const std::string type = m.is_object() ? m.value("type", "none") : "none";
+        const QPointF at = pointOf(o.value("at", json()), QPointF(NAN, NAN));
+        if (type == "vector" && !std::isnan(at.x())) {
+            const QPointF v = pointOf(m.value("vector", json()));
+            const QPointF base = arrowBase(at, v, m.value("anchor", "middle"));
+            g.shape = Shape::Polyline;
+            g.arrow = true;
+            g.points = {base, base + v};
+        } else if (type == "path") {
+            g.shape = Shape::Polyline;
+            g.arrow = true;
+            g.points = pointsFromJson(m.value("path", json::array()));
+        } else if (!std::isnan(at.x())) {
+            g.points = {at};
+        }
+        return g;
+    };
+    k.setGeometry = [](json& o, const Geometry& g, double) {
+        if (!o.is_object() || g.points.empty()) return;
+        json m = o.value("motion", json::object());
+        const std::string type = m.is_object() ? m.value("type", "none") : "none";
+        if (type == "vector" && g.points.size() == 2) {
+            // The arrow's ends give the vector; the anchor puts the object's point on it.
+            const QPointF v = g.points[1] - g.points[0];
+            const std::string anchor = m.value("anchor", "middle");
+            const QPointF at = anchor == "start" ? g.points[0] : anchor == "end" ? g.points[1] : (g.points[0] + g.points[1]) / 2.0;
+            m["vector"] = pointJson(v);
+            o["motion"] = m;
+            o["at"] = pointJson(at);
+        } else if (type == "path") {
+            m["path"] = pointsToJson(g.points);
+            o["motion"] = m;
+        } else {
+            o["at"] = pointJson(g.points[0]);
+        }
+    };
+    k.create = [](const Gesture& g, double) { return json{{"at", pointJson(g.points.front())}}; };
+    return k;
+}
+
+/// A field motion's direction segments, in their object.
+ItemKind segmentKind() {
+    ItemKind k;
+    k.id = "segment";
+    k.title = "Direction segments";
+    k.pointer = "/objects/*/motion/segments";
+    k.geometry = [](const json& s, double) {
+        Geometry g;
+        g.shape = Shape::Polyline;
+        g.arrow = true;
+        if (!s.is_object()) return g;
+        g.points = {pointOf(s.value("from", json())), pointOf(s.value("to", json()))};
+        return g;
+    };
+    k.setGeometry = [](json& s, const Geometry& g, double) {
+        if (g.points.size() != 2) return;
+        s["from"] = pointJson(g.points[0]);
+        s["to"] = pointJson(g.points[1]);
+    };
+    k.create = [](const Gesture& g, double) {
+        return json{{"from", pointJson(g.points.front())}, {"to", pointJson(g.points.back())}};
+    };
+    k.colour = [](const json&) { return QColor(120, 255, 220); };
+    return k;
+}
+
+/// The tint of every layer, its outlines opaque: made once per label image.
+const QImage& tintOf(const motionblur::SelectionSnapshot& s) {
+    static std::shared_ptr<const Image> made;
+    static QImage tint;
+    if (made == s.labels) return tint;
+    made = s.labels;
+    const Image& l = *s.labels;
+    tint = QImage(l.width(), l.height(), QImage::Format_ARGB32_Premultiplied);
+    for (int y = 0; y < l.height(); ++y) {
+        auto* row = reinterpret_cast<QRgb*>(tint.scanLine(y));
+        for (int x = 0; x < l.width(); ++x) {
+            const int k = l.at<std::uint8_t>(x, y);
+            if (k == 0) {
+                row[x] = 0;
+                continue;
+            }
+            // An edge pixel: a 4-neighbour of another layer.
+            const bool edge = (x > 0 && l.at<std::uint8_t>(x - 1, y) != k) || (x + 1 < l.width() && l.at<std::uint8_t>(x + 1, y) != k) ||
+                              (y > 0 && l.at<std::uint8_t>(x, y - 1) != k) || (y + 1 < l.height() && l.at<std::uint8_t>(x, y + 1) != k);
+            const QColor c = labelColour(k);
+            const int a = edge ? 255 : 96;
+            row[x] = qRgba(c.red() * a / 255, c.green() * a / 255, c.blue() * a / 255, a);
+        }
+    }
+    return tint;
+}
+
+/// The selection as the last render segmented it: each layer tinted, outlined, and each object
+/// named at its centre. A selection older than the document (segmenting) is drawn faded.
+void drawSelection(QPainter& p, const QTransform& t, const LoadedDocument& doc) {
+    const auto s = motionblur::lastSelection();
+    if (!s || !s->labels || s->labels->empty()) return;
+    bool current = false;
+    if (auto d = motionblur::readMotionBlurDocument(doc)) current = motionblur::labelsCacheKey(*d, doc).value() == s->key;
+    const QImage& tint = tintOf(*s);
+    p.save();
+    if (!current) p.setOpacity(p.opacity() * 0.4);
+    p.setTransform(t, true);
+    p.drawImage(QRectF(0, 0, tint.width(), tint.height()), tint);
+    p.restore();
+    // Names at a constant screen size: the object that picks a component, else its layer.
+    QFont f = p.font();
+    f.setPixelSize(12);
+    f.setBold(true);
+    p.setFont(f);
+    const int minArea = doc.root.value("min_object_px", 16);
+    for (int c = 0; c < motionblur::componentCount(*s); ++c) {
+        const motionblur::Component& info = motionblur::componentInfo(*s, c);
+        if (info.area < minArea) continue;
+        const int o = objectPicking(doc.root, *s, c);
+        const json objects = doc.root.value("objects", json::array());
+        const QString name = o >= 0 ? QString::fromStdString(objects[std::size_t(o)].value("id", ""))
+                                    : QString("layer %1").arg(info.layer);
+        const QPointF at = t.map(QPointF(info.centre.x, info.centre.y));
+        const QRectF box(at.x() - 60, at.y() - 9, 120, 18);
+        p.setPen(QColor(0, 0, 0, 200));
+        p.drawText(box.translated(1, 1), Qt::AlignCenter, name);
+        p.setPen(labelColour(info.layer).lighter(140));
+        p.drawText(box, Qt::AlignCenter, name);
+    }
+}
+
+json anchorOption() {
+    return {{"key", "anchor"}, {"label", "Anchor"}, {"kind", "choice"}, {"default", "middle"},
+            {"values", json::array({{{"value", "start"}, {"label", "start"}},
+                                    {{"value", "middle"}, {"label", "middle"}},
+                                    {{"value", "end"}, {"label", "end"}}})},
+            {"description", "Where in the exposure the photo shows the object: the motion starts, passes or ends there"}};
+}
+
+}  // namespace
 
 void registerMotionBlurEditor() {
     EditorSpec spec;
@@ -17,35 +283,119 @@ void registerMotionBlurEditor() {
     rect.colour = [](const json&) { return QColor(255, 220, 90); };
     spec.kinds.push_back(rect);
     ItemKind scribble = pointListKind("scribble", "Scribbles", "/scribbles", "points", "width_px");
-    // Background red, the layers from far (cool) to near (warm).
-    scribble.colour = [](const json& s) {
-        const std::string label = s.is_object() ? s.value("label", "layer1") : "layer1";
-        if (label == "background") return QColor(255, 90, 90);
-        static const QColor layers[] = {QColor(90, 220, 120), QColor(90, 190, 255), QColor(200, 140, 255), QColor(255, 170, 60)};
-        const int k = label.size() == 6 ? label[5] - '1' : 0;
-        return layers[std::clamp(k, 0, 3)];
+    scribble.colour = [](const json& s) { return labelColour(layerOfLabel(s.is_object() ? s.value("label", "layer1") : "layer1")); };
+    scribble.create = [base = scribble.create](const Gesture& g, double f) {
+        json item = base(g, f);
+        if (g.options.contains("label")) item["label"] = g.options["label"];
+        return item;
     };
     spec.kinds.push_back(scribble);
-    spec.kinds.push_back(rectKind("hdr", "HDR regions", "/hdr", "rect"));
-    ItemKind object;
-    object.id = "object";
-    object.title = "Objects";
-    object.pointer = "/objects";
-    object.nameKey = "id";
-    object.geometry = [](const json& o, double) {
+    spec.kinds.push_back(objectKind());
+    spec.kinds.push_back(segmentKind());
+    ItemKind hdr = rectKind("hdr", "HDR regions", "/hdr", "rect");
+    hdr.colour = [](const json&) { return QColor(255, 255, 160); };
+    spec.kinds.push_back(hdr);
+    ItemKind mirror;
+    mirror.id = "mirror";
+    mirror.title = "Mirror axis";
+    mirror.pointer = "/mirror";
+    mirror.single = true;
+    mirror.geometry = [](const json& m, double) {
         Geometry g;
-        g.shape = Shape::Point;
-        if (o.is_object()) g.points = pointsFromJson(json::array({o.value("at", json())}));
+        if (m.is_object()) g.points = {pointOf(m.value("from", json())), pointOf(m.value("to", json()))};
         return g;
     };
-    object.setGeometry = [](json& o, const Geometry& g, double) {
-        if (!g.points.empty()) o["at"] = pointsToJson({g.points[0]})[0];
+    mirror.setGeometry = [](json& m, const Geometry& g, double) {
+        if (g.points.size() != 2) return;
+        m["from"] = pointJson(g.points[0]);
+        m["to"] = pointJson(g.points[1]);
     };
-    object.create = [](const Gesture& g, double) { return json{{"at", pointsToJson({g.points.front()})[0]}}; };
-    spec.kinds.push_back(object);
-    spec.tools = {{ToolId::Rectangle, "rect", json::object(), "Drag the rectangle around the objects"},
-                  {ToolId::Brush, "scribble", {{"label", "layer1"}}, "Drag over an object (layer 1)"},
-                  {ToolId::Erase, "scribble", {{"label", "background"}}, "Drag over background"}};
+    mirror.create = [](const Gesture& g, double) { return json{{"from", pointJson(g.points.front())}, {"to", pointJson(g.points.back())}}; };
+    mirror.colour = [](const json&) { return QColor(200, 200, 255); };
+    spec.kinds.push_back(mirror);
+
+    ToolBinding box{ToolId::Rectangle, "rect", json::object(), "Drag the rectangle around the objects"};
+    box.title = "Selection rectangle";
+    ToolBinding brush{ToolId::Brush, "scribble", json::object(), "Drag over an object of the chosen layer (L steps the label)"};
+    brush.title = "Scribble";
+    brush.options = json::array({{{"key", "label"}, {"label", "Label"}, {"kind", "choice"}, {"default", "layer1"},
+                                  {"values", json::array({{{"value", "layer1"}, {"label", "layer 1"}},
+                                                          {{"value", "layer2"}, {"label", "layer 2"}},
+                                                          {{"value", "layer3"}, {"label", "layer 3"}},
+                                                          {{"value", "layer4"}, {"label", "layer 4"}},
+                                                          {{"value", "background"}, {"label", "background"}}})},
+                                  {"description", "What the scribble marks: a depth layer (1 farthest … 4 nearest) or background  (L)"}}});
+    brush.cycleKey = 'L';
+    brush.cycleOption = "label";
+    ToolBinding erase{ToolId::Erase, "scribble", {{"label", "background"}}, "Drag over background"};
+    erase.title = "Background scribble";
+
+    ToolBinding vector{ToolId::Line, "object", json::object(), "Drag from an object (or the background) along its motion"};
+    vector.name = "vector";
+    vector.title = "Motion vector";
+    vector.key = 'M';
+    vector.options = json::array({anchorOption()});
+    vector.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const QPointF v = g.points.back() - g.points.front();
+        const std::string anchor = g.options.value("anchor", "middle");
+        return motionEdit(doc.root, g.points.front(), [&](const json&) {
+            return json{{"type", "vector"}, {"vector", pointJson(v)}, {"anchor", anchor}};
+        }, "Motion vector");
+    };
+    ToolBinding path{ToolId::Pen, "object", json::object(), "Click the path from an object (drag a point: curved)"};
+    path.name = "path";
+    path.title = "Motion path";
+    path.options = json::array({anchorOption(), {{"key", "curve"}, {"label", "Curve"}, {"kind", "bool"}, {"default", false},
+                                                 {"description", "A smooth curve through the points instead of straight segments"}}});
+    path.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const std::vector<QPointF>& pts = g.controlPoints.empty() ? g.points : g.controlPoints;
+        const bool curve = g.options.value("curve", false) || !g.curved.empty();
+        const std::string anchor = g.options.value("anchor", "middle");
+        return motionEdit(doc.root, pts.front(), [&](const json&) {
+            return json{{"type", "path"}, {"path", pointsToJson(pts)}, {"curve", curve}, {"anchor", anchor}};
+        }, "Motion path");
+    };
+    ToolBinding field{ToolId::Line, "segment", json::object(), "Drag a direction over an object (spins, zooms: several)"};
+    field.name = "field";
+    field.title = "Direction";
+    field.key = 'D';
+    field.options = json::array({{{"key", "width_px"}, {"label", "Width"}, {"kind", "number"}, {"default", 3.0}, {"min", 1.0},
+                                  {"max", 256.0}, {"step", 1.0}, {"description", "Width of the band the segment constrains (px)"}}});
+    field.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const json segment = {{"from", pointJson(g.points.front())}, {"to", pointJson(g.points.back())},
+                              {"width_px", g.options.value("width_px", 3.0)}};
+        return motionEdit(doc.root, g.points.front(), [&](const json& old) {
+            // Another segment of the same field, or a field replacing another kind of motion.
+            json m = old.is_object() && old.value("type", "") == "field" ? old : json{{"type", "field"}, {"segments", json::array()}};
+            if (!m["segments"].is_array()) m["segments"] = json::array();
+            m["segments"].push_back(segment);
+            return m;
+        }, "Direction");
+    };
+    ToolBinding hdrTool{ToolId::Rectangle, "hdr", json::object(), "Drag over clipped highlights to expand them"};
+    hdrTool.name = "hdr";
+    hdrTool.title = "HDR region";
+    hdrTool.key = 'G';
+    ToolBinding axis{ToolId::Line, "mirror", json::object(), "Drag the mirror axis of reflections"};
+    axis.name = "mirror";
+    axis.title = "Mirror axis";
+    axis.key = 'X';
+    spec.tools = {box, brush, erase, vector, path, field, hdrTool, axis};
+
+    // A click on an object's segmented region selects it.
+    spec.pick = [](const LoadedDocument& doc, QPointF at) -> std::optional<ItemRef> {
+        const Target t = targetAt(doc.root, at);
+        if (t.object < 0) return std::nullopt;
+        return ItemRef{"object", t.object, -1};
+    };
+    OverlayLayer selection{"selection", "Selection",
+                           "The layers as last segmented (green layer 1, blue 2, violet 3, orange 4), outlined, with "
+                           "each object's id; faded while a new selection is being segmented",
+                           true, drawSelection};
+    selection.adjustableOpacity = true;
+    selection.defaultOpacity = 0.7;
+    selection.subscribe = [](std::function<void()> repaint) { motionblur::addSelectionListener(std::move(repaint)); };
+    spec.overlays = {selection};
     registerEditorSpec("motionblur", spec);
 }
 
