@@ -16,6 +16,7 @@ struct Session {
     std::optional<LayeredSegmentation> layers;
     std::uint64_t inputsKey = 0;
     std::vector<LayerScribble> scribbles;  // what the session holds
+    SessionCounts counts;
 
     std::mutex kept;  // guards the snapshot and the listeners
     std::optional<SelectionSnapshot> last;
@@ -49,6 +50,7 @@ Expected<Image> sessionLayers(const LayerInput& in, std::uint64_t inputsKey, Pro
                 return st.error();
             }
             s.scribbles.push_back(in.scribbles[i]);
+            ++s.counts.scribblesAdded;
         }
         return s.layers->labels().clone();
     }
@@ -56,6 +58,7 @@ Expected<Image> sessionLayers(const LayerInput& in, std::uint64_t inputsKey, Pro
     auto started = LayeredSegmentation::start(in, progress);
     if (!started) return started.error();
     s.layers.emplace(std::move(*started));
+    ++s.counts.starts;
     s.inputsKey = inputsKey;
     s.scribbles = in.scribbles;
     return s.layers->labels().clone();
@@ -99,6 +102,12 @@ void addSelectionListener(std::function<void()> listener) {
     Session& s = session();
     std::lock_guard lock(s.kept);
     s.listeners.push_back(std::move(listener));
+}
+
+SessionCounts sessionCounts() {
+    Session& s = session();
+    std::lock_guard lock(s.segmenting);
+    return s.counts;
 }
 
 void resetSelectionSession() {

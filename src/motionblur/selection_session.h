@@ -46,6 +46,13 @@ int pickedComponent(const SelectionSnapshot& s, int layer, glm::vec2 at);
 /// Called (on the thread that kept the labels) after each keepSelection.
 void addSelectionListener(std::function<void()> listener);
 
+/// How the session has made labels so far: full segmentations, and scribbles added incrementally.
+struct SessionCounts {
+    int starts = 0;
+    int scribblesAdded = 0;
+};
+SessionCounts sessionCounts();
+
 /// Forget the session and the last selection (tests that time a fresh start).
 void resetSelectionSession();
 

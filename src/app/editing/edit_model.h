@@ -81,11 +81,10 @@ struct ItemRef {
 inline size_t qHash(const ItemRef& r, size_t seed = 0) { return qHashMulti(seed, r.kind, r.index, r.parent); }
 
 /// What a tool's gesture does to a document when it is not adding an item (ToolBinding::edit):
-/// the value at `pointer` becomes `value` (null: removed), as one undo step named `text`;
-/// `select` is selected afterwards when given.
+/// the value at each pointer becomes its value (null: removed), all as one undo step named
+/// `text`; `select` is selected afterwards when given.
 struct DocumentEdit {
-    std::string pointer;
-    nlohmann::json value;
+    std::vector<std::pair<std::string, nlohmann::json>> values;
     QString text;
     std::optional<ItemRef> select;
 };
@@ -107,6 +106,10 @@ struct ItemKind {
     bool single = false;               // true: `pointer` is one item (absent: none yet)
     bool ordered = true;               // list order matters (the outliner offers reordering)
     std::string nameKey;               // field holding the item's name ("id"); "" → "Scribble 3"
+    /// A list of the items' names kept in step with the list (motion blur's back-to-front
+    /// `order`): a reorder writes the names in the new order there; when the document has one,
+    /// names removed from the list leave it and new ones are appended. "" for none.
+    std::string orderPointer;
     /// The item's list of point objects ({x, y, colour...}), whose fields the inspector shows for
     /// a selected control point; "" when its points are bare [x, y].
     std::string pointObjectsKey;

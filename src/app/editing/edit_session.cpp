@@ -1,6 +1,7 @@
 #include "app/editing/edit_session.h"
 
 #include <algorithm>
+#include <optional>
 #include <functional>
 #include <map>
 #include <set>
@@ -130,19 +131,54 @@ void EditSession::setFrame(double f) {
 
 json EditSession::list(const ItemKind& k, int parent) const { return m_project->value(listPointer(k, parent)); }
 
-void EditSession::setList(const ItemKind& k, int parent, const json& after, const QString& text, int gesture) {
+void EditSession::setList(const ItemKind& k, int parent, const json& after, const QString& text, int gesture,
+                          bool reordered) {
     const std::string pointer = listPointer(k, parent);
-    auto* c = new SetFieldCommand(m_project, pointer, m_project->value(pointer), after, gesture);
+    std::optional<json> order;
+    if (!k.orderPointer.empty() && !k.nameKey.empty() && after.is_array()) {
+        // The names' list follows the items: the new order after a reorder; else the old order
+        // without the names that went, and the new names at its end.
+        std::vector<std::string> names;
+        for (const json& item : after)
+            if (item.is_object() && item.value(k.nameKey, json()).is_string()) names.push_back(item[k.nameKey]);
+        const json old = m_project->value(k.orderPointer);
+        json o = json::array();
+        if (reordered) {
+            for (const std::string& n : names) o.push_back(n);
+            order = o;
+        } else if (old.is_array() && !old.empty()) {
+            for (const json& n : old)
+                if (n.is_string() && std::find(names.begin(), names.end(), n.get<std::string>()) != names.end()) o.push_back(n);
+            for (const std::string& n : names)
+                if (std::find(o.begin(), o.end(), json(n)) == o.end()) o.push_back(n);
+            if (o != old) order = o;
+        }
+    }
+    if (order) m_project->undoStack()->beginMacro(text);
+    auto* c = new SetFieldCommand(m_project, pointer, m_project->value(pointer), after, order ? 0 : gesture);
     c->setText(text);
     m_project->undoStack()->push(c);
+    if (order) {
+        auto* o = new SetFieldCommand(m_project, k.orderPointer, m_project->value(k.orderPointer), *order);
+        o->setText(text);
+        m_project->undoStack()->push(o);
+        m_project->undoStack()->endMacro();
+    }
 }
 
 void EditSession::apply(const DocumentEdit& edit) {
-    const json before = m_project->value(edit.pointer);
-    if (before == edit.value) return;
-    auto* c = new SetFieldCommand(m_project, edit.pointer, before, edit.value, newGestureId());
-    if (!edit.text.isEmpty()) c->setText(edit.text);
-    m_project->undoStack()->push(c);
+    std::vector<std::pair<std::string, json>> changed;
+    for (const auto& [pointer, value] : edit.values)
+        if (m_project->value(pointer) != value) changed.emplace_back(pointer, value);
+    if (changed.empty()) return;
+    const QString text = edit.text.isEmpty() ? QString("Edit") : edit.text;
+    if (changed.size() > 1) m_project->undoStack()->beginMacro(text);
+    for (const auto& [pointer, value] : changed) {
+        auto* c = new SetFieldCommand(m_project, pointer, m_project->value(pointer), value, newGestureId());
+        c->setText(text);
+        m_project->undoStack()->push(c);
+    }
+    if (changed.size() > 1) m_project->undoStack()->endMacro();
     if (edit.select) setSelection({*edit.select});
 }
 
@@ -266,7 +302,7 @@ void EditSession::moveItem(const ItemRef& r, int to) {
         if (to < from && i >= to && i < from) return i + 1;
         return i;
     });
-    setList(*k, r.parent, l, "Reorder " + name(r));
+    setList(*k, r.parent, l, "Reorder " + name(r), 0, true);
     setSelection({{r.kind, to, r.parent}});
 }
 

@@ -84,7 +84,9 @@ signals:
 
 private:
     nlohmann::json list(const ItemKind& k, int parent) const;
-    void setList(const ItemKind& k, int parent, const nlohmann::json& after, const QString& text, int gesture = 0);
+    /// `reordered`: the same items in a new order (a kind's orderPointer list then follows it).
+    void setList(const ItemKind& k, int parent, const nlohmann::json& after, const QString& text, int gesture = 0,
+                 bool reordered = false);
     void documentChanged();
     /// Index bookkeeping of the view state after items of one list moved: `map` gives an old
     /// index's new one (−1: removed).

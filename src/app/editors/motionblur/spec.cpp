@@ -111,7 +111,7 @@ DocumentEdit motionEdit(const json& root, QPointF from, const std::function<json
         json bg = root.value("background", json::object());
         if (!bg.is_object()) bg = json::object();
         bg["motion"] = motion(bg.value("motion", json()));
-        return {"/background", bg, what + " of the background", std::nullopt};
+        return {{{"/background", bg}}, what + " of the background", std::nullopt};
     }
     json objects = root.value("objects", json::array());
     if (!objects.is_array()) objects = json::array();
@@ -119,12 +119,18 @@ DocumentEdit motionEdit(const json& root, QPointF from, const std::function<json
         json o = objects[std::size_t(t.object)];
         o["motion"] = motion(o.value("motion", json()));
         objects[std::size_t(t.object)] = o;
-        return {"/objects", objects, what + " of " + QString::fromStdString(o.value("id", "")), ItemRef{"object", t.object, -1}};
+        return {{{"/objects", objects}}, what + " of " + QString::fromStdString(o.value("id", "")), ItemRef{"object", t.object, -1}};
     }
     const std::string id = newObjectId(objects);
     objects.push_back({{"id", id}, {"layer", t.layer}, {"at", pointJson(from)}, {"motion", motion(json())}});
-    return {"/objects", objects, what + " of a new object " + QString::fromStdString(id),
-            ItemRef{"object", int(objects.size()) - 1, -1}};
+    DocumentEdit e{{{"/objects", objects}}, what + " of a new object " + QString::fromStdString(id),
+                   ItemRef{"object", int(objects.size()) - 1, -1}};
+    // A back-to-front order, when the document has one, names every object: the new one in front.
+    if (json order = root.value("order", json()); order.is_array() && !order.empty()) {
+        order.push_back(id);
+        e.values.emplace_back("/order", order);
+    }
+    return e;
 }
 
 /// The object kind: its vector's arrow or its path, else the point that picks its component.
@@ -134,6 +140,7 @@ ItemKind objectKind() {
     k.title = "Objects";
     k.pointer = "/objects";
     k.nameKey = "id";
+    k.orderPointer = "/order";  // the outliner's order is the back-to-front order
     k.geometry = [](const json& o, double) {
         Geometry g;
         g.shape = Shape::Point;
