@@ -6,6 +6,11 @@
 // with bench/motionblur_peers.sh, GEGL's motion-blur-linear), and the multi-directional blur
 // including the diffusion of eight spin annotations (≤ 2 s target at 1080p).
 //
+// The studio page's path (BM_Page*): a project on disk rendered as the page renders its
+// preview (the mode's render into an EXR read back, a half-size proxy first, the labels from
+// the project's cache or the incremental segmentation session): an added scribble until the
+// selection overlay has its new labels, and a changed motion vector until the full-size preview.
+//
 //   build-motionblur/bench/motionblur_bench [--benchmark_filter=...]
 //
 // Run it with nothing else busy and note `uptime` beside the numbers.
@@ -14,7 +19,13 @@
 #include <cmath>
 #include <numbers>
 
+#include <chrono>
+#include <filesystem>
+
+#include "core/document/mode_registry.h"
+#include "core/io/image_io.h"
 #include "core/progress.h"
+#include "motionblur/selection_session.h"
 #include "motionblur/composite.h"
 #include "motionblur/fields.h"
 #include "motionblur/kernels.h"
@@ -154,5 +165,88 @@ void BM_MultiDirectional(benchmark::State& state) {
 BENCHMARK(BM_MultiDirectional)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
+
+/// The street document as a project file beside its photo (a PNG), in a fresh folder.
+struct PageProject {
+    std::filesystem::path folder;
+    nlohmann::json root;
+    explicit PageProject(int w) {
+        folder = std::filesystem::temp_directory_path() / ("timelight-page-bench-" + std::to_string(w));
+        std::filesystem::remove_all(folder);
+        std::filesystem::create_directories(folder);
+        (void)writeImage((folder / "street.png").string(), photo(w).encoded.view());
+        root = writeFields(streetDocument(w));
+        root["photo"] = {{"path", "street.png"}};
+    }
+    ~PageProject() { std::filesystem::remove_all(folder); }
+    /// Render as the page does (scale 1 or its proxy), reading the preview back.
+    double render(double scale) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::string path = (folder / "page.json").string();
+        LoadedDocument doc;
+        doc.path = path;
+        doc.folder = folder;
+        doc.mode = "motionblur";
+        doc.root = root;
+        RenderOptions o;
+        o.quiet = true;
+        o.gpu = "none";
+        o.scale = scale;
+        SilentProgress p;
+        const std::string out = (folder / "preview.exr").string();
+        if (Status s = findMode("motionblur")->render(RenderJob{doc, out, o}, p); !s) throw std::runtime_error(s.error().message);
+        auto back = readImage(out);
+        benchmark::DoNotOptimize(back);
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+};
+
+void BM_PageScribbleToSelectionOverlay(benchmark::State& state) {
+    const int w = static_cast<int>(state.range(0));
+    const float s = w / 640.0f;
+    PageProject page(w);
+    std::chrono::steady_clock::time_point kept;
+    static bool listening = false;
+    static std::chrono::steady_clock::time_point* keptAt = nullptr;
+    keptAt = &kept;
+    if (!listening) motionblur::addSelectionListener([] { if (keptAt) *keptAt = std::chrono::steady_clock::now(); });
+    listening = true;
+    page.render(0.5);  // the session holds the document
+    double proxy = 0;
+    int i = 0;
+    for (auto _ : state) {
+        // Short scribbles the user adds one by one, on the car (layer 1) and the road (background).
+        const float x = 170.0f + float(i % 12) * 10.0f;
+        nlohmann::json sc = i % 2 ? nlohmann::json{{"label", "background"}, {"points", {{x * s, 300 * s}, {(x + 8) * s, 300 * s}}}, {"width_px", 6 * s}}
+                                  : nlohmann::json{{"label", "layer1"}, {"points", {{x * s, 232 * s}, {(x + 8) * s, 232 * s}}}, {"width_px", 6 * s}};
+        page.root["scribbles"].push_back(sc);
+        ++i;
+        const auto t0 = std::chrono::steady_clock::now();
+        proxy += page.render(0.5);
+        state.SetIterationTime(std::chrono::duration<double>(kept - t0).count());
+    }
+    keptAt = nullptr;
+    state.counters["proxy_shown_ms"] = benchmark::Counter(1e3 * proxy / double(state.iterations()));
+    const motionblur::SessionCounts c = motionblur::sessionCounts();
+    state.counters["incremental_scribbles"] = c.scribblesAdded;
+}
+BENCHMARK(BM_PageScribbleToSelectionOverlay)->Arg(960)->Arg(1920)->Iterations(12)->Unit(benchmark::kMillisecond)->UseManualTime();
+
+void BM_PageVectorToFullPreview(benchmark::State& state) {
+    const int w = static_cast<int>(state.range(0));
+    const float s = w / 640.0f;
+    PageProject page(w);
+    page.render(1.0);  // segmented once, into the project's cache
+    double proxy = 0;
+    int i = 0;
+    for (auto _ : state) {
+        page.root["objects"][0]["motion"]["vector"] = {(30.0f + float(i++ % 20)) * s, 4.0f * s};
+        const double p = page.render(0.5);
+        proxy += p;
+        state.SetIterationTime(p + page.render(1.0));
+    }
+    state.counters["proxy_shown_ms"] = benchmark::Counter(1e3 * proxy / double(state.iterations()));
+}
+BENCHMARK(BM_PageVectorToFullPreview)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
 
 BENCHMARK_MAIN();

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <QAction>
+#include <QCheckBox>
 #include <QApplication>
 #include <QDropEvent>
 #include <QMimeData>
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "app/editing/edit_session.h"
 #include "app/editing/outliner.h"
 #include "app/editing/viewport_tools.h"
 #include "app/project.h"
@@ -249,6 +251,24 @@ TEST(MotionBlurEditor, AVectorDraggedFromTheCarIsItsMotionAndThePreviewIsTheRend
     FramePtr previewBefore = vp->image(Viewport::B);
     ASSERT_TRUE(previewBefore);
 
+    // A click on the car's body (inside GrabCut's rectangle) selects the car; its Harris
+    // shutter switched on in the inspector shows in the preview, and undo takes it back.
+    QTest::keyClick(vp, Qt::Key_V);
+    QTest::mouseClick(vp, Qt::LeftButton, {}, test::spot(vp, {200, 205}).widget);
+    auto* tools = view->findChild<app::editing::ViewportTools*>();
+    ASSERT_NE(tools, nullptr);
+    ASSERT_EQ(tools->session()->selection(), QList<app::editing::ItemRef>({{"object", 0, -1}}));
+    QTest::qWait(50);  // the inspector shows the selection
+    auto* harris = studio.window->findChild<QCheckBox*>("field:/objects/0/harris");
+    ASSERT_NE(harris, nullptr);
+    QTest::mouseClick(harris, Qt::LeftButton, {}, QPoint(8, harris->height() / 2));
+    EXPECT_EQ(view->project()->root()["objects"][0]["harris"], true);
+    test::settlePreview(view);
+    EXPECT_GT(meanDifference(vp->image(Viewport::B)->view(), previewBefore->view()), 1e-3) << "the Harris shutter shows";
+    undo(studio);
+    EXPECT_EQ(view->project()->root()["objects"][0].value("harris", false), false);
+    test::settlePreview(view);
+
     QTest::keyClick(vp, Qt::Key_M);
     EXPECT_EQ(view->findChild<QAction*>("tool-vector")->isChecked(), true);
     const test::Spot from = test::spot(vp, {238, 232}), to = test::spot(vp, {286, 244});
@@ -376,6 +396,20 @@ TEST(MotionBlurEditor, APathAndDirectionSegmentsAreDrawnFromTheirObjects) {
     test::settlePreview(view);
     EXPECT_TRUE(view->previewUpToDate());
     vp->grab().save(QString::fromStdString((test::artifactDir() / "motionblur-field.png").string()));
+    // The diffused field as streamlines over the sky, where the overlay is on, not where it is off.
+    QAction* fields = view->findChild<QAction*>("overlay-fields");
+    ASSERT_NE(fields, nullptr);
+    ASSERT_TRUE(fields->isChecked());
+    const QImage on = vp->grab().toImage();
+    fields->trigger();
+    QTest::qWait(20);
+    const QImage off = vp->grab().toImage();
+    fields->trigger();
+    int drawn = 0;
+    const QRect sky = QRect(test::spot(vp, {200, 10}).widget, test::spot(vp, {440, 90}).widget);
+    for (int y = sky.top(); y <= sky.bottom(); ++y)
+        for (int x = sky.left(); x <= sky.right(); ++x) drawn += on.pixel(x, y) != off.pixel(x, y);
+    EXPECT_GT(drawn, 100) << "streamlines between the segments, where the field is diffused";
 
     // L steps the scribble's label; the next scribble has it.
     QTest::keyClick(vp, Qt::Key_B);

@@ -239,6 +239,7 @@ void Inspector::addFields(QFormLayout* form, const std::string& prefix, const js
         QWidget* e = makeEditor(pointer, f);
         if (!e) continue;
         e->setToolTip(tooltipOf(f));
+        e->setObjectName(QString::fromStdString("field:" + pointer));  // found by the field's pointer
         m_editors[pointer] = e;
         auto* name = new QLabel(title(key));
         name->setToolTip(tooltipOf(f));

@@ -669,6 +669,10 @@ Geometry ViewportTools::shownGeometry(const ItemRef& r) const {
 std::optional<ItemRef> ViewportTools::itemAt(QPointF w) const {
     const QTransform t = m_viewport->imageToWidget(Viewport::A);
     const QList<ItemRef> all = m_session->items();
+    // First what is drawn under the pointer (a line, a point, a rectangle's edge), topmost
+    // first; then the mode's regions (an object's segmented pixels); then the inside of
+    // rectangles and polygons, so an object inside GrabCut's rectangle is picked by a click on it.
+    std::optional<ItemRef> inside;
     for (auto it = all.rbegin(); it != all.rend(); ++it) {  // the last drawn is on top
         const ItemRef& r = *it;
         if (m_session->isHidden(r) || m_session->isLocked(r)) continue;
@@ -678,24 +682,28 @@ std::optional<ItemRef> ViewportTools::itemAt(QPointF w) const {
         for (const QPointF& q : g.points) s.push_back(t.map(q));
         const double reach = std::max(kHitPx, g.width * t.m11() / 2.0);
         if (g.shape == Shape::Rect) {
-            if (s.size() >= 2 && QRectF(s[0], s[1]).normalized().adjusted(-kHitPx, -kHitPx, kHitPx, kHitPx).contains(w)) return r;
+            if (s.size() < 2) continue;
+            const QRectF box = QRectF(s[0], s[1]).normalized();
+            if (box.adjusted(-kHitPx, -kHitPx, kHitPx, kHitPx).contains(w)) {
+                if (!box.adjusted(kHitPx, kHitPx, -kHitPx, -kHitPx).contains(w)) return r;  // on an edge
+                if (!inside) inside = r;
+            }
             continue;
         }
-        if (g.shape == Shape::Polygon && s.size() >= 3) {
+        if (g.shape == Shape::Polygon && s.size() >= 3 && !inside) {
             QPolygonF poly(QList<QPointF>(s.begin(), s.end()));
-            if (poly.containsPoint(w, Qt::OddEvenFill)) return r;
+            if (poly.containsPoint(w, Qt::OddEvenFill)) inside = r;
         }
         if (s.size() == 1 && QLineF(s[0], w).length() <= reach) return r;
         const std::size_t segments = g.shape == Shape::Polygon ? s.size() : s.size() - 1;
         for (std::size_t i = 0; i < segments; ++i)
             if (distanceToSegment(w, s[i], s[(i + 1) % s.size()]) <= reach) return r;
     }
-    // No drawn item there: the mode may know one (an object's region).
     if (const EditorSpec* spec = m_session->spec(); spec && spec->pick)
         if (auto r = spec->pick(m_session->project()->loaded(), t.inverted().map(w));
             r && m_session->exists(*r) && !m_session->isHidden(*r) && !m_session->isLocked(*r))
             return r;
-    return std::nullopt;
+    return inside;
 }
 
 std::optional<std::pair<ItemRef, int>> ViewportTools::handleAt(QPointF w) const {

@@ -17,10 +17,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "app/editing/edit_model.h"
 #include "app/editors/editors.h"
+#include "core/progress.h"
 #include "motionblur/document.h"
+#include "motionblur/fields.h"
 #include "motionblur/render.h"
 #include "motionblur/selection_session.h"
 
@@ -274,6 +277,117 @@ void drawSelection(QPainter& p, const QTransform& t, const LoadedDocument& doc) 
     }
 }
 
+/// A field motion's direction field as streamlines: the segments diffused as the render does
+/// (fields.h), at a quarter of the photo's size (only directions are drawn), kept per motion.
+struct Streamlines {
+    std::string key;
+    std::vector<QPolygonF> lines;  // image pixels
+};
+
+std::vector<QPolygonF> streamlinesOf(const json& motion, int width, int height, QRectF region) {
+    constexpr int kScale = 4;
+    const int w = std::max(8, width / kScale), h = std::max(8, height / kScale);
+    std::vector<motionblur::FieldAnnotation> annotations;
+    for (const json& sg : motion.value("segments", json::array())) {
+        if (!sg.is_object()) continue;
+        motionblur::FieldAnnotation a;
+        const QPointF from = pointOf(sg.value("from", json())) / kScale, to = pointOf(sg.value("to", json())) / kScale;
+        a.from = {float(from.x()), float(from.y())};
+        a.to = {float(to.x()), float(to.y())};
+        a.widthPx = std::max(1.0f, sg.value("width_px", 3.0f) / kScale);
+        for (const QPointF& q : pointsFromJson(sg.value("brush", json::array()))) a.brush.push_back({float(q.x() / kScale), float(q.y() / kScale)});
+        a.brushWidthPx = std::max(1.0f, sg.value("brush_width_px", 24.0f) / kScale);
+        annotations.push_back(std::move(a));
+    }
+    if (annotations.empty()) return {};
+    SilentProgress progress;
+    auto field = motionblur::diffuseMotionField(w, h, annotations, {}, progress);
+    if (!field) return {};
+    auto direction = [&](QPointF q) -> std::optional<QPointF> {
+        const int x = std::clamp(int(q.x()), 0, w - 1), y = std::clamp(int(q.y()), 0, h - 1);
+        const QPointF m(field->at<float>(x, y, 0), field->at<float>(x, y, 1));
+        const double l = std::hypot(m.x(), m.y());
+        if (l < 0.25 / kScale) return std::nullopt;  // no motion there
+        return m / l;
+    };
+    std::vector<QPolygonF> out;
+    const double step = 24.0 / kScale;  // a line every 24 photo pixels
+    for (double y = region.top() / kScale + step / 2; y < region.bottom() / kScale; y += step)
+        for (double x = region.left() / kScale + step / 2; x < region.right() / kScale; x += step) {
+            // Half a line each way from the seed, re-reading the direction at every step.
+            QPolygonF line;
+            for (int sign : {-1, 1}) {
+                QPolygonF half;
+                QPointF q(x, y);
+                for (int i = 0; i < 5; ++i) {
+                    auto d = direction(q);
+                    if (!d || q.x() < 0 || q.y() < 0 || q.x() >= w || q.y() >= h) break;
+                    q += *d * (0.8 * sign);
+                    half << q * kScale;
+                }
+                if (sign < 0) {
+                    std::reverse(half.begin(), half.end());
+                    line = half;
+                    line << QPointF(x, y) * kScale;
+                } else {
+                    line += half;
+                }
+            }
+            if (line.size() >= 3) out.push_back(line);
+        }
+    return out;
+}
+
+/// Every field motion's streamlines: the background's over the photo, an object's over its
+/// component's box; the arrowhead at the end of each line gives the direction.
+void drawDirectionFields(QPainter& p, const QTransform& t, const LoadedDocument& doc) {
+    const auto s = motionblur::lastSelection();
+    if (!s || !s->labels || s->labels->empty()) return;
+    const int w = s->labels->width(), h = s->labels->height();
+    static std::map<std::string, std::vector<QPolygonF>> cache;  // by motion and region
+    auto draw = [&](const json& motion, QRectF region) {
+        if (!motion.is_object() || motion.value("type", "") != "field") return;
+        const std::string key = motion.dump() + QString("%1 %2 %3 %4 %5 %6").arg(w).arg(h).arg(region.x()).arg(region.y())
+                                                      .arg(region.width()).arg(region.height()).toStdString();
+        auto it = cache.find(key);
+        if (it == cache.end()) {
+            if (cache.size() > 64) cache.clear();
+            it = cache.emplace(key, streamlinesOf(motion, w, h, region)).first;
+        }
+        p.setRenderHint(QPainter::Antialiasing);
+        for (const QPolygonF& line : it->second) {
+            const QPolygonF on = t.map(line);
+            p.setPen(QPen(QColor(0, 0, 0, 90), 3.0));
+            p.drawPolyline(on);
+            p.setPen(QPen(QColor(230, 255, 250, 200), 1.2));
+            p.drawPolyline(on);
+            const QLineF last(on.back(), on[on.size() - 2]);
+            if (last.length() < 0.5) continue;
+            for (double turn : {-30.0, 30.0}) {
+                QLineF barb = QLineF::fromPolar(5.0, last.angle() + turn);
+                barb.translate(on.back());
+                p.drawLine(barb);
+            }
+        }
+    };
+    const json bg = doc.root.value("background", json::object());
+    if (bg.is_object()) draw(bg.value("motion", json()), QRectF(0, 0, w, h));
+    const json objects = doc.root.value("objects", json::array());
+    if (!objects.is_array()) return;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+        const json& o = objects[i];
+        if (!o.is_object()) continue;
+        QRectF region(0, 0, w, h);
+        for (int c = 0; c < motionblur::componentCount(*s); ++c)
+            if (objectPicking(doc.root, *s, c) == int(i)) {
+                const PixelRect b = motionblur::componentInfo(*s, c).bounds;
+                region = QRectF(b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
+                break;
+            }
+        draw(o.value("motion", json()), region);
+    }
+}
+
 json anchorOption() {
     return {{"key", "anchor"}, {"label", "Anchor"}, {"kind", "choice"}, {"default", "middle"},
             {"values", json::array({{{"value", "start"}, {"label", "start"}},
@@ -402,7 +516,12 @@ void registerMotionBlurEditor() {
     selection.adjustableOpacity = true;
     selection.defaultOpacity = 0.7;
     selection.subscribe = [](std::function<void()> repaint) { motionblur::addSelectionListener(std::move(repaint)); };
-    spec.overlays = {selection};
+    OverlayLayer fields{"fields", "Direction fields",
+                        "The direction field of every field motion, diffused from its segments as the render does, "
+                        "drawn as streamlines",
+                        true, drawDirectionFields};
+    fields.subscribe = selection.subscribe;
+    spec.overlays = {selection, fields};
     registerEditorSpec("motionblur", spec);
 }
 
