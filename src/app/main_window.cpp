@@ -11,6 +11,8 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QInputDialog>
+
+#include "app/editing/edit_session.h"
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -82,6 +84,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     m_prompts.saveFileName = [this](const QString& title, const QString& proposed, const QString& filter) {
         return QFileDialog::getSaveFileName(this, title, proposed, filter);
     };
+    m_prompts.openFileName = [this](const QString& title, const QString& filter) {
+        return QFileDialog::getOpenFileName(this, title, QString(), filter);
+    };
+    m_prompts.chooseItem = [this](const QString& title, const QStringList& items) {
+        bool ok = false;
+        const QString item = QInputDialog::getItem(this, "timelight", title, items, 0, false, &ok);
+        return ok ? int(items.indexOf(item)) : -1;
+    };
 
     m_jobs = new JobRunner(this);
     m_undoGroup = new QUndoGroup(this);
@@ -149,6 +159,7 @@ void MainWindow::buildMenus() {
     // Not QKeySequence::SaveAs: it is empty outside GNOME and macOS (plain X11, KDE).
     file->addAction("Save &As…", QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S), this, &MainWindow::saveAsFromDialog);
     file->addAction("Render to &File…", QKeySequence("Ctrl+Shift+R"), this, &MainWindow::renderToFileFromDialog);
+    file->addAction("&Import…", QKeySequence("Ctrl+I"), this, [this] { importIntoCurrent(); });
     file->addAction("&Close", QKeySequence::Close, this, [this] { if (currentView()) closeProject(currentView()); });
     file->addSeparator();
     file->addAction("&Preferences…", QKeySequence::Preferences, this, &MainWindow::showPreferences);
@@ -404,6 +415,37 @@ void MainWindow::saveAsFromDialog() {
     if (f.isEmpty()) return;
     if (QFileInfo(f).suffix().isEmpty()) f += ".json";
     save(v, f);
+}
+
+bool MainWindow::importIntoCurrent() {
+    ProjectView* v = currentView();
+    const editing::EditorSpec* spec = v ? v->session()->spec() : nullptr;
+    if (!spec || spec->imports.empty()) {
+        showError(v ? "The " + v->project()->mode() + " page has nothing to import." : "Open a project to import into.");
+        return false;
+    }
+    int which = 0;
+    if (spec->imports.size() > 1) {
+        QStringList labels;
+        for (const editing::ImportAction& i : spec->imports) labels << i.label;
+        which = m_prompts.chooseItem("Import", labels);
+        if (which < 0) return false;
+    }
+    const editing::ImportAction& action = spec->imports[std::size_t(which)];
+    const QString file = m_prompts.openFileName("Import " + action.label.toLower(), action.filter);
+    if (file.isEmpty()) return false;
+    int choice = 0;
+    if (!action.choices.isEmpty()) {
+        choice = m_prompts.chooseItem(action.choiceTitle, action.choices);
+        if (choice < 0) return false;
+    }
+    auto edit = action.apply(QFileInfo(file).absoluteFilePath().toStdString(), choice, v->project()->loaded());
+    if (!edit) {
+        showError(QString::fromStdString(edit.error().message));
+        return false;
+    }
+    v->session()->apply(*edit);
+    return true;
 }
 
 void MainWindow::renderToFileFromDialog() {

@@ -39,6 +39,10 @@ public:
         /// A file to write (Save, Save As, Render to File): `proposed` is the name the dialog
         /// offers, `filter` its file types; empty: cancelled.
         std::function<QString(const QString& title, const QString& proposed, const QString& filter)> saveFileName;
+        /// A file to read (File › Import…); empty: cancelled.
+        std::function<QString(const QString& title, const QString& filter)> openFileName;
+        /// One of `items` (which import, which layer); −1: cancelled.
+        std::function<int(const QString& title, const QStringList& items)> chooseItem;
     };
 
     explicit MainWindow(QWidget* parent = nullptr);
@@ -51,6 +55,9 @@ public:
     ProjectView* openFile(const QString& path);
     /// A new untitled project of `mode` on an input file.
     ProjectView* newProject(const QString& mode, const QString& inputPath);
+    /// File › Import…: one of the current page's imports (EditorSpec::imports) into its
+    /// document, as one undo step. False when there is none, it was cancelled or it failed.
+    bool importIntoCurrent();
     /// Save the current project (Save As when it has no file yet; `path` given: to that file).
     bool save(ProjectView* view, const QString& path = {});
     /// Close a project (asking about unsaved changes); false when the user cancelled.

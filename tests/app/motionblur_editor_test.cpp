@@ -424,3 +424,63 @@ TEST(MotionBlurEditor, APathAndDirectionSegmentsAreDrawnFromTheirObjects) {
 }
 
 }  // namespace tl
+
+namespace tl {
+
+TEST(MotionBlurEditor, AnImportedMaskTakesOverItsLayerAndAWrongSizeIsRefused) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const auto demos = streetDemo(dir);
+    ASSERT_FALSE(demos.empty());
+    const std::string project = demos.front().project;
+    test::Studio studio;
+    ProjectView* view = open(studio, project);
+    ASSERT_NE(view, nullptr);
+    // A disc where the ball is, as layer 2; and a mask of the wrong size.
+    Image disc(640, 360, 1, PixelType::U8);
+    long inDisc = 0;
+    for (int y = 0; y < 360; ++y)
+        for (int x = 0; x < 640; ++x) {
+            const bool in = std::hypot(x + 0.5 - 372, y + 0.5 - 262) < 22;
+            disc.at<std::uint8_t>(x, y) = in ? 255 : 0;
+            inDisc += in;
+        }
+    ASSERT_TRUE(writeImage(dir.file("ball-mask.png"), disc.view()).ok());
+    ASSERT_TRUE(writeImage(dir.file("small-mask.png"), Image(320, 180, 1, PixelType::U8).view()).ok());
+    QString file = QString::fromStdString(dir.file("small-mask.png"));
+    auto& prompts = studio.window->prompts();
+    prompts.openFileName = [&](const QString&, const QString&) { return file; };
+    prompts.chooseItem = [](const QString&, const QStringList& items) { return items.size() == 4 ? 1 : -1; };
+    QAction* import = studio.action("&Import…");
+    ASSERT_NE(import, nullptr);
+
+    const json before = view->project()->root();
+    import->trigger();
+    ASSERT_EQ(studio.errors.size(), 1);
+    EXPECT_TRUE(studio.errors[0].contains("320x180") && studio.errors[0].contains("640x360")) << studio.errors[0].toStdString();
+    EXPECT_EQ(view->project()->root(), before) << "a refused mask changes nothing";
+
+    file = QString::fromStdString(dir.file("ball-mask.png"));
+    import->trigger();
+    ASSERT_EQ(studio.errors.size(), 1);
+    const json masks = view->project()->root()["masks"];
+    ASSERT_EQ(masks.size(), 1u);
+    EXPECT_EQ(masks[0]["layer"], 2);
+    EXPECT_EQ(fs::path(masks[0]["mask"]["path"].get<std::string>()).filename(), "ball-mask.png");
+    test::settlePreview(view);
+    const auto shown = motionblur::lastSelection();
+    ASSERT_TRUE(shown && shown->labels);
+    long layer2 = 0, layer2InDisc = 0;
+    for (int y = 0; y < 360; ++y)
+        for (int x = 0; x < 640; ++x)
+            if (shown->labels->at<std::uint8_t>(x, y) == 2) {
+                ++layer2;
+                layer2InDisc += disc.at<std::uint8_t>(x, y) > 0;
+            }
+    EXPECT_EQ(layer2, layer2InDisc) << "layer 2 is the mask, nothing outside it";
+    EXPECT_GE(layer2InDisc, long(0.99 * inDisc));
+    undo(studio);
+    EXPECT_EQ(view->project()->root(), before);
+}
+
+}  // namespace tl

@@ -187,6 +187,17 @@ struct OverlayLayer {
     std::function<void(std::function<void()> repaint)> subscribe;
 };
 
+/// A file the page imports into its document (File › Import…): a layer's mask, a drawing. The
+/// user picks the file (of `filter`) and, when `choices` are given, one of them (the layer);
+/// `apply` makes the edit, or an error naming what is wrong with the file.
+struct ImportAction {
+    QString label;        // "Layer mask"
+    QString filter;       // "Images (*.png *.tif *.exr)"
+    QString choiceTitle;  // "Layer"
+    QStringList choices;  // "Layer 1" ... ; empty: none to choose
+    std::function<Expected<DocumentEdit>(const std::string& file, int choice, const LoadedDocument& doc)> apply;
+};
+
 struct EditorSpec {
     /// The studio page documents of this mode open on, when it is not the mode's own ("" → own).
     QString page;
@@ -196,6 +207,7 @@ struct EditorSpec {
     std::function<std::vector<ValuesPreset>(int count)> valuesPresets;
     std::vector<ItemKind> kinds;
     std::vector<ToolBinding> tools;
+    std::vector<ImportAction> imports;
     /// The item a click at an image point selects when no item's drawn geometry is under it (an
     /// object's segmented region); may be empty.
     std::function<std::optional<ItemRef>(const LoadedDocument& doc, QPointF imagePoint)> pick;

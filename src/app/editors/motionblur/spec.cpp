@@ -21,6 +21,7 @@
 
 #include "app/editing/edit_model.h"
 #include "app/editors/editors.h"
+#include "core/io/image_io.h"
 #include "core/progress.h"
 #include "motionblur/document.h"
 #include "motionblur/fields.h"
@@ -502,6 +503,32 @@ void registerMotionBlurEditor() {
     axis.title = "Mirror axis";
     axis.key = 'X';
     spec.tools = {box, brush, erase, vector, path, field, hdrTool, axis};
+
+    // File › Import…: a mask for a layer, the photo's size, replacing that layer's segmentation.
+    ImportAction mask;
+    mask.label = "Layer mask";
+    mask.filter = "Images (*.png *.tif *.tiff *.exr *.jpg *.jpeg)";
+    mask.choiceTitle = "The layer the mask defines";
+    mask.choices = {"Layer 1 (farthest)", "Layer 2", "Layer 3", "Layer 4 (nearest)"};
+    mask.apply = [](const std::string& file, int choice, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        auto spec = readImageSpec(file);
+        if (!spec) return spec.error();
+        auto d = motionblur::readMotionBlurDocument(doc);
+        if (!d) return d.error();
+        auto photo = readImageSpec(doc.resolve(d->photo.path));
+        if (!photo) return photo.error();
+        if (spec->width != photo->width || spec->height != photo->height)
+            return Error::badInput(quoted(file) + " is " + std::to_string(spec->width) + "x" + std::to_string(spec->height) +
+                                   "; a mask must be the photo's size, " + std::to_string(photo->width) + "x" +
+                                   std::to_string(photo->height) + ".");
+        const int layer = std::clamp(choice, 0, 3) + 1;
+        json masks = json::array();
+        for (const json& m : doc.root.value("masks", json::array()))
+            if (m.is_object() && m.value("layer", 1) != layer) masks.push_back(m);
+        masks.push_back({{"layer", layer}, {"mask", {{"path", file}}}});
+        return DocumentEdit{{{"/masks", masks}}, QString("Import the mask of layer %1").arg(layer), std::nullopt};
+    };
+    spec.imports = {mask};
 
     // A click on an object's segmented region selects it.
     spec.pick = [](const LoadedDocument& doc, QPointF at) -> std::optional<ItemRef> {
