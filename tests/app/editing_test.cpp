@@ -27,6 +27,7 @@
 #include <thread>
 
 #include "app/editing/bar_graph_editor.h"
+#include "app/editors/editors.h"
 #include "app/editing/edit_session.h"
 #include "app/editing/inspector.h"
 #include "app/editing/keyframe_lanes.h"
@@ -272,6 +273,20 @@ TEST(EditingTools, EveryToolKeyIsInTheShortcutTable) {
     for (ToolId t : {ToolId::Select, ToolId::Rectangle, ToolId::Brush, ToolId::Erase, ToolId::Pen, ToolId::Lasso, ToolId::Hand})
         EXPECT_TRUE(all.contains(QString(toolKey(t)) + "\n")) << toolName(t);
     EXPECT_TRUE(all.contains("K\n"));
+    // Every mode's own tool keys too, and none of them taken by the timeline or the viewer.
+    app::editors::registerModeEditors();
+    for (const char* mode : {"motionblur", "lightpaint", "shutter", "retime"}) {
+        const app::editing::EditorSpec* spec = app::editing::editorSpec(mode);
+        ASSERT_NE(spec, nullptr) << mode;
+        for (const app::editing::ToolBinding& b : spec->tools) {
+            for (QChar key : {b.shortcut(), b.cycleKey}) {
+                if (key.isNull()) continue;
+                EXPECT_TRUE(all.contains(QString(key) + "\n") || all.contains(QString(key) + ",")) << mode << " " << b.toolName().toStdString();
+                for (const char* taken : {"J", "L", "I", "O", "F", "A", "S", "W", "T", "K"})
+                    EXPECT_NE(QString(key), QString(taken)) << mode << " " << b.toolName().toStdString() << " takes a key in use";
+            }
+        }
+    }
 }
 
 TEST(EditingTools, RectangleCornersFollowTheDragAtEveryZoom) {

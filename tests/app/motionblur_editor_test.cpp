@@ -411,9 +411,9 @@ TEST(MotionBlurEditor, APathAndDirectionSegmentsAreDrawnFromTheirObjects) {
         for (int x = sky.left(); x <= sky.right(); ++x) drawn += on.pixel(x, y) != off.pixel(x, y);
     EXPECT_GT(drawn, 100) << "streamlines between the segments, where the field is diffused";
 
-    // L steps the scribble's label; the next scribble has it.
+    // N steps the scribble's label; the next scribble has it.
     QTest::keyClick(vp, Qt::Key_B);
-    QTest::keyClick(vp, Qt::Key_L);
+    QTest::keyClick(vp, Qt::Key_N);
     auto* tools = view->findChild<app::editing::ViewportTools*>();
     ASSERT_NE(tools, nullptr);
     EXPECT_EQ(tools->options()["label"], "layer2");

@@ -1,6 +1,6 @@
 // The motion blur page (mode "motionblur", docs/motionblur.md "Editing in the studio").
 //
-// Selection: R GrabCut's rectangle, B scribbles with the label the tool options name (L steps
+// Selection: R GrabCut's rectangle, B scribbles with the label the tool options name (N steps
 // it: layer 1 … 4, background), E background scribbles. The layers the last render segmented
 // (motionblur/selection_session.h: incremental after each added scribble) are drawn as a tinted
 // overlay with outlines and the objects' ids; its opacity is set beside its toggle.
@@ -438,7 +438,7 @@ void registerMotionBlurEditor() {
 
     ToolBinding box{ToolId::Rectangle, "rect", json::object(), "Drag the rectangle around the objects"};
     box.title = "Selection rectangle";
-    ToolBinding brush{ToolId::Brush, "scribble", json::object(), "Drag over an object of the chosen layer (L steps the label)"};
+    ToolBinding brush{ToolId::Brush, "scribble", json::object(), "Drag over an object of the chosen layer (N: the next label)"};
     brush.title = "Scribble";
     brush.options = json::array({{{"key", "label"}, {"label", "Label"}, {"kind", "choice"}, {"default", "layer1"},
                                   {"values", json::array({{{"value", "layer1"}, {"label", "layer 1"}},
@@ -446,8 +446,8 @@ void registerMotionBlurEditor() {
                                                           {{"value", "layer3"}, {"label", "layer 3"}},
                                                           {{"value", "layer4"}, {"label", "layer 4"}},
                                                           {{"value", "background"}, {"label", "background"}}})},
-                                  {"description", "What the scribble marks: a depth layer (1 farthest … 4 nearest) or background  (L)"}}});
-    brush.cycleKey = 'L';
+                                  {"description", "What the scribble marks: a depth layer (1 farthest … 4 nearest) or background  (N)"}}});
+    brush.cycleKey = 'N';
     brush.cycleOption = "label";
     ToolBinding erase{ToolId::Erase, "scribble", {{"label", "background"}}, "Drag over background"};
     erase.title = "Background scribble";
