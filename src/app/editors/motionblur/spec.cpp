@@ -190,12 +190,13 @@ ItemKind objectKind() {
     return k;
 }
 
-/// A field motion's direction segments, in their object.
-ItemKind segmentKind() {
+/// A field motion's direction segments: in their object ("/objects/*/motion/segments"), or the
+/// background's.
+ItemKind segmentKind(QString id, QString title, std::string pointer) {
     ItemKind k;
-    k.id = "segment";
-    k.title = "Direction segments";
-    k.pointer = "/objects/*/motion/segments";
+    k.id = std::move(id);
+    k.title = std::move(title);
+    k.pointer = std::move(pointer);
     k.geometry = [](const json& s, double) {
         Geometry g;
         g.shape = Shape::Polyline;
@@ -413,7 +414,8 @@ void registerMotionBlurEditor() {
     };
     spec.kinds.push_back(scribble);
     spec.kinds.push_back(objectKind());
-    spec.kinds.push_back(segmentKind());
+    spec.kinds.push_back(segmentKind("segment", "Direction segments", "/objects/*/motion/segments"));
+    spec.kinds.push_back(segmentKind("backgroundSegment", "Background directions", "/background/motion/segments"));
     ItemKind hdr = rectKind("hdr", "HDR regions", "/hdr", "rect");
     hdr.colour = [](const json&) { return QColor(255, 255, 160); };
     spec.kinds.push_back(hdr);
