@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config git
   qt6-base-dev libqt6opengl6-dev qt6-svg-dev                      # the studio
   libopencv-dev libopencv-contrib-dev                             # vision, threads (parallel_for_)
-  libopenimageio-dev openimageio-tools libimath-dev libopenexr-dev  # stills and sequences
+  libopenimageio-dev openimageio-tools libimath-dev libopenexr-dev libpng-dev  # stills and sequences
   libavformat-dev libavcodec-dev libswscale-dev libavutil-dev ffmpeg  # movies
   libosmesa6-dev libglfw3-dev python3-glad                        # GPU: headless, desktop, loader
   libglm-dev libeigen3-dev nlohmann-json3-dev

@@ -6,35 +6,19 @@
 #include <QStyleFactory>
 #include <QSurfaceFormat>
 
-#include <cstdlib>
-
 #include "app/main_window.h"
 #include "app/preferences.h"
 #include "app/qt_gl_context.h"
+#include "core/display.h"
 
 // The icons are compiled into the static tl_app library: register them by hand.
 static void initStudioResources() { Q_INIT_RESOURCE(resources); }
 
 namespace tl::app {
 
-namespace {
-bool envSet(const char* name) {
-    const char* v = std::getenv(name);
-    return v && *v;
-}
-}  // namespace
+bool hasDisplay() { return tl::hasDisplay(); }
 
-bool hasDisplay() {
-    if (envSet("QT_QPA_PLATFORM")) {
-        std::string p = std::getenv("QT_QPA_PLATFORM");
-        if (p.rfind("offscreen", 0) == 0 || p.rfind("vnc", 0) == 0 || p.rfind("minimal", 0) == 0) return true;
-    }
-    return envSet("DISPLAY") || envSet("WAYLAND_DISPLAY");
-}
-
-std::string noDisplayReason() {
-    return "no display to open the studio on (DISPLAY is not set)";
-}
+std::string noDisplayReason() { return tl::noDisplayReason(); }
 
 void configureOpenGl() {
     QSurfaceFormat format;
@@ -104,3 +88,11 @@ int runStudio(const std::vector<std::string>& files) {
 }
 
 }  // namespace tl::app
+
+// The studio as a loadable module (libtimelight-studio.so): the command line loads it only when
+// it opens a window (cli/studio_loader.cpp) and calls this C entry, so that no other command
+// loads Qt.
+extern "C" __attribute__((visibility("default"))) int timelight_studio_run(int count, const char* const* files) {
+    std::vector<std::string> list(files, files + count);
+    return tl::app::runStudio(list);
+}

@@ -23,6 +23,10 @@ struct StudioEntry {
 /// `studio` may be null (a build without the studio): the bare command then prints the usage.
 int run(int argc, char** argv, const StudioEntry* studio = nullptr);
 
+/// `timelight --help`: the commands, every mode's commands and the project modes. The launcher
+/// prints a copy of it made at build time (cli/launcher/), so that --help loads no library.
+std::string helpText();
+
 int renderCommand(const Args& args);
 int demoCommand(const Args& args, const StudioEntry* studio);
 

@@ -9,8 +9,7 @@
 
 namespace tl::cli {
 
-namespace {
-std::string help() {
+std::string helpText() {
     std::string modes, modeCommands;
     for (const ModeInfo* m : registeredModes()) {
         modes += "  " + m->name + std::string(12 - std::min<std::size_t>(m->name.size(), 11), ' ') + m->summary + "\n";
@@ -34,7 +33,6 @@ std::string help() {
            "\n"
            "exit status: 0 done, 1 bad input, 2 bad usage, 3 internal failure, 130 interrupted\n";
 }
-}  // namespace
 
 int fail(const Error& e) {
     std::fprintf(stderr, "timelight: %s\n", e.message.c_str());
@@ -50,7 +48,7 @@ namespace {
 /// `timelight` and `timelight FILE`: the studio, or one line saying why it cannot open.
 int openStudio(const StudioEntry* studio, const Args& files) {
     if (!studio) {
-        std::fputs(help().c_str(), stderr);
+        std::fputs(helpText().c_str(), stderr);
         return 2;
     }
     if (!studio->hasDisplay()) {
@@ -112,7 +110,7 @@ int dispatch(int argc, char** argv, const StudioEntry* studio) {
     std::string cmd = argv[1];
     Args rest(argv + 2, argv + argc);
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-        std::fputs(help().c_str(), stdout);
+        std::fputs(helpText().c_str(), stdout);
         return 0;
     }
     if (cmd == "--version") {

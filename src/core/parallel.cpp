@@ -1,9 +1,11 @@
 #include "core/parallel.h"
 
-#include <OpenImageIO/imageio.h>
 #include <opencv2/core.hpp>
 
 #include <thread>
+
+#include "core/io/exr_io.h"
+#include "core/io/oiio_api.h"
 
 namespace tl {
 
@@ -15,7 +17,8 @@ void parallelFor(int count, const std::function<void(int, int)>& body) {
 void setThreadCount(int threads) {
     int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
     cv::setNumThreads(n);
-    OIIO::attribute("threads", n);
+    setOiioThreads(n);
+    exr::setThreads(n);
 }
 
 int threadCount() { return cv::getNumThreads(); }

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "core/cache/disk_cache.h"
+#include "core/document/output_settings.h"
 #include "core/io/frame_sink.h"
 #include "core/io/regular_file.h"
 #include "core/io/frame_source.h"
@@ -252,7 +253,7 @@ Status renderLightpaint(const RenderJob& job, Progress& progress) {
     if (Status s = painting.add(*samples); !s) return s;
 
     if (!d.animation) {
-        auto sink = FrameSink::open(job.output, w, h, 24.0);
+        auto sink = openSink(job.document, job.output, w, h, 24.0);
         if (!sink) return sink.error();
         Image out = painting.compose(d.exposure, d.ambient, d.starburst);
         if (Status s = (*sink)->write(0, out.view()); !s) return s;
@@ -271,7 +272,7 @@ Status renderLightpaint(const RenderJob& job, Progress& progress) {
         if (a.progress.empty()) return static_cast<float>(f) / a.frames;
         return a.progress.evaluate(f);
     };
-    auto sink = FrameSink::open(job.output, w, h, a.fps);
+    auto sink = openSink(job.document, job.output, w, h, a.fps);
     if (!sink) return sink.error();
     // Accumulating: frames before the range are summed first so a chunk equals a full render.
     const int start = a.output == AnimationOutput::Accumulate ? 0 : range.first;

@@ -5,6 +5,7 @@
 #include "core/cache/frame_cache.h"
 #include "core/color/transfer.h"
 #include "core/image/weighted_sum.h"
+#include "core/document/output_settings.h"
 #include "core/io/frame_sink.h"
 #include "core/io/frame_source.h"
 #include "core/io/image_io.h"
@@ -49,7 +50,7 @@ Status renderMix(const RenderJob& job, Progress& progress) {
     const FrameRange range = *frames;
 
     double fps = d.fps.value_or(info.fps > 0 ? info.fps / d.step : 24.0);
-    auto sink = FrameSink::open(job.output, info.width, info.height, fps);
+    auto sink = openSink(job.document, job.output, info.width, info.height, fps);
     if (!sink) return sink.error();
 
     auto choice = gpu::parseGpuChoice(job.options.gpu);

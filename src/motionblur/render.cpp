@@ -8,6 +8,7 @@
 
 #include "core/geometry/spline.h"
 #include "core/document/schema.h"
+#include "core/document/output_settings.h"
 #include "core/io/frame_sink.h"
 #include "core/io/image_io.h"
 #include "gpu/select.h"
@@ -491,7 +492,7 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
     ci.gpu = *context;
     auto out = compositeLayers(ci, progress);
     if (!out) return out.error();
-    auto sink = FrameSink::open(job.output, out->width(), out->height(), 24.0);
+    auto sink = openSink(job.document, job.output, out->width(), out->height(), 24.0);
     if (!sink) return sink.error();
     if (Status s = (*sink)->write(0, out->view()); !s) return s;
     return (*sink)->finish();

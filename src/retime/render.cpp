@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "core/document/output_settings.h"
 #include "core/io/frame_sink.h"
 #include "core/io/image_io.h"
 #include "core/document/schema.h"
@@ -59,7 +60,7 @@ Status renderRetime(const RenderJob& job, Progress& progress) {
     if (!masks) return masks.error();
 
     const double fps = d.fps.value_or(info.fps > 0 ? info.fps : 24.0);
-    auto sink = FrameSink::open(job.output, info.width, info.height, fps);
+    auto sink = openSink(job.document, job.output, info.width, info.height, fps);
     if (!sink) return sink.error();
     RetimeScene scene(d, **clip, *masks);
     BackgroundAligner aligner(scene, d.staticCamera);

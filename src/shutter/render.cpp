@@ -8,6 +8,7 @@
 #include "core/cache/frame_cache.h"
 #include "core/color/transfer.h"
 #include "core/document/schema.h"
+#include "core/document/output_settings.h"
 #include "core/io/frame_sink.h"
 #include "core/io/frame_source.h"
 #include "core/io/image_io.h"
@@ -66,7 +67,7 @@ Status renderShutter(const RenderJob& job, Progress& progress) {
                             ? double(d.output.frames.back() - d.output.frames.front()) / double(d.output.frames.size() - 1)
                             : double(d.output.step);
     const double fps = d.output.fps.value_or(prepared->fps > 0 ? prepared->fps / step : 24.0);
-    auto sink = FrameSink::open(job.output, info.width, info.height, fps);
+    auto sink = openSink(job.document, job.output, info.width, info.height, fps);
     if (!sink) return sink.error();
 
     auto choice = gpu::parseGpuChoice(job.options.gpu);

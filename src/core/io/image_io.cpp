@@ -1,12 +1,13 @@
 #include "core/io/image_io.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 
 #include "core/io/atomic_file.h"
+#include "core/io/exr_io.h"
+#include "core/io/oiio_api.h"
+#include "core/io/png_io.h"
 #include "core/io/regular_file.h"
 
 namespace tl {
@@ -22,34 +23,6 @@ std::string lowerExtension(const std::string& path) {
     return ext;
 }
 
-std::optional<PixelType> fromOiio(OIIO::TypeDesc t) {
-    switch (t.basetype) {
-        case OIIO::TypeDesc::UINT8: return PixelType::U8;
-        case OIIO::TypeDesc::UINT16: return PixelType::U16;
-        case OIIO::TypeDesc::HALF: return PixelType::Half;
-        case OIIO::TypeDesc::FLOAT: return PixelType::Float;
-        default: return std::nullopt;
-    }
-}
-
-OIIO::TypeDesc toOiio(PixelType t) {
-    switch (t) {
-        case PixelType::U8: return OIIO::TypeDesc::UINT8;
-        case PixelType::U16: return OIIO::TypeDesc::UINT16;
-        case PixelType::Half: return OIIO::TypeDesc::HALF;
-        case PixelType::Float: return OIIO::TypeDesc::FLOAT;
-    }
-    return OIIO::TypeDesc::FLOAT;
-}
-
-/// The type read into memory for a file's stored type: the same where timelight has it,
-/// otherwise the nearest wider one (u32/double → float, 1-bit/4-bit → u8, int16 → float).
-PixelType memoryTypeFor(OIIO::TypeDesc t) {
-    if (auto p = fromOiio(t)) return *p;
-    if (t.basetype == OIIO::TypeDesc::INT8) return PixelType::U8;
-    return PixelType::Float;
-}
-
 /// The sample type the format stores for a requested type.
 PixelType fileTypeFor(const std::string& ext, PixelType want) {
     if (ext == "jpg" || ext == "jpeg") return PixelType::U8;
@@ -59,12 +32,57 @@ PixelType fileTypeFor(const std::string& ext, PixelType want) {
     return want;  // tiff holds all four
 }
 
-std::string oiioMessage(const std::string& m) {
-    std::string s = m;
-    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-    auto nl = s.find('\n');
-    if (nl != std::string::npos) s = s.substr(0, nl);
-    return s.empty() ? "unknown error" : s;
+Expected<const TlOiioApi*> oiio(const std::string& path) {
+    std::string why;
+    const TlOiioApi* api = oiioApi(&why);
+    if (!api) return Error::internal(quoted(path) + ": OpenImageIO is needed for this file and could not be loaded (" + why + ").");
+    return api;
+}
+
+struct ReadTarget {
+    const std::string* path;
+    const ReadLimits* limits;
+    Image image;
+    std::optional<Error> refused;
+};
+
+void* allocateFor(void* ctx, const TlOiioSpec* s, int channels, std::ptrdiff_t* stride) {
+    auto* t = static_cast<ReadTarget*>(ctx);
+    const std::string& path = *t->path;
+    if (s->width <= 0 || s->height <= 0 || s->depth > 1) {
+        t->refused = Error::badInput(quoted(path) + ": the image has no pixels or is a volume.");
+        return nullptr;
+    }
+    std::uint64_t pixels = std::uint64_t(s->width) * std::uint64_t(s->height);
+    if (pixels > t->limits->maxPixels) {
+        t->refused = Error::badInput(quoted(path) + ": the header claims " + std::to_string(s->width) + "x" +
+                                     std::to_string(s->height) + " pixels, over the limit of " +
+                                     std::to_string(t->limits->maxPixels) + " pixels.");
+        return nullptr;
+    }
+    if (channels < 1) {
+        t->refused = Error::badInput(quoted(path) + ": the image has no channels.");
+        return nullptr;
+    }
+    t->image = Image(s->width, s->height, channels, static_cast<PixelType>(s->type));
+    *stride = static_cast<std::ptrdiff_t>(t->image.stride());
+    return t->image.view().data();
+}
+
+Expected<Image> readWithOiio(const std::string& path, const ReadLimits& limits) {
+    auto api = oiio(path);
+    if (!api) return api.error();
+    ReadTarget target{&path, &limits, {}, std::nullopt};
+    TlOiioSpec spec{};
+    char err[512] = "";
+    int rc = (*api)->read_image(path.c_str(), allocateFor, &target, &spec, err, sizeof err);
+    if (rc == TL_OIIO_CANNOT_OPEN) return Error::badInput(quoted(path) + ": not a readable image (" + err + ").");
+    if (rc == TL_OIIO_REFUSED) return *target.refused;
+    if (rc != TL_OIIO_OK) return Error::badInput(quoted(path) + ": the image data is damaged or truncated (" + err + ").");
+    // EXR stores premultiplied colour; PNG, TIFF (as read here) and JPEG store straight colour.
+    const int channels = target.image.channels();
+    target.image.alphaAssociated = std::string(spec.format) == "openexr" && (channels == 2 || channels == 4);
+    return std::move(target.image);
 }
 
 }  // namespace
@@ -75,55 +93,31 @@ bool isStillImagePath(const std::string& path) {
 }
 
 Expected<ImageSpec> readImageSpec(const std::string& path) {
-    // A device or FIFO would send OpenImageIO's format probe reading forever.
+    // A device or FIFO would send a format probe reading forever.
     if (Status s = checkRegularFile(path); !s) return s.error();
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) return Error::badInput(quoted(path) + ": not a readable image (" + oiioMessage(OIIO::geterror()) + ").");
-    const OIIO::ImageSpec& s = in->spec();
-    return ImageSpec{s.width, s.height, s.nchannels, memoryTypeFor(s.format)};
+    if (png::hasSignature(path)) return png::readSpec(path);
+    if (exr::hasSignature(path))
+        if (auto spec = exr::readSpec(path)) return *spec;
+    auto api = oiio(path);
+    if (!api) return api.error();
+    TlOiioSpec s{};
+    char err[512] = "";
+    if ((*api)->read_spec(path.c_str(), &s, err, sizeof err) != TL_OIIO_OK)
+        return Error::badInput(quoted(path) + ": not a readable image (" + err + ").");
+    return ImageSpec{s.width, s.height, s.channels, static_cast<PixelType>(s.type)};
 }
 
 Expected<Image> readImage(const std::string& path, const ReadLimits& limits) {
     if (Status s = checkRegularFile(path); !s) return s.error();
-    // Keep straight alpha as stored (OIIO would premultiply PNG/TIFF on read otherwise).
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) return Error::badInput(quoted(path) + ": not a readable image (" + oiioMessage(OIIO::geterror()) + ").");
-    const OIIO::ImageSpec s = in->spec();
-    if (s.width <= 0 || s.height <= 0 || s.depth > 1)
-        return Error::badInput(quoted(path) + ": the image has no pixels or is a volume.");
-    std::uint64_t pixels = std::uint64_t(s.width) * std::uint64_t(s.height);
-    if (pixels > limits.maxPixels)
-        return Error::badInput(quoted(path) + ": the header claims " + std::to_string(s.width) + "x" +
-                               std::to_string(s.height) + " pixels, over the limit of " +
-                               std::to_string(limits.maxPixels) + " pixels.");
-    if (s.nchannels < 1) return Error::badInput(quoted(path) + ": the image has no channels.");
-    int channels = std::min(s.nchannels, 4);  // extra channels (depth, ids) are not read
-    PixelType type = memoryTypeFor(s.format);
-    Image img(s.width, s.height, channels, type);
-    ImageView v = img.view();
-    if (!in->read_image(0, 0, 0, channels, toOiio(type), v.data(), OIIO::AutoStride,
-                        static_cast<OIIO::stride_t>(v.stride()))) {
-        return Error::badInput(quoted(path) + ": the image data is damaged or truncated (" +
-                               oiioMessage(in->geterror()) + ").");
-    }
-    // libjpeg fills what a cut file is missing with grey, reports it and still succeeds: a
-    // damaged file, not an image. (Other formats' readers report harmless warnings this way.)
-    if (std::string(in->format_name()) == "jpeg" && in->has_error())
-        return Error::badInput(quoted(path) + ": the image data is damaged or truncated (" +
-                               oiioMessage(in->geterror()) + ").");
-    in->close();
-    std::string fmt = in->format_name();
-    // EXR stores premultiplied colour; PNG, TIFF (as read here) and JPEG store straight colour.
-    img.alphaAssociated = (fmt == "openexr") && (channels == 2 || channels == 4);
-    return img;
+    // By content, as OpenImageIO chose its reader: a PNG named .jpg is still a PNG.
+    if (png::hasSignature(path)) return png::read(path, limits);
+    if (exr::hasSignature(path))
+        if (auto img = exr::read(path, limits)) return std::move(*img);
+    return readWithOiio(path, limits);
 }
 
-Status writeImage(const std::string& path, ConstImageView image, bool alphaAssociated,
-                  const ImageWriteOptions& options) {
+Expected<std::vector<unsigned char>> encodeImage(const std::string& path, ConstImageView image, bool alphaAssociated,
+                                                 const ImageWriteOptions& options) {
     if (image.empty()) return Error::badInput(quoted(path) + ": refusing to write an empty image.");
     std::string ext = lowerExtension(path);
     if (!isStillImagePath(path))
@@ -132,40 +126,62 @@ Status writeImage(const std::string& path, ConstImageView image, bool alphaAssoc
     if ((jpeg && image.channels() != 1 && image.channels() != 3) || (ext == "hdr" && image.channels() != 3))
         return Error::badInput(quoted(path) + ": this format cannot hold " + std::to_string(image.channels()) +
                                " channels.");
+    if (options.pngLevel < 0 || options.pngLevel > 9)
+        return Error::usage(quoted(path) + ": the PNG zlib level is " + std::to_string(options.pngLevel) + "; it is 0 to 9.");
+    if (!exr::isCompressionName(options.exrCompression))
+        return Error::usage(quoted(path) + ": unknown EXR compression '" + options.exrCompression +
+                            "' (none, rle, zips, zip, piz, pxr24, b44, b44a, dwaa, dwab).");
+
+    PixelType fileType = fileTypeFor(ext, options.type.value_or(image.type()));
+    // Integer formats hold 0…1: clamp float data before it is quantized; EXR gets its file type.
+    Image converted;
+    ConstImageView src = image;
+    const bool integerFile = fileType == PixelType::U8 || fileType == PixelType::U16;
+    const bool floatData = image.type() == PixelType::Float || image.type() == PixelType::Half;
+    if ((integerFile && floatData) || (ext == "png" && image.type() != fileType) ||
+        (ext == "exr" && image.type() != fileType)) {
+        converted = convert(image, fileType);
+        src = converted.view();
+    }
+    const bool hasAlpha = image.channels() == 2 || image.channels() == 4;
+    // PNG stores straight alpha and EXR premultiplied: the native writers take the data when it
+    // is already so; a conversion of alpha is left to OpenImageIO, as before.
+    if (ext == "png" && !(hasAlpha && alphaAssociated)) return png::encode(src, options.pngLevel, path);
+    if (ext == "exr" && (!hasAlpha || alphaAssociated))
+        if (auto bytes = exr::encode(src, options.exrCompression, path)) return std::move(*bytes);
+
+    auto api = oiio(path);
+    if (!api) return api.error();
+    TlOiioWrite w{src.width(), src.height(), src.channels(), static_cast<int>(fileType), static_cast<int>(src.type()),
+                  src.data(), static_cast<std::ptrdiff_t>(src.stride()), alphaAssociated ? 1 : 0, options.jpegQuality,
+                  options.pngLevel, options.exrCompression.c_str()};
+    std::vector<unsigned char> encoded;
+    char err[512] = "";
+    int rc = (*api)->encode_image(
+        path.c_str(), &w,
+        [](void* ctx, const void* data, std::size_t n) {
+            auto* out = static_cast<std::vector<unsigned char>*>(ctx);
+            out->assign(static_cast<const unsigned char*>(data), static_cast<const unsigned char*>(data) + n);
+        },
+        &encoded, err, sizeof err);
+    if (rc == TL_OIIO_NO_WRITER) return Error::internal(quoted(path) + ": no writer for this format (" + err + ").");
+    if (rc == TL_OIIO_CANNOT_OPEN) return Error::badInput(quoted(path) + ": could not create the file (" + err + ").");
+    if (rc != TL_OIIO_OK) return Error::badInput(quoted(path) + ": writing failed (" + err + ").");
+    return encoded;
+}
+
+Status writeImage(const std::string& path, ConstImageView image, bool alphaAssociated,
+                  const ImageWriteOptions& options) {
+    if (image.empty()) return Error::badInput(quoted(path) + ": refusing to write an empty image.");
+    if (!isStillImagePath(path))
+        return Error::usage(quoted(path) + ": unknown image format '." + lowerExtension(path) + "' (png, tif, exr, jpg, hdr).");
     fs::path parent = fs::path(path).parent_path();
     std::error_code ec;
     if (!parent.empty() && !fs::is_directory(parent, ec))
         return Error::badInput(quoted(path) + ": the folder " + quoted(parent.string()) + " does not exist.");
-
-    PixelType fileType = fileTypeFor(ext, options.type.value_or(image.type()));
-    // OpenImageIO encodes into memory and timelight writes the bytes: its file writers do not
-    // all report a failed write (PNG went on, truncated, on a full disk) and libjpeg's calls
-    // exit(); writeFileAtomically checks every write, fsyncs and renames.
-    std::vector<unsigned char> encoded;
-    OIIO::Filesystem::IOVecOutput proxy(encoded);
-    auto out = OIIO::ImageOutput::create(path, &proxy);
-    if (!out) return Error::internal(quoted(path) + ": no writer for this format (" + oiioMessage(OIIO::geterror()) + ").");
-    OIIO::ImageSpec spec(image.width(), image.height(), image.channels(), toOiio(fileType));
-    if (image.channels() == 4 || image.channels() == 2) spec.alpha_channel = image.channels() - 1;
-    if (!alphaAssociated) spec.attribute("oiio:UnassociatedAlpha", 1);
-    if (jpeg) spec.attribute("Compression", "jpeg:" + std::to_string(options.jpegQuality));
-    if (ext == "exr") spec.attribute("compression", "zip");
-    if (!out->open(path, spec)) return Error::badInput(quoted(path) + ": could not create the file (" + oiioMessage(out->geterror()) + ").");
-    // Integer formats hold 0…1: clamp float data before OIIO quantizes it.
-    Image clamped;
-    ConstImageView src = image;
-    if ((fileType == PixelType::U8 || fileType == PixelType::U16) &&
-        (image.type() == PixelType::Float || image.type() == PixelType::Half)) {
-        clamped = convert(image, fileType);
-        src = clamped.view();
-    }
-    bool ok = out->write_image(toOiio(src.type()), src.data(), OIIO::AutoStride,
-                               static_cast<OIIO::stride_t>(src.stride()));
-    std::string err = ok ? "" : oiioMessage(out->geterror());
-    ok = out->close() && ok;
-    if (!ok) return Error::badInput(quoted(path) + ": writing failed (" + (err.empty() ? oiioMessage(out->geterror()) : err) + ").");
-    out.reset();
-    return writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+    auto encoded = encodeImage(path, image, alphaAssociated, options);
+    if (!encoded) return encoded.error();
+    return writeFileAtomically(path, std::string_view(reinterpret_cast<const char*>(encoded->data()), encoded->size()));
 }
 
 }  // namespace tl
