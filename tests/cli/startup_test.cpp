@@ -28,8 +28,16 @@ std::string capture(const std::string& args, bool trace) {
     pclose(p);
     return out;
 }
+/// Whether the trace shows a library whose file name starts with `library` being opened: the
+/// loader writes "file=/path/to/libQt6Core.so.6 [0];  needed by ..." for each.
 bool loads(const std::string& trace, const std::string& library) {
-    return trace.find("file=" + library) != std::string::npos;
+    for (std::size_t at = trace.find("file="); at != std::string::npos; at = trace.find("file=", at + 1)) {
+        const std::size_t end = trace.find_first_of(" \n", at);
+        const std::string path = trace.substr(at + 5, end - at - 5);
+        const std::size_t slash = path.rfind('/');
+        if (path.compare(slash == std::string::npos ? 0 : slash + 1, library.size(), library) == 0) return true;
+    }
+    return false;
 }
 int libraryCount(const std::string& trace) {
     int n = 0;

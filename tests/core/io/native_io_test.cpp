@@ -97,8 +97,10 @@ TEST(NativeIo, EveryExrCompressionIsReadBackAndLosslessOnesExactly) {
         const std::string name = c;
         if (name == "none" || name == "rle" || name == "zips" || name == "zip" || name == "piz" || name == "pxr24")
             EXPECT_TRUE(identical(back->view(), img.view())) << c;  // pxr24 is lossless on half
-        else
-            EXPECT_IMAGES_NEAR(convert(back->view(), PixelType::Float).view(), convert(img.view(), PixelType::Float).view(), 0.05f);
+        else  // lossy: B44 packs 4x4 blocks of this high-frequency pattern into ranges (0.114 worst)
+            EXPECT_IMAGES_NEAR(convert(back->view(), PixelType::Float).view(), convert(img.view(), PixelType::Float).view(),
+                               name.rfind("b44", 0) == 0 ? 0.15f : 0.05f)
+                << c;
     }
     ImageWriteOptions bad;
     bad.exrCompression = "zlib";
