@@ -19,8 +19,7 @@ bool hasSignature(const std::string& path);
 Expected<ImageSpec> readSpec(const std::string& path);
 Expected<Image> read(const std::string& path, const ReadLimits& limits);
 
-/// The default zlib level of timelight's PNG output: 1, the fastest that compresses (16-bit
-/// 1080p renders: a third of the time of level 6 for files about 10% larger; docs/performance.md).
+/// The default zlib level of timelight's PNG output: 1, zlib's fastest level that compresses.
 constexpr int kDefaultLevel = 1;
 
 /// The PNG file of a u8 or u16 image with 1–4 channels (2: grey + alpha, 4: RGBA), into memory.
