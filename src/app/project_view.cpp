@@ -418,6 +418,9 @@ void ProjectView::openInput() {
             }
     m_timeline->setClip(info.frameCount, fps);
     m_timeline->setVisible(m_page.video || info.frameCount > 1);
+    m_inputClip = {info.frameCount, fps};
+    m_timelineClip = m_inputClip;
+    fitTimelineToOutput();
     m_reader.reset();
     if (info.frameCount > 1) {
         // Clips decode on the reader thread; a still is read here once.
@@ -446,8 +449,21 @@ void ProjectView::showFrame(int frame) {
 
 void ProjectView::documentChanged(const QString& pointer) {
     if (pointer.isEmpty() || pointer.startsWith("/input")) openInput();
+    else fitTimelineToOutput();
     m_stillPreview = false;  // the edit may have given the document a clip output
     if (canRender()) schedulePreview();
+}
+
+void ProjectView::fitTimelineToOutput() {
+    // A document whose output is a clip of its own (an animation) puts its frames on the timeline.
+    const editing::EditorSpec* spec = m_session ? m_session->spec() : nullptr;
+    std::pair<int, double> clip = m_inputClip;
+    if (spec && spec->outputClip)
+        if (auto own = spec->outputClip(m_project->root())) clip = *own;
+    if (clip == m_timelineClip) return;
+    m_timelineClip = clip;
+    m_timeline->setClip(clip.first, clip.second);
+    m_timeline->setVisible(m_page.video || clip.first > 1);
 }
 
 nlohmann::json ProjectView::previewRoot() const {

@@ -107,6 +107,8 @@ protected:
     void keyPressEvent(QKeyEvent* e) override;
 
 private:
+    /// The timeline shows the output clip the mode's spec names (EditorSpec::outputClip), else the input.
+    void fitTimelineToOutput();
     void buildToolBar();
     /// A document multiplier in stops on the tool bar (EditorSpec::stopsFields).
     void addStopsField(QHBoxLayout* row, const editing::StopsField& f);
@@ -132,9 +134,11 @@ private:
     QWidget* m_toolOptionsRow;
     Viewport* m_viewport;
     Timeline* m_timeline;
-    editing::EditSession* m_session;
+    editing::EditSession* m_session = nullptr;
     editing::ViewportTools* m_tools;
     editing::Outliner* m_outliner = nullptr;
+    /// The timeline's clip: the input's frames and rate, or the output's own (an animation).
+    std::pair<int, double> m_inputClip{1, 0.0}, m_timelineClip{1, 0.0};
     editing::Inspector* m_inspector;
     editing::KeyframeLanes* m_lanes;
     QScrollArea* m_inspectorScroll;

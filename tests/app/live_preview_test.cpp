@@ -27,6 +27,7 @@
 #include "lightpaint/coverage.h"
 #include "lightpaint/sample_capture.h"
 #include "motionblur/render.h"
+#include "painting_support.h"
 #include "studio_support.h"
 #include "support/test_support.h"
 
@@ -97,27 +98,6 @@ void brushStroke(Viewport* vp, QPointF from, QPointF to) {
 }
 
 }  // namespace
-
-/// A light painting on a small synthetic capture (160x90), saved in `dir`, open in the studio
-/// with its capture prepared and its first preview shown; null when that failed.
-ProjectView* openPainting(const test::ScratchDir& dir, test::Studio& studio, float lightHeightPx = 60.0f) {
-    lightpaint::SampleCaptureParams cp;
-    cp.width = 160;
-    cp.height = 90;
-    cp.passFrames = 30;
-    cp.heightPx = lightHeightPx;  // the light's distance from the wall: how far each light reaches
-    EXPECT_TRUE(lightpaint::writeSampleCapture(cp, dir.file("capture.mkv")).ok());
-    EXPECT_TRUE(saveDocument(dir.file("painting.json"), "lightpaint",
-                             {{"capture", {{"videos", {{{"path", "capture.mkv"}}}},
-                                           {"prepare", {{"color_space", "gamma2.2"}}}}}})
-                    .ok());
-    ProjectView* view = studio.window->openFile(QString::fromStdString(dir.file("painting.json")));
-    EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
-    if (!view) return nullptr;
-    test::settle(*studio.window, 120000);  // the capture is prepared once, into the project's cache
-    test::settlePreview(view);
-    return view;
-}
 
 /// The sum of B's green channel over an image rectangle.
 double lightIn(const FramePtr& b, QRect r) {

@@ -198,6 +198,16 @@ struct ImportAction {
     std::function<Expected<DocumentEdit>(const std::string& file, int choice, const LoadedDocument& doc)> apply;
 };
 
+/// A button the inspector shows for a selected item of `kind` (light painting: animate a light
+/// along this stroke). `label` may depend on the item (a toggle's two states).
+struct ItemAction {
+    QString id;    // the button is "action-<id>"
+    QString kind;
+    std::function<QString(const ItemRef& item, const LoadedDocument& doc)> label;
+    QString tip;
+    std::function<Expected<DocumentEdit>(const ItemRef& item, const LoadedDocument& doc)> apply;
+};
+
 struct EditorSpec {
     /// The studio page documents of this mode open on, when it is not the mode's own ("" → own).
     QString page;
@@ -208,6 +218,10 @@ struct EditorSpec {
     std::vector<ItemKind> kinds;
     std::vector<ToolBinding> tools;
     std::vector<ImportAction> imports;
+    std::vector<ItemAction> itemActions;
+    /// The timeline's length and rate when the document's output is a clip of its own (a light
+    /// painting's animation): the preview then renders the output frame at the timeline's frame.
+    std::function<std::optional<std::pair<int, double>>(const nlohmann::json& root)> outputClip;
     /// The item a click at an image point selects when no item's drawn geometry is under it (an
     /// object's segmented region); may be empty.
     std::function<std::optional<ItemRef>(const LoadedDocument& doc, QPointF imagePoint)> pick;

@@ -22,6 +22,7 @@
 
 #include "app/commands/set_field.h"
 #include "app/editing/bar_graph_editor.h"
+#include "app/editing/curve_editor.h"
 #include "app/editing/edit_session.h"
 #include "app/project.h"
 #include "core/color/transfer.h"
@@ -135,6 +136,8 @@ bool Inspector::refreshInPlace(const std::string& pointer) {
         std::vector<float> values;
         for (const json& x : v) values.push_back(x.is_number() ? x.get<float>() : 0.0f);
         bars->setValues(values);
+    } else if (auto* curve = qobject_cast<CurveEditor*>(w)) {
+        curve->setKeys(trackKeys(pointer));
     } else if (auto* e = qobject_cast<QLineEdit*>(w); e && (v.is_string() || v.is_array())) {
         e->setText(v.is_string() ? QString::fromStdString(v.get<std::string>()) : numbersText(v));
         e->setStyleSheet("");
@@ -211,6 +214,26 @@ void Inspector::rebuild() {
     auto* label = new QLabel(heading);
     label->setWordWrap(true);
     column->addWidget(label);
+    // The mode's actions on the selected item (light painting: animate a light along a stroke).
+    if (m_session && m_session->selection().size() == 1 && m_session->spec()) {
+        const ItemRef r = m_session->selection().front();
+        for (const ItemAction& a : m_session->spec()->itemActions) {
+            if (a.kind != r.kind || !a.apply) continue;
+            const LoadedDocument doc = m_project->loaded();
+            auto* button = new QPushButton(a.label ? a.label(r, doc) : QString());
+            button->setObjectName("action-" + a.id);
+            button->setToolTip(a.tip);
+            connect(button, &QPushButton::clicked, this, [this, r, apply = a.apply, button] {
+                auto edit = apply(r, m_project->loaded());
+                if (!edit) {
+                    button->setToolTip(QString::fromStdString(edit.error().message));
+                    return;
+                }
+                m_session->apply(*edit);
+            });
+            column->addWidget(button);
+        }
+    }
     auto* form = new QFormLayout;
     form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
     form->setRowWrapPolicy(QFormLayout::WrapLongRows);
@@ -456,7 +479,26 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
         });
         return e;
     }
-    // Lists, tracks and shapes are the canvas's and the outliner's: say what there is.
+    if (kind == "track") {
+        // An animated number: its keys in the curve editor, one undo step per gesture.
+        auto* curve = new CurveEditor;
+        curve->setMinimumHeight(200);
+        curve->setKeys(trackKeys(pointer));
+        if (f.contains("min") && f.contains("max") && f["min"].is_number() && f["max"].is_number())
+            curve->setValueRange(f["min"].get<double>(), f["max"].get<double>());
+        // A track of an object with a frame count (an animation's progress) spans its frames.
+        const json frames = m_project->value(pointer.substr(0, pointer.rfind('/')) + "/frames");
+        if (frames.is_number_integer() && frames.get<int>() > 1) curve->setFrameRange(0, frames.get<int>() - 1);
+        curve->fitView();
+        connect(curve, &CurveEditor::keysEdited, this, [this, pointer, gesture](const std::vector<tl::Key<float>>& keys) {
+            FloatTrack t;
+            for (const auto& k : keys) t.setKey(k.time, k.value, k.interp);
+            push(pointer, trackToJson(t), *gesture);
+        });
+        connect(curve, &CurveEditor::gestureFinished, this, [gesture] { *gesture = newGestureId(); });
+        return curve;
+    }
+    // Lists and shapes are the canvas's and the outliner's: say what there is.
     const json cur = m_project->value(pointer);
     QString what = kind == "track" ? (cur.is_object() ? QString("%1 keys").arg(cur.value("keys", json::array()).size()) : "no keys")
                    : cur.is_array() ? QString("%1 item%2").arg(cur.size()).arg(cur.size() == 1 ? "" : "s")
@@ -465,6 +507,16 @@ QWidget* Inspector::makeEditor(const std::string& pointer, const json& f) {
     auto* l = new QLabel(what);
     l->setObjectName("summary");
     return l;
+}
+
+std::vector<tl::Key<float>> Inspector::trackKeys(const std::string& pointer) const {
+    const json cur = m_project->value(pointer);
+    if (!cur.is_null())
+        if (auto t = trackFromJson<float>(cur, pointer)) return t->keys();
+    // No track yet: what the engines read then, a linear 0 → 1 over the frames (when there are).
+    const json frames = m_project->value(pointer.substr(0, pointer.rfind('/')) + "/frames");
+    const int last = frames.is_number_integer() ? std::max(1, frames.get<int>() - 1) : 100;
+    return {{0.0, 0.0f, Interp::Linear}, {double(last), 1.0f, Interp::Linear}};
 }
 
 void Inspector::push(const std::string& pointer, const json& after, int gesture) {

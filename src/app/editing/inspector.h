@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/keyframes/track.h"
+
 #include <map>
 #include <string>
 
@@ -42,6 +44,8 @@ private:
     QWidget* makeEditor(const std::string& pointer, const nlohmann::json& field);
     void push(const std::string& pointer, const nlohmann::json& after, int gesture);
     nlohmann::json valueOr(const std::string& pointer, const nlohmann::json& field) const;
+    /// The keys of the track at `pointer`, or what the engines read when there is none.
+    std::vector<tl::Key<float>> trackKeys(const std::string& pointer) const;
 
     Project* m_project;
     EditSession* m_session;

@@ -4,6 +4,7 @@
 // [x, y, w, h]. The tool options give a new stroke its light: colour, intensity per light,
 // visible thickness, spacing and trail; the brush's speed mode records when the pointer passed
 // each point, so the slow parts are brighter, as in a real exposure.
+#include <QFileInfo>
 #include <QPainter>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 
 #include "app/editing/edit_model.h"
 #include "app/editors/editors.h"
+#include "core/io/image_io.h"
 #include "lightpaint/coverage.h"
 
 namespace tl::app::editors {
@@ -140,6 +142,80 @@ void registerLightpaintEditor() {
                       "Where the light was in the capture (orange: the person on the left, cyan: on the right), the "
                       "region it covers, and stroke parts outside it hatched (their light is extrapolated)",
                       true, drawLightPositions}};
+    // File › Import…: a drawing (SVG or bitmap) placed in the middle of the frame, half its width,
+    // with the bitmap's aspect (an SVG keeps its own inside the rectangle).
+    ImportAction drawing;
+    drawing.label = "Drawing";
+    drawing.filter = "Drawings (*.svg *.png *.exr *.tif *.tiff *.jpg *.jpeg)";
+    drawing.apply = [](const std::string& file, int, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        double aspect = 1.0;  // height / width
+        if (QString::fromStdString(file).endsWith(".svg", Qt::CaseInsensitive)) {
+            if (!QFileInfo(QString::fromStdString(file)).isFile()) return Error::badInput(quoted(file) + " is not a file.");
+        } else {
+            auto spec = readImageSpec(file);
+            if (!spec) return spec.error();
+            aspect = double(spec->height) / std::max(1, spec->width);
+        }
+        auto bundle = lightpaint::preparedCapture(doc);
+        if (!bundle) return Error::badInput("Prepare the capture first: a drawing is placed on the capture's frame.");
+        const double fw = (*bundle)->width(), fh = (*bundle)->height();
+        double w = fw / 2, h = w * aspect;
+        if (h > fh * 0.8) h = fh * 0.8, w = h / aspect;
+        json drawings = doc.root.value("drawings", json::array());
+        if (!drawings.is_array()) drawings = json::array();
+        auto r3 = [](double v) { return std::round(v * 1000) / 1000; };
+        drawings.push_back({{"path", file}, {"rect", {r3((fw - w) / 2), r3((fh - h) / 2), r3(w), r3(h)}}, {"step_px", 2}, {"intensity", 0.005}});
+        return DocumentEdit{{{"/drawings", drawings}}, "Import a drawing", ItemRef{"drawing", int(drawings.size()) - 1, -1}};
+    };
+    spec.imports = {drawing};
+
+    // A light moving along a stroke: the inspector's button on a selected stroke.
+    auto animated = [](const ItemRef& r, const LoadedDocument& doc) {
+        const json strokes = doc.root.value("strokes", json::array());
+        const json animation = doc.root.value("animation", json());
+        if (!strokes.is_array() || r.index >= int(strokes.size()) || !animation.is_object()) return false;
+        const std::string id = strokes[std::size_t(r.index)].value("id", "");
+        return !id.empty() && animation.value("stroke", "") == id;
+    };
+    ItemAction animate;
+    animate.id = "animate";
+    animate.kind = "stroke";
+    animate.label = [animated](const ItemRef& r, const LoadedDocument& doc) {
+        return animated(r, doc) ? QString("Stop the animation") : QString("Animate a light along this stroke");
+    };
+    animate.tip = "The output becomes a clip: a light moving along this stroke (frames, fps, output and its progress "
+                  "curve in the inspector, with nothing selected); the timeline plays it";
+    animate.apply = [animated](const ItemRef& r, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        if (animated(r, doc)) return DocumentEdit{{{"/animation", json()}}, "Stop the animation", std::nullopt};
+        json strokes = doc.root.value("strokes", json::array());
+        if (!strokes.is_array() || r.index < 0 || r.index >= int(strokes.size())) return Error::badInput("No such stroke.");
+        DocumentEdit e{{}, "Animate a light along a stroke", r};
+        std::string id = strokes[std::size_t(r.index)].value("id", "");
+        if (id.empty()) {
+            // The animation names its stroke by id: give it one no other stroke has.
+            for (int n = r.index + 1; id.empty(); ++n) {
+                const std::string candidate = "stroke" + std::to_string(n);
+                bool taken = false;
+                for (const json& s : strokes) taken = taken || (s.is_object() && s.value("id", "") == candidate);
+                if (!taken) id = candidate;
+            }
+            strokes[std::size_t(r.index)]["id"] = id;
+            e.values.emplace_back("/strokes", strokes);
+        }
+        json animation = doc.root.value("animation", json());
+        if (!animation.is_object()) animation = {{"frames", 48}, {"fps", 24.0}, {"output", "short"}};
+        animation["stroke"] = id;
+        e.values.emplace_back("/animation", animation);
+        return e;
+    };
+    spec.itemActions = {animate};
+    spec.outputClip = [](const json& root) -> std::optional<std::pair<int, double>> {
+        const json a = root.value("animation", json());
+        if (!a.is_object()) return std::nullopt;
+        const json frames = a.value("frames", json(48)), fps = a.value("fps", json(24.0));
+        return std::make_pair(frames.is_number_integer() ? std::max(1, frames.get<int>()) : 48,
+                              fps.is_number() ? fps.get<double>() : 24.0);
+    };
     registerEditorSpec("lightpaint", spec);
 }
 
