@@ -118,6 +118,19 @@ int changedPixels(ConstImageView a, ConstImageView b, QRect r, double by) {
     return n;
 }
 
+/// The outliner's derived row under "Layers" › `layer` named `name` (null if none).
+QTreeWidgetItem* layerRow(app::editing::Outliner* o, const QString& layer, const QString& name) {
+    for (int i = 0; i < o->topLevelItemCount(); ++i) {
+        QTreeWidgetItem* g = o->topLevelItem(i);
+        if (g->text(0) != "Layers") continue;
+        for (int j = 0; j < g->childCount(); ++j)
+            if (g->child(j)->text(0) == layer)
+                for (int k = 0; k < g->child(j)->childCount(); ++k)
+                    if (g->child(j)->child(k)->text(0).startsWith(name)) return g->child(j)->child(k);
+    }
+    return nullptr;
+}
+
 QPointF pointOf(const json& j) { return {j[0].get<double>(), j[1].get<double>()}; }
 
 }  // namespace
@@ -224,6 +237,10 @@ TEST(MotionBlurEditor, ABoxAndTwoScribblesSelectAsTheCommandLineDoesIncrementall
     vp->grab().save(QString::fromStdString((test::artifactDir() / "motionblur-selection-page.png").string()));
     view->grab().save(QString::fromStdString((test::artifactDir() / "motionblur-selection-view.png").string()));
 
+    // The outliner lists the layers' components: no object picks them yet, so they are static.
+    QTest::qWait(50);
+    EXPECT_NE(layerRow(view->outliner(), "Layer 1", "component"), nullptr);
+
     // Undo of the background scribble: the selection of the rectangle and one scribble again.
     const std::uint64_t twoScribbles = shown->key;
     undo(studio);
@@ -250,6 +267,15 @@ TEST(MotionBlurEditor, AVectorDraggedFromTheCarIsItsMotionAndThePreviewIsTheRend
     const json motionBefore = view->project()->root()["objects"][0]["motion"];
     FramePtr previewBefore = vp->image(Viewport::B);
     ASSERT_TRUE(previewBefore);
+
+    // The outliner's layers: the car in layer 1, the ball in layer 2; the car's row selects it.
+    QTreeWidgetItem* carRow = layerRow(view->outliner(), "Layer 1", "car");
+    ASSERT_NE(carRow, nullptr);
+    EXPECT_NE(layerRow(view->outliner(), "Layer 2", "ball"), nullptr);
+    view->outliner()->scrollToItem(carRow);
+    QTest::mouseClick(view->outliner()->viewport(), Qt::LeftButton, {}, view->outliner()->visualItemRect(carRow).center());
+    EXPECT_EQ(view->session()->selection(), QList<app::editing::ItemRef>({{"object", 0, -1}}));
+    view->session()->setSelection({});
 
     // A click on the car's body (inside GrabCut's rectangle) selects the car; its Harris
     // shutter switched on in the inspector shows in the preview, and undo takes it back.

@@ -182,9 +182,21 @@ struct OverlayLayer {
     /// The tool bar offers the layer's opacity (0–1) beside its toggle; it starts at this.
     bool adjustableOpacity = false;
     double defaultOpacity = 1.0;
-    /// Called once by each page with a function that repaints it, for a layer whose picture
-    /// changes without an edit (a selection whose segmentation finished); may be empty.
-    std::function<void(std::function<void()> repaint)> subscribe;
+};
+
+/// A row the outliner shows for something the mode derives from the document rather than an
+/// item of it (motion blur's segmented layers and their components); selecting it selects
+/// `item` when it has one. `depth` 1 nests it under the group's last row of depth 0.
+struct DerivedRow {
+    QString name;
+    QColor colour;
+    QString tip;
+    std::optional<ItemRef> item;
+    int depth = 0;
+};
+struct DerivedGroup {
+    QString title;
+    std::vector<DerivedRow> rows;
 };
 
 /// A file the page imports into its document (File › Import…): a layer's mask, a drawing. The
@@ -219,6 +231,12 @@ struct EditorSpec {
     std::vector<ToolBinding> tools;
     std::vector<ImportAction> imports;
     std::vector<ItemAction> itemActions;
+    /// The outliner's groups of derived rows, after the kinds' (may be empty).
+    std::function<std::vector<DerivedGroup>(const LoadedDocument& doc)> derivedRows;
+    /// Called once by each page with a function that refreshes what it shows of the mode's
+    /// derived state (overlays, derived rows), for state that changes without an edit (a
+    /// selection whose segmentation finished); the function may be called from any thread.
+    std::function<void(std::function<void()> refresh)> subscribe;
     /// The timeline's length and rate when the document's output is a clip of its own (a light
     /// painting's animation): the preview then renders the output frame at the timeline's frame.
     std::function<std::optional<std::pair<int, double>>(const nlohmann::json& root)> outputClip;

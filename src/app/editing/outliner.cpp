@@ -1,6 +1,7 @@
 #include "app/editing/outliner.h"
 
 #include <QContextMenuEvent>
+#include <QPointer>
 #include <QDropEvent>
 #include <QHeaderView>
 #include <QMenu>
@@ -45,6 +46,10 @@ Outliner::Outliner(EditSession* session, QWidget* parent) : QTreeWidget(parent),
     connect(session, &EditSession::selectionChanged, this, &Outliner::syncSelection);
     connect(session, &EditSession::viewStateChanged, this, &Outliner::rebuild);
     connect(session->project(), &Project::changed, this, &Outliner::rebuild);
+    if (const EditorSpec* spec = session->spec(); spec && spec->subscribe && spec->derivedRows)
+        spec->subscribe([self = QPointer<Outliner>(this)] {
+            if (self) QMetaObject::invokeMethod(self, [self] { if (self) self->rebuild(); }, Qt::QueuedConnection);
+        });
     rebuild();
 }
 
@@ -93,6 +98,26 @@ void Outliner::rebuild() {
             branch->setExpanded(true);
             ++kindIndex;
         }
+        // What the mode derives (segmented layers): read-only rows, an item's selects it.
+        if (spec->derivedRows)
+            for (const DerivedGroup& g : spec->derivedRows(m_session->project()->loaded())) {
+                auto* branch = new QTreeWidgetItem(this, {g.title});
+                branch->setFlags(Qt::ItemIsEnabled);
+                QFont f = branch->font(NameColumn);
+                f.setBold(true);
+                branch->setFont(NameColumn, f);
+                QTreeWidgetItem* parent = branch;
+                for (const DerivedRow& d : g.rows) {
+                    auto* row = new QTreeWidgetItem(d.depth > 0 ? parent : branch, {d.name});
+                    if (d.depth == 0) parent = row;
+                    row->setIcon(NameColumn, swatch(d.colour));
+                    row->setToolTip(NameColumn, d.tip);
+                    row->setFlags(d.item ? Qt::ItemIsEnabled | Qt::ItemIsSelectable : Qt::ItemIsEnabled);
+                    if (d.item) row->setData(NameColumn, kRefRole, QString("%1|%2|%3").arg(d.item->kind).arg(d.item->index).arg(d.item->parent));
+                    row->setExpanded(true);
+                }
+                branch->setExpanded(true);
+            }
     }
     m_updating = false;
     syncSelection();

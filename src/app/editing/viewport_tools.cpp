@@ -53,13 +53,11 @@ ViewportTools::ViewportTools(Viewport* viewport, EditSession* session, QObject* 
     m_overlayId = m_viewport->addOverlay([this](QPainter& p, const QTransform& t) { paint(p, t); });
     connect(session, &EditSession::selectionChanged, this, &ViewportTools::changed);
     connect(session, &EditSession::viewStateChanged, this, &ViewportTools::changed);
-    if (const EditorSpec* spec = session->spec())
-        for (const OverlayLayer& o : spec->overlays)
-            if (o.subscribe)
-                o.subscribe([viewport = QPointer<Viewport>(viewport)] {
-                    // From any thread: the repaint is queued to the viewport's.
-                    if (viewport) QMetaObject::invokeMethod(viewport, [viewport] { if (viewport) viewport->update(); }, Qt::QueuedConnection);
-                });
+    if (const EditorSpec* spec = session->spec(); spec && spec->subscribe)
+        spec->subscribe([viewport = QPointer<Viewport>(viewport)] {
+            // From any thread: the repaint is queued to the viewport's.
+            if (viewport) QMetaObject::invokeMethod(viewport, [viewport] { if (viewport) viewport->update(); }, Qt::QueuedConnection);
+        });
     setTool(ToolId::Select);
 }
 

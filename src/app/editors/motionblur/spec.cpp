@@ -390,6 +390,57 @@ void drawDirectionFields(QPainter& p, const QTransform& t, const LoadedDocument&
     }
 }
 
+/// The outliner's "Layers": the background, then each segmented layer with its components — the
+/// object that picks one by name (selecting the row selects it), the others static — and the
+/// pieces below min_object_px, joined to the object whose component's box (+8 px) holds them.
+std::vector<DerivedGroup> layerRows(const LoadedDocument& doc) {
+    const auto s = motionblur::lastSelection();
+    if (!s || !s->labels || s->labels->empty()) return {};
+    bool current = false;
+    if (auto d = motionblur::readMotionBlurDocument(doc)) current = motionblur::labelsCacheKey(*d, doc).value() == s->key;
+    DerivedGroup g{current ? "Layers" : "Layers (segmenting…)", {}};
+    const json objects = doc.root.value("objects", json::array());
+    auto objectName = [&](int o) { return QString::fromStdString(objects[std::size_t(o)].value("id", "")); };
+    const int minArea = doc.root.value("min_object_px", 16);
+    const int n = motionblur::componentCount(*s);
+    std::vector<int> owner(std::size_t(n), -1);
+    for (int c = 0; c < n; ++c) owner[std::size_t(c)] = objectPicking(doc.root, *s, c);
+    g.rows.push_back({"Background", labelColour(0), "Every pixel no layer holds", std::nullopt, 0});
+    for (int layer = 1; layer <= 4; ++layer) {
+        std::vector<DerivedRow> rows;
+        std::map<QString, int> joined;  // small pieces per object they join ("" : they stay put)
+        for (int c = 0; c < n; ++c) {
+            const motionblur::Component& info = motionblur::componentInfo(*s, c);
+            if (info.layer != layer) continue;
+            if (info.area >= minArea) {
+                const int o = owner[std::size_t(c)];
+                const QString tip = QString("%1 px, box %2,%3 – %4,%5").arg(info.area).arg(info.bounds.x0).arg(info.bounds.y0)
+                                        .arg(info.bounds.x1).arg(info.bounds.y1);
+                rows.push_back({o >= 0 ? objectName(o) : QString("component %1 (static)").arg(c + 1), labelColour(layer), tip,
+                                o >= 0 ? std::optional<ItemRef>(ItemRef{"object", o, -1}) : std::nullopt, 1});
+                continue;
+            }
+            QString into;
+            for (int p = 0; p < n && into.isEmpty(); ++p) {
+                const motionblur::Component& big = motionblur::componentInfo(*s, p);
+                if (p == c || owner[std::size_t(p)] < 0 || big.area < minArea) continue;
+                if (info.centre.x >= big.bounds.x0 - 8 && info.centre.x <= big.bounds.x1 + 8 && info.centre.y >= big.bounds.y0 - 8 &&
+                    info.centre.y <= big.bounds.y1 + 8)
+                    into = objectName(owner[std::size_t(p)]);
+            }
+            ++joined[into];
+        }
+        if (rows.empty() && joined.empty()) continue;
+        g.rows.push_back({QString("Layer %1").arg(layer), labelColour(layer), "", std::nullopt, 0});
+        for (DerivedRow& r : rows) g.rows.push_back(std::move(r));
+        for (const auto& [into, count] : joined)
+            g.rows.push_back({into.isEmpty() ? QString("%1 small piece%2 (static)").arg(count).arg(count == 1 ? "" : "s")
+                                             : QString("%1 small piece%2 joined to %3").arg(count).arg(count == 1 ? "" : "s").arg(into),
+                              labelColour(layer).darker(130), QString("Below min_object_px (%1 px)").arg(minArea), std::nullopt, 1});
+    }
+    return {g};
+}
+
 json anchorOption() {
     return {{"key", "anchor"}, {"label", "Anchor"}, {"kind", "choice"}, {"default", "middle"},
             {"values", json::array({{{"value", "start"}, {"label", "start"}},
@@ -544,13 +595,13 @@ void registerMotionBlurEditor() {
                            true, drawSelection};
     selection.adjustableOpacity = true;
     selection.defaultOpacity = 0.7;
-    selection.subscribe = [](std::function<void()> repaint) { motionblur::addSelectionListener(std::move(repaint)); };
     OverlayLayer fields{"fields", "Direction fields",
                         "The direction field of every field motion, diffused from its segments as the render does, "
                         "drawn as streamlines",
                         true, drawDirectionFields};
-    fields.subscribe = selection.subscribe;
     spec.overlays = {selection, fields};
+    spec.subscribe = [](std::function<void()> refresh) { motionblur::addSelectionListener(std::move(refresh)); };
+    spec.derivedRows = layerRows;
     registerEditorSpec("motionblur", spec);
 }
 
