@@ -60,9 +60,19 @@ inline int pingPong(int i, int m) {
     return r < m ? r : 2 * m - 1 - r;
 }
 
+/// mirrorInpaint with the objects' bounds already found (the compositor finds them once).
+int mirrorInpaintIn(const CompositeInput& in, int k, ImageView premult, PixelRect box);
+
 }  // namespace
 
 int mirrorInpaint(const CompositeInput& in, int k, ImageView premult) {
+    return mirrorInpaintIn(in, k, premult, objectBounds(*in.depth, in.photo.width(), in.photo.height(),
+                                                        static_cast<int>(in.objects.size()))[k]);
+}
+
+namespace {
+
+int mirrorInpaintIn(const CompositeInput& in, int k, ImageView premult, PixelRect box) {
     const int W = in.photo.width(), H = in.photo.height();
     const std::vector<std::uint16_t>& depth = *in.depth;
     const int n = static_cast<int>(in.objects.size());
@@ -77,7 +87,6 @@ int mirrorInpaint(const CompositeInput& in, int k, ImageView premult) {
     if (k == n - 1 || (!kMoving && !nearMoving)) return 0;  // nothing nearer, or nothing revealed
     const int R = static_cast<int>(std::ceil(ok.reach() + nearReach)) + 2;
 
-    PixelRect box = objectBounds(depth, W, H, n)[k];
     if (box.empty()) return 0;
     PixelRect region = grow(box, R, W, H);
     cv::Mat notK(region.height(), region.width(), CV_8U);
@@ -147,6 +156,8 @@ int mirrorInpaint(const CompositeInput& in, int k, ImageView premult) {
     return filled.load();
 }
 
+}  // namespace
+
 Expected<Image> compositeLayers(const CompositeInput& in, Progress& progress) {
     const int W = in.photo.width(), H = in.photo.height();
     const std::vector<std::uint16_t>& depth = *in.depth;
@@ -187,7 +198,7 @@ Expected<Image> compositeLayers(const CompositeInput& in, Progress& progress) {
             }
         });
         // 2. Disocclusions.
-        if (in.inpaint) mirrorInpaint(in, k, P.view());
+        if (in.inpaint) mirrorInpaintIn(in, k, P.view(), box);
         if (!progress.step("composite", k + 0.5, n)) return Error::cancelled();
 
         // 3. Blur and compose.

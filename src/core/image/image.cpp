@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
+#include <mutex>
+#include <utility>
+#include <vector>
 #include <new>
 
 #include <opencv2/imgproc.hpp>
@@ -30,7 +34,78 @@ const char* pixelTypeName(PixelType t) {
     return "?";
 }
 
-void Image::FreeAligned::operator()(std::byte* p) const { std::free(p); }
+namespace {
+
+// Pixel blocks are allocated with a 64-byte header holding their size, so a freed large block
+// can be kept for the next image of the same size. A fresh large block comes from the kernel as
+// untouched pages, and the first touch of each page faults: a 1080p RGBA float buffer is 8100
+// faults, which on a render that makes a few full-frame buffers costs more than the arithmetic
+// (a studio preview re-renders the same sizes again and again; so does a sequence render).
+constexpr std::size_t kAlign = 64;
+constexpr std::size_t kRecycleMin = std::size_t(1) << 20;    // smaller blocks: malloc's own reuse
+constexpr std::size_t kRecycleKeep = std::size_t(256) << 20; // at most this much kept unused
+
+class BlockRecycler {
+public:
+    std::byte* take(std::size_t bytes) {
+        if (bytes < kRecycleMin) return nullptr;
+        std::lock_guard lock(m_mutex);
+        for (auto it = m_blocks.rbegin(); it != m_blocks.rend(); ++it)  // the most recent first
+            if (it->first == bytes) {
+                std::byte* p = it->second;
+                m_kept -= bytes;
+                m_blocks.erase(std::next(it).base());
+                return p;
+            }
+        return nullptr;
+    }
+    /// Keeps the block (true) or leaves it to the caller to free.
+    bool give(std::byte* block, std::size_t bytes) {
+        if (bytes < kRecycleMin || bytes > kRecycleKeep) return false;
+        std::vector<std::byte*> drop;
+        {
+            std::lock_guard lock(m_mutex);
+            m_blocks.emplace_back(bytes, block);
+            m_kept += bytes;
+            while (m_kept > kRecycleKeep) {  // the oldest go first
+                m_kept -= m_blocks.front().first;
+                drop.push_back(m_blocks.front().second);
+                m_blocks.erase(m_blocks.begin());
+            }
+        }
+        for (std::byte* p : drop) std::free(p);
+        return true;
+    }
+
+private:
+    std::mutex m_mutex;
+    std::vector<std::pair<std::size_t, std::byte*>> m_blocks;  // (payload bytes, block)
+    std::size_t m_kept = 0;
+};
+
+BlockRecycler& recycler() {
+    static auto* r = new BlockRecycler;  // never destroyed: images may outlive static destruction
+    return *r;
+}
+
+/// A block of `bytes` payload bytes, 64-byte aligned, its size in the header before it.
+std::byte* allocatePixels(std::size_t bytes) {
+    std::byte* block = recycler().take(bytes);
+    if (!block) block = static_cast<std::byte*>(std::aligned_alloc(kAlign, bytes + kAlign));
+    if (!block) throw std::bad_alloc();
+    std::memcpy(block, &bytes, sizeof bytes);
+    return block + kAlign;
+}
+
+}  // namespace
+
+void Image::FreeAligned::operator()(std::byte* p) const {
+    if (!p) return;
+    std::byte* block = p - kAlign;
+    std::size_t bytes = 0;
+    std::memcpy(&bytes, block, sizeof bytes);
+    if (!recycler().give(block, bytes)) std::free(block);
+}
 
 Image::Image(const ImageSpec& spec) : Image(spec, true) {}
 
@@ -41,11 +116,9 @@ Image::Image(const ImageSpec& spec, bool zeroFill) : m_spec(spec) {
         m_spec = ImageSpec{0, 0, spec.channels, spec.type};
         return;
     }
-    constexpr std::size_t kAlign = 64;
     m_stride = (spec.rowBytes() + kAlign - 1) / kAlign * kAlign;
     std::size_t bytes = m_stride * static_cast<std::size_t>(spec.height);
-    auto* p = static_cast<std::byte*>(std::aligned_alloc(kAlign, bytes));
-    if (!p) throw std::bad_alloc();
+    std::byte* p = allocatePixels(bytes);
     if (zeroFill) std::memset(p, 0, bytes);
     m_data.reset(p);
 }

@@ -77,3 +77,45 @@ TEST(Image, UninitializedHasTheSpecAndAlignedRows) {
 }
 
 }  // namespace tl
+
+namespace tl {
+
+TEST(ImageBlocks, AFreedLargeBlockIsReusedForTheNextImageOfItsSizeAndStillZeroed) {
+    // A large pixel block goes back to a small pool when its image goes, so the next image of
+    // that size does not fault its pages in again; a zero-filled image is zero all the same.
+    const std::byte* first = nullptr;
+    {
+        Image a(1024, 512, 4, PixelType::Float);
+        first = a.view().data();
+        for (int y = 0; y < a.height(); ++y)
+            for (int x = 0; x < a.width(); ++x) a.at<float>(x, y, 2) = 7.0f;
+    }
+    Image b(1024, 512, 4, PixelType::Float);
+    EXPECT_EQ(b.view().data(), first) << "the same block";
+    double sum = 0;
+    for (int y = 0; y < b.height(); ++y)
+        for (int x = 0; x < b.width(); ++x) sum += b.at<float>(x, y, 2);
+    EXPECT_EQ(sum, 0.0);
+    // Another size does not take it; a small image never goes through the pool.
+    Image c(1000, 512, 4, PixelType::Float);
+    EXPECT_NE(c.view().data(), first);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(Image(3, 3, 1, PixelType::U8).view().data()) % 64, 0u) << "still 64-byte aligned";
+}
+
+TEST(ImageBlocks, ThePoolKeepsABoundedAmount) {
+    // 40 freed blocks of 16 MiB are far more than the pool keeps (256 MiB): the oldest went, so
+    // the first block is not handed out again while the most recent one is.
+    std::vector<const std::byte*> blocks;
+    {
+        std::vector<Image> images;
+        for (int i = 0; i < 40; ++i) {
+            images.emplace_back(2048, 2048, 1, PixelType::Float);
+            blocks.push_back(images.back().view().data());
+        }
+    }
+    Image again(2048, 2048, 1, PixelType::Float);
+    EXPECT_NE(again.view().data(), blocks.front());
+    EXPECT_EQ(again.view().data(), blocks.back()) << "the most recent block first";
+}
+
+}  // namespace tl
