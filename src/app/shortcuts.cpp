@@ -27,6 +27,7 @@ const std::vector<ShortcutGroup>& studioShortcuts() {
           {"M", "motion vector: drag from an object (or the background) along its motion"},
           {"P", "motion path: click its points from the object, Enter finishes"},
           {"D", "direction segment of a field motion (spins, zooms)"},
+          {"U", "brush the area the last direction segment of an object constrains"},
           {"G", "HDR region over clipped highlights"},
           {"X", "mirror axis of reflections"},
           {"Ctrl+I", "import a layer's mask"}}},

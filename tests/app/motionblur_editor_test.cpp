@@ -419,6 +419,15 @@ TEST(MotionBlurEditor, APathAndDirectionSegmentsAreDrawnFromTheirObjects) {
     EXPECT_EQ(bg["motion"]["type"], "field");
     ASSERT_EQ(bg["motion"]["segments"].size(), 2u);
     EXPECT_NEAR(pointOf(bg["motion"]["segments"][1]["to"]).x(), test::spot(vp, {540, 80}).image.x(), 1e-3);
+    // U brushes the last direction's area.
+    QTest::keyClick(vp, Qt::Key_U);
+    ASSERT_TRUE(view->findChild<QAction*>("tool-direction-area")->isChecked());
+    dragImage(vp, {{500, 30}, {540, 60}, {580, 90}});
+    const json brushed = view->project()->root()["background"]["motion"]["segments"][1];
+    ASSERT_TRUE(brushed.contains("brush")) << brushed.dump();
+    EXPECT_EQ(brushed["brush"].size(), 3u);
+    EXPECT_NEAR(pointOf(brushed["brush"][2]).x(), test::spot(vp, {580, 90}).image.x(), 1e-3);
+    EXPECT_GT(brushed["brush_width_px"].get<double>(), 1.0);
     test::settlePreview(view);
     EXPECT_TRUE(view->previewUpToDate());
     vp->grab().save(QString::fromStdString((test::artifactDir() / "motionblur-field.png").string()));

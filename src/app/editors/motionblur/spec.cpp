@@ -547,6 +547,25 @@ void registerMotionBlurEditor() {
             return m;
         }, "Direction");
     };
+    // U: the area a direction constrains, brushed (a spinning wheel's rim): it goes to the last
+    // direction segment of the object (or the background) under the brush's first point.
+    ToolBinding area{ToolId::Brush, "segment", json::object(), "Brush the area the last direction of this object constrains"};
+    area.name = "direction-area";
+    area.title = "Direction area";
+    area.key = 'U';
+    area.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const Target t = targetAt(doc.root, g.points.front());
+        const std::string pointer = t.layer == 0 ? "/background/motion" : t.object >= 0 ? "/objects/" + std::to_string(t.object) + "/motion" : "";
+        const json motion = pointer.empty() ? json() : doc.root.value(json::json_pointer(pointer), json());
+        if (!motion.is_object() || motion.value("type", "") != "field" || !motion.value("segments", json()).is_array() ||
+            motion["segments"].empty())
+            return Error::badInput("Draw a direction (D) on it first; the brush gives that direction its area");
+        json m = motion;
+        json& last = m["segments"].back();
+        last["brush"] = pointsToJson(g.points);
+        last["brush_width_px"] = std::round(std::clamp(g.width, 1.0, 1024.0) * 1000) / 1000;
+        return DocumentEdit{{{pointer, m}}, "Brush a direction's area", std::nullopt};
+    };
     ToolBinding hdrTool{ToolId::Rectangle, "hdr", json::object(), "Drag over clipped highlights to expand them"};
     hdrTool.name = "hdr";
     hdrTool.title = "HDR region";
@@ -555,7 +574,7 @@ void registerMotionBlurEditor() {
     axis.name = "mirror";
     axis.title = "Mirror axis";
     axis.key = 'X';
-    spec.tools = {box, brush, erase, vector, path, field, hdrTool, axis};
+    spec.tools = {box, brush, erase, vector, path, field, area, hdrTool, axis};
 
     // File › Import…: a mask for a layer, the photo's size, replacing that layer's segmentation.
     ImportAction mask;
