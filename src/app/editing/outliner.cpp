@@ -2,6 +2,8 @@
 
 #include <QContextMenuEvent>
 #include <QPointer>
+#include <QScopeGuard>
+#include <QTimer>
 #include <QDropEvent>
 #include <QHeaderView>
 #include <QMenu>
@@ -70,6 +72,19 @@ QTreeWidgetItem* Outliner::rowOf(const ItemRef& r) const {
 
 void Outliner::rebuild() {
     if (m_updating) return;
+    if (m_inRowChange) {
+        // The change came from a row's own editor (a Show or Lock box toggled, a name typed):
+        // the tree is still inside that item's event, and clearing it now would delete the item
+        // under it. Once the event is over.
+        if (!m_rebuildQueued) {
+            m_rebuildQueued = true;
+            QTimer::singleShot(0, this, [this] {
+                m_rebuildQueued = false;
+                rebuild();
+            });
+        }
+        return;
+    }
     m_updating = true;
     const QSignalBlocker block(this);
     clear();
@@ -152,6 +167,8 @@ void Outliner::rowChanged(QTreeWidgetItem* row, int column) {
     if (m_updating) return;
     const ItemRef r = refOf(row);
     if (r.kind.isEmpty()) return;
+    m_inRowChange = true;
+    const auto done = qScopeGuard([this] { m_inRowChange = false; });
     if (column == VisibleColumn) m_session->setHidden(r, row->checkState(VisibleColumn) != Qt::Checked);
     else if (column == LockColumn) m_session->setLocked(r, row->checkState(LockColumn) == Qt::Checked);
     else if (column == NameColumn && row->text(NameColumn) != m_session->name(r)) m_session->rename(r, row->text(NameColumn));

@@ -35,6 +35,8 @@ private:
 
     EditSession* m_session;
     bool m_updating = false;
+    bool m_inRowChange = false;   // inside a row's own edit (rowChanged)
+    bool m_rebuildQueued = false;
 };
 
 }  // namespace tl::app::editing
