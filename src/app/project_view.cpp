@@ -533,7 +533,8 @@ bool ProjectView::renderPreview() {
     const bool atFrame = previewsTimelineFrame();
     const int frame = m_timeline->frame();
     const std::string gpu = Preferences::load().gpuChoice();
-    m_viewport->setImageLabel(Viewport::B, "B · rendering…");
+    // The full size that follows a proxy keeps the proxy's label ("… rendering the full size").
+    if (!(m_fullSizeNext && m_lastPreview == "proxy")) m_viewport->setImageLabel(Viewport::B, "B · rendering…");
     m_updatingIncrementally = mode->incrementalPreview && !atFrame && rendersStill();
     if (m_updatingIncrementally) return updateIncrementally(*mode, doc, gpu);
     m_viewport->setPlaceholder(Viewport::B, "Rendering…");
