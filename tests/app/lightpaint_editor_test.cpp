@@ -37,24 +37,7 @@ using nlohmann::json;
 
 namespace {
 
-/// `timelight render` of the saved project into `out` (a still, a movie, a frame range).
-void renderOf(const std::string& project, const std::string& out, std::optional<FrameRange> frames = std::nullopt) {
-    auto doc = loadDocument(project);
-    ASSERT_TRUE(doc.ok());
-    SilentProgress p;
-    RenderOptions o;
-    o.gpu = "none";
-    o.quiet = true;
-    o.frames = frames;
-    Status s = findMode(doc->mode)->render(RenderJob{*doc, out, o}, p);
-    ASSERT_TRUE(s.ok()) << (s ? "" : s.error().message);
-}
-
-void dragImage(Viewport* vp, const std::vector<QPointF>& points) {
-    std::vector<QPointF> path;
-    for (const QPointF& p : points) path.push_back(QPointF(test::spot(vp, p).widget));
-    test::drag(vp, path);
-}
+using test::dragImage;
 
 /// A press, moves and a release on a plain widget (the curve editor).
 void dragWidget(QWidget* w, QPointF from, QPointF to) {
@@ -131,7 +114,7 @@ TEST(LightpaintEditor, AStrokeBecomesAnAnimationThatTheTimelinePlaysAndRenderToF
     ASSERT_TRUE(b);
     ASSERT_TRUE(studio.window->save(view));
     const std::string project = dir.file("painting.json");
-    renderOf(project, dir.file("frame.%04d.exr"), FrameRange{30, 30});
+    test::renderSaved(project, dir.file("frame.%04d.exr"), FrameRange{30, 30});
     auto cli = readImage(dir.file("frame.0030.exr"));
     ASSERT_TRUE(cli.ok()) << cli.error().message;
     EXPECT_TRUE(test::imagesNear(b->view(), convert(cli->view(), PixelType::Float).view(), 1e-6f));
@@ -148,7 +131,7 @@ TEST(LightpaintEditor, AStrokeBecomesAnAnimationThatTheTimelinePlaysAndRenderToF
     studio.action("Render to &File…")->trigger();
     test::settle(*studio.window, 120000);
     EXPECT_TRUE(studio.errors.isEmpty()) << studio.errors.join("; ").toStdString();
-    renderOf(project, dir.file("cli.mkv"));
+    test::renderSaved(project, dir.file("cli.mkv"));
     auto a = openFrameSource(dir.file("studio.mkv"));
     auto c = openFrameSource(dir.file("cli.mkv"));
     ASSERT_TRUE(a.ok() && c.ok());

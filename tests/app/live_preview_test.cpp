@@ -40,21 +40,7 @@ using nlohmann::json;
 
 namespace {
 
-/// `timelight render` of the saved project, as the studio reads a preview back (linear float).
-Image renderOfSaved(const std::string& project, const std::string& out) {
-    auto doc = loadDocument(project);
-    EXPECT_TRUE(doc.ok());
-    if (!doc) return {};
-    SilentProgress p;
-    RenderOptions o;
-    o.gpu = "none";
-    o.quiet = true;
-    Status s = findMode(doc->mode)->render(RenderJob{*doc, out, o}, p);
-    EXPECT_TRUE(s.ok()) << (s ? "" : s.error().message);
-    auto img = readImage(out);
-    EXPECT_TRUE(img.ok());
-    return img ? convert(img->view(), PixelType::Float) : Image();
-}
+Image renderOfSaved(const std::string& project, const std::string& out) { return test::renderedImage(project, out); }
 
 /// The largest difference relative to the larger image's peak (RGB only).
 double relativeDifference(const Image& a, const Image& b) {

@@ -39,21 +39,7 @@ using nlohmann::json;
 
 namespace {
 
-/// `timelight render` of a saved project into `out`, read back as linear float.
-Image renderOf(const std::string& project, const std::string& out) {
-    auto doc = loadDocument(project);
-    EXPECT_TRUE(doc.ok());
-    if (!doc) return {};
-    SilentProgress p;
-    RenderOptions o;
-    o.gpu = "none";
-    o.quiet = true;
-    Status s = findMode(doc->mode)->render(RenderJob{*doc, out, o}, p);
-    EXPECT_TRUE(s.ok()) << (s ? "" : s.error().message);
-    auto img = readImage(out);
-    EXPECT_TRUE(img.ok());
-    return img ? convert(img->view(), PixelType::Float) : Image();
-}
+Image renderOf(const std::string& project, const std::string& out) { return test::renderedImage(project, out); }
 
 /// Mean absolute difference over RGB, in a rectangle (the whole image when empty).
 double meanDifference(ConstImageView a, ConstImageView b, QRect r = {}) {
@@ -66,12 +52,7 @@ double meanDifference(ConstImageView a, ConstImageView b, QRect r = {}) {
     return sum / (3.0 * r.width() * r.height());
 }
 
-/// A drag through image points, one mouse move per point.
-void dragImage(Viewport* vp, const std::vector<QPointF>& points) {
-    std::vector<QPointF> path;
-    for (const QPointF& p : points) path.push_back(QPointF(test::spot(vp, p).widget));
-    test::drag(vp, path);
-}
+using test::dragImage;
 
 /// The demo's street photo and projects, made in `dir`.
 std::vector<DemoProject> streetDemo(const test::ScratchDir& dir) {

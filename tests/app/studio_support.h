@@ -15,6 +15,10 @@
 #include "app/main_window.h"
 #include "app/project_view.h"
 #include "app/viewport.h"
+#include "core/document/document.h"
+#include "core/document/mode_registry.h"
+#include "core/io/image_io.h"
+#include "core/progress.h"
 
 namespace tl::test {
 
@@ -100,6 +104,40 @@ struct Spot {
 inline Spot spot(app::Viewport* v, QPointF image) {
     const QPoint w = v->imageToWidget(app::Viewport::A).map(image).toPoint();
     return {w, v->imageToWidget(app::Viewport::A).inverted().map(QPointF(w))};
+}
+
+/// A drag through image points of slot A, one mouse move per point.
+inline void dragImage(app::Viewport* v, const std::vector<QPointF>& points) {
+    std::vector<QPointF> path;
+    for (const QPointF& p : points) path.push_back(QPointF(spot(v, p).widget));
+    drag(v, path);
+}
+
+/// `timelight render` of a saved project into `out` (a still, a movie, a sequence; `frames`: a
+/// chunk), as the command line renders it.
+inline void renderSaved(const std::string& project, const std::string& out, std::optional<FrameRange> frames = std::nullopt) {
+    auto doc = loadDocument(project);
+    ASSERT_TRUE(doc.ok()) << doc.error().message;
+    SilentProgress p;
+    RenderOptions o;
+    o.gpu = "none";
+    o.quiet = true;
+    o.frames = frames;
+    Status s = findMode(doc->mode)->render(RenderJob{*doc, out, o}, p);
+    ASSERT_TRUE(s.ok()) << s.error().message;
+}
+
+/// An image file as the studio reads a preview back: linear float (empty when unreadable).
+inline Image readLinear(const std::string& path) {
+    auto img = readImage(path);
+    EXPECT_TRUE(img.ok()) << (img ? "" : img.error().message);
+    return img ? convert(img->view(), PixelType::Float) : Image();
+}
+
+/// renderSaved into `out`, read back as the studio reads its preview.
+inline Image renderedImage(const std::string& project, const std::string& out) {
+    renderSaved(project, out);
+    return readLinear(out);
 }
 
 inline std::filesystem::path artifactDir() {
