@@ -512,7 +512,9 @@ bool ProjectView::renderPreview() {
         // its next progress step, and this request runs when the worker frees.
         // An incremental update is not: it is short, and cancelling each one while the brush
         // moves would show nothing until the mouse is released.
-        if (m_previewPending && !m_previewQueued && !m_updatingIncrementally) {
+        // During playback neither: a frame B is rendering is shown when done (the frames played
+        // meanwhile are dropped), else a B slower than a frame would never show one.
+        if (m_previewPending && !m_previewQueued && !m_updatingIncrementally && !m_timeline->isPlaying()) {
             m_jobs->cancel();
             ++m_cancelledPreviews;
         }
