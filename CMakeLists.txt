@@ -45,6 +45,7 @@ find_package(Eigen3 REQUIRED)
 find_package(glm REQUIRED)
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)  # light-painting lighting images (bundle v2)
 
 # Where the installed/built program finds its shaders and resources.
 set(TL_SHADER_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders)

@@ -13,6 +13,7 @@ packages=(
   libglm-dev libeigen3-dev nlohmann-json3-dev
   librsvg2-dev                                                    # SVG drawings as light-painting input
   libcgal-dev libgmp-dev libmpfr-dev                              # 3D Delaunay (light sculpting)
+  libzstd-dev                                                     # light painting: the lighting images, compressed
   gegl                                                            # a peer the motion-blur benchmark times
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth                                                      # the studio's tests (a virtual display)

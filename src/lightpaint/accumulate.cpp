@@ -38,25 +38,36 @@ bool hasF16C() {
 
 }  // namespace
 
-void accumulate(const CaptureBundle& bundle, const Coefficients& c, ImageView acc) {
+Status accumulate(const CaptureBundle& bundle, const Coefficients& c, ImageView acc) {
     std::vector<std::pair<int, const float*>> terms;
     for (const auto& [light, v] : c.terms()) terms.emplace_back(light, v.data());
     std::sort(terms.begin(), terms.end());
-    if (terms.empty()) return;
-    std::vector<ConstImageView> views;
-    for (auto& t : terms) views.push_back(bundle.light(t.first));
     const int n = acc.width() * 3;
     const bool f16c = hasF16C();
-    parallelFor(acc.height(), [&](int y0, int y1) {
-        for (int y = y0; y < y1; ++y) {
-            float* a = acc.row<float>(y);
-            for (std::size_t k = 0; k < terms.size(); ++k) {
-                const half* L = views[k].row<half>(y);
-                if (f16c) rowF16C(a, L, terms[k].second, n);
-                else rowScalar(a, L, terms[k].second, n);
-            }
+    // In groups of images the frame cache can hold at once (all of them for a mapped bundle):
+    // each pixel still sums its images in index order, so the grouping never changes a result.
+    const std::size_t group = static_cast<std::size_t>(bundle.lightsToHoldAtOnce());
+    std::vector<LightImage> held;
+    for (std::size_t g0 = 0; g0 < terms.size(); g0 += group) {
+        const std::size_t g1 = std::min(terms.size(), g0 + group);
+        held.clear();
+        for (std::size_t k = g0; k < g1; ++k) {
+            auto l = bundle.light(terms[k].first);
+            if (!l) return l.error();
+            held.push_back(std::move(*l));
         }
-    });
+        parallelFor(acc.height(), [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                float* a = acc.row<float>(y);
+                for (std::size_t k = g0; k < g1; ++k) {
+                    const half* L = held[k - g0].view.row<half>(y);
+                    if (f16c) rowF16C(a, L, terms[k].second, n);
+                    else rowScalar(a, L, terms[k].second, n);
+                }
+            }
+        });
+    }
+    return {};
 }
 
 namespace {
@@ -104,7 +115,9 @@ Status accumulateGpu(gpu::Context& context, const CaptureBundle& bundle, const C
     for (std::size_t b0 = 0; b0 < terms.size(); b0 += kBatch) {
         const int count = static_cast<int>(std::min<std::size_t>(kBatch, terms.size() - b0));
         for (int k = 0; k < count; ++k) {
-            if (Status s = pass->stack.upload(bundle.light(terms[b0 + k].first), k); !s) return s;
+            auto l = bundle.light(terms[b0 + k].first);
+            if (!l) return l.error();
+            if (Status s = pass->stack.upload(l->view, k); !s) return s;
             const float* v = terms[b0 + k].second;
             for (int x = 0; x < w; ++x) {
                 float* d = &packed[(static_cast<std::size_t>(k) * w + x) * 4];

@@ -6,6 +6,8 @@
 // stays in cache while every L_i's row streams through once); half samples are converted with
 // F16C when the processor has it. Rows are split across threads; the result is the same for
 // any thread count (each pixel sums its images in the same order, sorted by image index).
+// Compressed lighting images (bundle version 2) are decoded once into the frame cache and summed
+// from there, in groups the cache can hold, so the loop is the same for both versions.
 //
 // twin: shaders/lightpaint/accumulate.comp (AccumulatePass below): the same sum on a GPU,
 // images uploaded into a texture array in batches.
@@ -19,8 +21,9 @@
 
 namespace tl::lightpaint {
 
-/// acc (Float RGB, the bundle's size) += Σ_i c_i(x) · L_i.
-void accumulate(const CaptureBundle& bundle, const Coefficients& c, ImageView acc);
+/// acc (Float RGB, the bundle's size) += Σ_i c_i(x) · L_i. Errors: a lighting image that
+/// cannot be decoded (acc then holds the images before it: the caller starts again).
+Status accumulate(const CaptureBundle& bundle, const Coefficients& c, ImageView acc);
 
 /// The same on the GPU (the context current). Errors: GL failures.
 Status accumulateGpu(gpu::Context& context, const CaptureBundle& bundle, const Coefficients& c, ImageView acc);

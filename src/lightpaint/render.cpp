@@ -106,6 +106,15 @@ Expected<std::shared_ptr<CaptureBundle>> captureFor(const LoadedDocument& doc, c
     return *b;
 }
 
+namespace {
+
+/// acc += the coefficients' images, on the GPU when there is a context.
+Status sumInto(gpu::Context* context, const CaptureBundle& bundle, const Coefficients& c, ImageView acc) {
+    return context ? accumulateGpu(*context, bundle, c, acc) : accumulate(bundle, c, acc);
+}
+
+}  // namespace
+
 Painting::Painting(std::shared_ptr<const Relighter> r, gpu::Context* context)
     : m_relighter(std::move(r)), m_context(context), m_total(m_relighter->width()) {
     m_acc = Image(m_relighter->width(), m_relighter->height(), 3, PixelType::Float);
@@ -128,11 +137,7 @@ Coefficients Painting::coefficients(std::span<const LightSample> samples) const 
 
 Status Painting::add(std::span<const LightSample> samples, bool withTrail) {
     Coefficients c = coefficients(samples);
-    if (m_context) {
-        if (Status s = accumulateGpu(*m_context, m_relighter->bundle(), c, m_acc.view()); !s) return s;
-    } else {
-        accumulate(m_relighter->bundle(), c, m_acc.view());
-    }
+    if (Status s = sumInto(m_context, m_relighter->bundle(), c, m_acc.view()); !s) return s;
     m_total.add(c);
     if (withTrail) drawTrail(samples, m_trail.view());
     return {};
@@ -141,11 +146,7 @@ Status Painting::add(std::span<const LightSample> samples, bool withTrail) {
 Status Painting::remove(std::span<const LightSample> samples) {
     Coefficients c(m_relighter->width());
     for (const LightSample& s : samples) m_relighter->addLight(s.position, s.depth, -s.emission, c);
-    if (m_context) {
-        if (Status s = accumulateGpu(*m_context, m_relighter->bundle(), c, m_acc.view()); !s) return s;
-    } else {
-        accumulate(m_relighter->bundle(), c, m_acc.view());
-    }
+    if (Status s = sumInto(m_context, m_relighter->bundle(), c, m_acc.view()); !s) return s;
     m_total.add(c);
     return {};  // the trail image is redrawn by whoever keeps the strokes (it is a max, not a sum)
 }
@@ -154,11 +155,7 @@ Status Painting::add(const std::vector<std::vector<LightSample>>& strokes) {
     Coefficients c(m_relighter->width());
     for (const auto& g : strokes)
         for (const LightSample& s : g) m_relighter->addLight(s.position, s.depth, s.emission, c);
-    if (m_context) {
-        if (Status s = accumulateGpu(*m_context, m_relighter->bundle(), c, m_acc.view()); !s) return s;
-    } else {
-        accumulate(m_relighter->bundle(), c, m_acc.view());
-    }
+    if (Status s = sumInto(m_context, m_relighter->bundle(), c, m_acc.view()); !s) return s;
     m_total.add(c);
     for (const auto& g : strokes) drawTrail(g, m_trail.view());
     return {};

@@ -1,6 +1,8 @@
 #include "lightpaint/sample_capture.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 
 #include <glm/geometric.hpp>
@@ -94,6 +96,26 @@ Image trueAmbient(const SampleCaptureParams& p) {
     return out;
 }
 
+namespace {
+
+/// A standard normal value that depends on (frame, x, y, channel) alone (whatever the thread
+/// count): splitmix64 of the coordinates, Box-Muller.
+float gaussianAt(int f, int x, int y, int c) {
+    auto mix = [](std::uint64_t z) {
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    };
+    const std::uint64_t key = (static_cast<std::uint64_t>(f) << 40) ^ (static_cast<std::uint64_t>(y) << 24) ^
+                              (static_cast<std::uint64_t>(x) << 4) ^ static_cast<std::uint64_t>(c);
+    const std::uint64_t a = mix(key + 0x9e3779b97f4a7c15ull), b = mix(a + 0x9e3779b97f4a7c15ull);
+    const double u1 = (static_cast<double>(a >> 11) + 1.0) / 9007199254740993.0;  // (0, 1]
+    const double u2 = static_cast<double>(b >> 11) / 9007199254740992.0;
+    return static_cast<float>(std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2));
+}
+
+}  // namespace
+
 Image renderSampleCaptureFrame(const SampleCaptureParams& p, int f) {
     Image out(p.width, p.height, 3, PixelType::U8);
     auto light = sampleLightPosition(p, f);
@@ -119,8 +141,10 @@ Image renderSampleCaptureFrame(const SampleCaptureParams& p, int f) {
             if (light && glm::length(q - *light) <= p.lightRadius) L = glm::vec3(4.0f);
             if (p.pole && q.x >= poleX0(p) && q.x < poleX0(p) + kPoleWidth) L = glm::vec3(0.05f * p.ambient);
             for (int c = 0; c < 3; ++c) {
-                const float v = std::pow(std::min(1.0f, std::max(0.0f, L[c])), inv);
-                o[3 * x + c] = static_cast<std::uint8_t>(std::lround(v * 255.0f));
+                // Noise before the clip, as on a sensor: the saturated light stays at 255.
+                float v = std::pow(std::max(0.0f, L[c]), inv) * 255.0f;
+                if (p.noise > 0.0f) v += p.noise * gaussianAt(f, x, y, c);
+                o[3 * x + c] = static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 255.0f)));
             }
         }
     }

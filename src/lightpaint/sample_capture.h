@@ -9,7 +9,8 @@
 //
 //   wall irradiance from the light at (lx, ly, h):  E(x, y) = I·h / d³,  d = |(lx, ly, h) − (x, y, 0)|,
 //   zero where the segment to the light crosses the person's ellipse at z = h/2;
-//   pixel = albedo · (ambient + E)  (linear), encoded V = L^(1/2.2) in 8 bits.
+//   pixel = albedo · (ambient + E)  (linear), encoded V = L^(1/2.2) in 8 bits (plus, when
+//   `noise` > 0, Gaussian noise of that σ in code values before rounding and clipping).
 // The first ambientFrames frames have the light switched off.
 #include <optional>
 #include <string>
@@ -33,6 +34,7 @@ struct SampleCaptureParams {
     bool person = true;
     bool pole = true;
     float gamma = 2.2f;
+    float noise = 0.0f;            // sensor noise: Gaussian σ in 8-bit code values, before the clip
 };
 
 /// Frames in the capture: ambient + two passes.

@@ -204,7 +204,9 @@ TEST(GroundTruth, ALightAtACapturedPositionReproducesItsImage) {
         ASSERT_TRUE(r.ok());
         Painting p(*r);
         ASSERT_TRUE(p.add(std::span<const LightSample>(&s, 1), false).ok());
-        Image Lk = convert(gt.bundle->light(k), PixelType::Float);
+        auto held = gt.bundle->light(k);
+        ASSERT_TRUE(held.ok());
+        Image Lk = convert(held->view, PixelType::Float);
         EXPECT_IMAGES_NEAR(p.lighting().view(), Lk.view(), 1e-6f);
 
         // Person-aware: exactly L_k on its valid side, beyond the ramp and the other pass's reach.

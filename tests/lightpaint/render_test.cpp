@@ -448,15 +448,15 @@ TEST(LightpaintErrors, ABundleOfAnotherVersionSaysToPrepareAgain) {
     EXPECT_NE(b.error().message.find("version 0"), std::string::npos) << b.error().message;
     EXPECT_NE(b.error().message.find("prepare"), std::string::npos);
     // A truncated lighting image is found too.
-    j["version"] = 1;
+    j["version"] = 2;
     std::ofstream(dir.file("old/bundle.json")) << j.dump();
-    fs::resize_file(dir.file("old/L/000003.half"), 100);
+    fs::resize_file(dir.file("old/L/000003.tll"), 100);
     b = CaptureBundle::open(dir.file("old"));
     ASSERT_FALSE(b.ok());
-    EXPECT_NE(b.error().message.find("000003.half"), std::string::npos) << b.error().message;
+    EXPECT_NE(b.error().message.find("000003.tll"), std::string::npos) << b.error().message;
     // A manifest naming a file outside its folder, or a FIFO in place of a lighting image, is
     // refused (the open does not wait for a writer).
-    fs::copy(s.dir.file("bundle/L/000003.half"), dir.file("old/L/000003.half"), fs::copy_options::overwrite_existing);
+    fs::copy(s.dir.file("bundle/L/000003.tll"), dir.file("old/L/000003.tll"), fs::copy_options::overwrite_existing);
     ASSERT_TRUE(CaptureBundle::open(dir.file("old")).ok());
     nlohmann::json outside = j;
     outside["lights"][0]["file"] = "../../etc/passwd";
@@ -465,11 +465,11 @@ TEST(LightpaintErrors, ABundleOfAnotherVersionSaysToPrepareAgain) {
     ASSERT_FALSE(b.ok());
     EXPECT_NE(b.error().message.find("outside its folder"), std::string::npos) << b.error().message;
     std::ofstream(dir.file("old/bundle.json")) << j.dump();
-    fs::remove(dir.file("old/L/000003.half"));
-    ASSERT_EQ(::mkfifo(dir.file("old/L/000003.half").c_str(), 0600), 0);
+    fs::remove(dir.file("old/L/000003.tll"));
+    ASSERT_EQ(::mkfifo(dir.file("old/L/000003.tll").c_str(), 0600), 0);
     b = CaptureBundle::open(dir.file("old"));
     ASSERT_FALSE(b.ok());
-    EXPECT_NE(b.error().message.find("000003.half"), std::string::npos) << b.error().message;
+    EXPECT_NE(b.error().message.find("000003.tll"), std::string::npos) << b.error().message;
 }
 
 TEST(LightpaintCommand, PrepareIsRegisteredAndChecksItsArguments) {

@@ -5,10 +5,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <climits>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include "core/cache/frame_cache.h"
 #include "core/io/atomic_file.h"
 #include "core/io/image_io.h"
 
@@ -19,17 +22,51 @@ namespace fs = std::filesystem;
 CaptureBundle::~CaptureBundle() {
     for (Mapping& m : m_maps)
         if (m.data) munmap(m.data, m.bytes);
+    if (!m_cacheId.empty()) FrameCache::global().erase(m_cacheId);
 }
 
-ConstImageView CaptureBundle::light(int i) const {
+Expected<Image> CaptureBundle::decode(int i) const {
+    Image out = Image::uninitialized({m_width, m_height, 3, PixelType::Half});
     const Mapping& m = m_maps[i];
-    ImageSpec s{m_width, m_height, 3, PixelType::Half};
-    return {s, static_cast<const std::byte*>(m.data), s.rowBytes()};
+    const std::span<const std::uint8_t> file(static_cast<const std::uint8_t*>(m.data), m.bytes);
+    if (Status s = decodeLightImage(file, m_layouts[i], out.view(), (m_folder / m_lights[i].file).string()); !s)
+        return s.error();
+    return out;
 }
 
-Status writeLightFile(const fs::path& path, ConstImageView rgb) {
+Expected<LightImage> CaptureBundle::light(int i) const {
+    const ImageSpec spec{m_width, m_height, 3, PixelType::Half};
+    if (m_version == kRawBundleVersion) {
+        const Mapping& m = m_maps[i];
+        return LightImage{{spec, static_cast<const std::byte*>(m.data), spec.rowBytes()}, nullptr};
+    }
+    auto got = FrameCache::global().getOrLoad(m_cacheId, i, [&] { return decode(i); });
+    if (!got) return got.error();
+    return LightImage{(*got)->view(), *got};
+}
+
+int CaptureBundle::lightsToHoldAtOnce() const {
+    if (m_version == kRawBundleVersion) return INT_MAX;
+    const std::size_t image = Image::uninitialized({m_width, m_height, 3, PixelType::Half}).byteSize();
+    return static_cast<int>(std::clamp<std::size_t>(FrameCache::global().budget() / 2 / std::max<std::size_t>(1, image), 1, INT_MAX));
+}
+
+std::string lightFileName(int index, LightStorage storage) {
+    char name[32];
+    std::snprintf(name, sizeof name, "L/%06d.%s", index, storage == LightStorage::Raw ? "half" : "tll");
+    return name;
+}
+
+Status writeLightFile(const fs::path& path, ConstImageView rgb, LightStorage storage) {
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) return Error::badInput(quoted(path.string()) + ": cannot create the lighting image file.");
+    if (storage == LightStorage::Compressed) {
+        const std::vector<std::uint8_t> bytes = encodeLightImage(rgb);
+        bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+        ok = closeSynced(f) && ok;
+        if (!ok) return Error::badInput(quoted(path.string()) + ": could not write the lighting image (disk full?).");
+        return {};
+    }
     std::vector<half> row(static_cast<std::size_t>(rgb.width()) * 3);
     bool ok = true;
     for (int y = 0; y < rgb.height() && ok; ++y) {
@@ -46,11 +83,12 @@ Status writeLightFile(const fs::path& path, ConstImageView rgb) {
     return {};
 }
 
-nlohmann::json bundleManifest(int width, int height, const Linearization& lin, const std::vector<CaptureLayer>& layers,
-                              const std::vector<CapturedLight>& lights, const nlohmann::json& params) {
+nlohmann::json bundleManifest(LightStorage storage, int width, int height, const Linearization& lin,
+                              const std::vector<CaptureLayer>& layers, const std::vector<CapturedLight>& lights,
+                              const nlohmann::json& params) {
     nlohmann::json j;
     j["format"] = kBundleFormat;
-    j["version"] = kBundleVersion;
+    j["version"] = storage == LightStorage::Raw ? kRawBundleVersion : kBundleVersion;
     j["width"] = width;
     j["height"] = height;
     j["linearization"] = writeFields(lin);
@@ -83,12 +121,13 @@ Expected<std::shared_ptr<CaptureBundle>> CaptureBundle::open(const fs::path& fol
     if (!j.is_object() || j.value("format", std::string()) != kBundleFormat)
         return Error::badInput(where + " is not a timelight light-painting capture bundle.");
     const int version = j.value("version", 0);
-    if (version != kBundleVersion)
+    if (version != kBundleVersion && version != kRawBundleVersion)
         return Error::badInput(where + " is a capture bundle of version " + std::to_string(version) +
-                               "; this timelight reads version " + std::to_string(kBundleVersion) +
-                               ": run `timelight lightpaint prepare` again on the capture video.");
+                               "; this timelight reads versions " + std::to_string(kRawBundleVersion) + "–" +
+                               std::to_string(kBundleVersion) + ": run `timelight lightpaint prepare` again on the capture video.");
     std::shared_ptr<CaptureBundle> b(new CaptureBundle());
     b->m_folder = folder;
+    b->m_version = version;
     try {
         b->m_width = j.at("width").get<int>();
         b->m_height = j.at("height").get<int>();
@@ -135,8 +174,9 @@ Expected<std::shared_ptr<CaptureBundle>> CaptureBundle::open(const fs::path& fol
     if (amb->width() != b->m_width || amb->height() != b->m_height || amb->channels() != 3)
         return Error::badInput(quoted((folder / b->m_layers[0].ambient).string()) + " does not match the bundle's size.");
     b->m_ambient = convert(amb->view(), PixelType::Float);
-    const std::size_t bytes = static_cast<std::size_t>(b->m_width) * b->m_height * 3 * sizeof(half);
+    const std::size_t rawBytes = static_cast<std::size_t>(b->m_width) * b->m_height * 3 * sizeof(half);
     b->m_maps.resize(b->m_lights.size());
+    if (version == kBundleVersion) b->m_layouts.resize(b->m_lights.size());
     for (std::size_t i = 0; i < b->m_lights.size(); ++i) {
         const fs::path p = folder / b->m_lights[i].file;
         // Non-blocking: a FIFO in the bundle must not stall the open; it fails the S_ISREG test.
@@ -147,15 +187,31 @@ Expected<std::shared_ptr<CaptureBundle>> CaptureBundle::open(const fs::path& fol
             ::close(fd);
             return Error::badInput(quoted(p.string()) + ": a lighting image of the bundle is not a regular file.");
         }
-        if (static_cast<std::size_t>(st.st_size) != bytes) {
+        const auto bytes = static_cast<std::size_t>(st.st_size);
+        if (version == kRawBundleVersion && bytes != rawBytes) {
             ::close(fd);
             return Error::badInput(quoted(p.string()) + ": the lighting image has " + std::to_string(st.st_size) +
-                                   " bytes; the bundle says " + std::to_string(bytes) + ".");
+                                   " bytes; the bundle says " + std::to_string(rawBytes) + ".");
+        }
+        if (bytes == 0) {
+            ::close(fd);
+            return Error::badInput(quoted(p.string()) + ": the lighting image is empty; run `timelight lightpaint prepare` again.");
         }
         void* data = mmap(nullptr, bytes, PROT_READ, MAP_SHARED, fd, 0);
         ::close(fd);
         if (data == MAP_FAILED) return Error::internal(quoted(p.string()) + ": mmap failed.");
         b->m_maps[i] = {data, bytes};
+        if (version == kBundleVersion) {
+            auto layout = readLightLayout({static_cast<const std::uint8_t*>(data), bytes}, b->m_width, b->m_height, p.string());
+            if (!layout) return layout.error();
+            b->m_layouts[i] = std::move(*layout);
+        }
+    }
+    if (version == kBundleVersion) {
+        // One id per opened bundle: a bundle prepared again in the same folder is not served the
+        // images decoded from the one before.
+        static std::atomic<std::uint64_t> serial{0};
+        b->m_cacheId = "lightpaint-lighting#" + std::to_string(++serial) + ":" + folder.string();
     }
     return b;
 }

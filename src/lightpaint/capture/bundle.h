@@ -10,19 +10,23 @@
 //                       "occluded"}], "params": {...}}
 //   ambient_K.exr      the ambient image A of layer K per frame (linear float RGB)
 //   guide_K.exr        the trimmed-mean guide of layer K (linear, for inspection)
-//   L/NNNNNN.half      one lighting image: width × height × 3 little-endian IEEE half floats, no
-//                      header (its shape is in bundle.json), the light's own added light in
-//                      linear units of one frame's exposure, the light source filled in
+//   L/NNNNNN.tll       one lighting image (version 2): the light's own added light in linear
+//                      units of one frame's exposure, the light source filled in, stored at
+//                      reduced precision and compressed (capture/light_codec.h)
+//   L/NNNNNN.half      the same in a version 1 bundle: width × height × 3 little-endian IEEE
+//                      half floats, no header (its shape is in bundle.json)
 //
-// The lighting images are memory-mapped read-only (mmap): the operating system pages them in on
-// demand and may drop them again, so opening a bundle costs nothing per image and a render's
-// resident memory is bounded by what it touches, not by the capture's length. Size on disk:
-// 6 bytes per pixel per kept image: 3.1 MB per 960x540 image, 12.4 MB per 1080p one; at 30 fps
-// a minute of capture is at most 1800 images, 5.6 GB (960x540) or 22 GB (1080p), less after
-// near-duplicate positions are merged (merge_px, consecutive frames of the same pass).
+// Version 2 lighting images are decoded on first use into the process's frame cache
+// (core/cache/frame_cache.h, its memory budget shared with the decoded video frames) and served
+// from there; version 1's are memory-mapped read-only (mmap). Either way opening a bundle costs
+// nothing per image and a render's resident memory is bounded by what it touches (version 2: by
+// the cache's budget), not by the capture's length. Size on disk, 1080p at 30 fps (a minute is
+// at most 1800 images, less after near-duplicate positions are merged): version 1 takes 6 bytes
+// per pixel, 22 GB per minute; version 2 a tenth to a quarter of it (docs/lightpaint.md has the
+// measured sizes, decode times and errors).
 //
-// Versions: this build writes and reads version 1; any other version is refused with a message
-// saying to run prepare again.
+// Versions: this build writes version 2 (or version 1 when asked for raw storage) and reads
+// both; any other version is refused with a message saying to run prepare again.
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -33,11 +37,13 @@
 
 #include "core/error.h"
 #include "core/image/image.h"
+#include "lightpaint/capture/light_codec.h"
 #include "lightpaint/capture/linearize.h"
 
 namespace tl::lightpaint {
 
-constexpr int kBundleVersion = 1;
+constexpr int kBundleVersion = 2;        // what prepare writes
+constexpr int kRawBundleVersion = 1;     // raw halves: still read, written on request (LightStorage::Raw)
 constexpr const char* kBundleFormat = "timelight-lightpaint-capture";
 
 enum class Side { Left, Right };  // where the person is (the lighting image is valid on the other side)
@@ -62,7 +68,18 @@ struct CaptureLayer {
     std::string ambient;   // file
 };
 
-/// An opened bundle: metadata in memory, lighting images mapped.
+/// How prepare stores the lighting images: compressed (version 2, the default) or raw halves
+/// (version 1: exact, four to ten times larger; for comparisons and for whoever wants it).
+enum class LightStorage { Compressed, Raw };
+
+/// A lighting image held for reading: `view` (Half RGB) stays valid while this lives.
+struct LightImage {
+    ConstImageView view;
+    std::shared_ptr<const Image> hold;  // the decoded image (version 2); null for a mapped file
+};
+
+/// An opened bundle: metadata in memory, lighting images mapped (version 1) or decoded into the
+/// frame cache on first use (version 2).
 class CaptureBundle {
 public:
     static Expected<std::shared_ptr<CaptureBundle>> open(const std::filesystem::path& folder);
@@ -78,12 +95,23 @@ public:
     const std::filesystem::path& folder() const { return m_folder; }
     /// The ambient image per frame of layer 0 (float RGB).
     const Image& ambient() const { return m_ambient; }
-    /// Lighting image i (half RGB), a view of the mapped file.
-    ConstImageView light(int i) const;
+    int version() const { return m_version; }
+    /// Lighting image i (Half RGB): a view of the mapped file, or the decoded file from the frame
+    /// cache (decoded now when it is not there). Errors: a damaged file (named, with the command
+    /// to run). Thread-safe.
+    Expected<LightImage> light(int i) const;
+    /// How many lighting images a caller may hold at once without pushing the frame cache past
+    /// its budget (decoded images: half the budget's worth; mapped ones: all).
+    int lightsToHoldAtOnce() const;
+    /// Bytes of lighting image i's file.
+    std::size_t lightFileBytes(int i) const { return m_maps[i].bytes; }
 
 private:
     CaptureBundle() = default;
+    Expected<Image> decode(int i) const;
     std::filesystem::path m_folder;
+    int m_version = 0;
+    std::string m_cacheId;  // the frame cache's source id of this bundle's decoded images
     int m_width = 0, m_height = 0;
     Linearization m_lin;
     std::vector<CapturedLight> m_lights;
@@ -94,14 +122,18 @@ private:
         std::size_t bytes = 0;
     };
     std::vector<Mapping> m_maps;
+    std::vector<LightFileLayout> m_layouts;  // version 2
 };
 
-/// Write one lighting image (Float or Half RGB) as a .half file (not atomic: the bundle folder
-/// itself appears atomically).
-Status writeLightFile(const std::filesystem::path& path, ConstImageView rgb);
+/// Write one lighting image (Float or Half RGB): compressed (a .tll file) or as raw halves (a
+/// .half file). Not atomic: the bundle folder itself appears atomically.
+Status writeLightFile(const std::filesystem::path& path, ConstImageView rgb, LightStorage storage = LightStorage::Compressed);
 
-/// bundle.json text for the metadata.
-nlohmann::json bundleManifest(int width, int height, const Linearization& lin, const std::vector<CaptureLayer>& layers,
+/// The lighting image file name of image `index`: "L/000003.tll" (or ".half" when raw).
+std::string lightFileName(int index, LightStorage storage);
+
+/// bundle.json text for the metadata (the version that goes with `storage`).
+nlohmann::json bundleManifest(LightStorage storage, int width, int height, const Linearization& lin, const std::vector<CaptureLayer>& layers,
                               const std::vector<CapturedLight>& lights, const nlohmann::json& params);
 
 }  // namespace tl::lightpaint

@@ -130,7 +130,7 @@ struct Pending {
     float sizeSum = 0.0f;
 };
 
-Status flush(Pending& p, const fs::path& folder, std::vector<CapturedLight>& out, int& fileIndex) {
+Status flush(Pending& p, const fs::path& folder, LightStorage storage, std::vector<CapturedLight>& out, int& fileIndex) {
     if (!p.active) return {};
     const float n = static_cast<float>(p.light.frameCount);
     if (p.light.frameCount > 1)
@@ -138,17 +138,15 @@ Status flush(Pending& p, const fs::path& folder, std::vector<CapturedLight>& out
             for (int x = 0; x < p.sum.width() * 3; ++x) p.sum.row<float>(y)[x] /= n;
     p.light.position = p.posSum / n;
     p.light.size = p.sizeSum / n;
-    char name[32];
-    std::snprintf(name, sizeof name, "L/%06d.half", fileIndex++);
-    p.light.file = name;
-    if (Status s = writeLightFile(folder / name, p.sum.view()); !s) return s;
+    p.light.file = lightFileName(fileIndex++, storage);
+    if (Status s = writeLightFile(folder / p.light.file, p.sum.view(), storage); !s) return s;
     out.push_back(p.light);
     p.active = false;
     return {};
 }
 
 Expected<LayerResult> prepareLayer(const std::string& video, int layerIndex, const PrepareParams& P,
-                                   const fs::path& folder, int& fileIndex, int expectW, int expectH,
+                                   const fs::path& folder, LightStorage storage, int& fileIndex, int expectW, int expectH,
                                    Linearization& lin, Progress& progress) {
     auto opened = openFrameSource(video);
     if (!opened) return opened.error();
@@ -305,7 +303,7 @@ Expected<LayerResult> prepareLayer(const std::string& video, int layerIndex, con
             pending.light.occluded = pending.light.occluded && t.state == TrackState::Occluded;
             continue;
         }
-        if (Status s = flush(pending, folder, out.lights, fileIndex); !s) return s.error();
+        if (Status s = flush(pending, folder, storage, out.lights, fileIndex); !s) return s.error();
         pending.active = true;
         pending.sum = std::move(L);
         pending.posSum = t.position;
@@ -318,14 +316,14 @@ Expected<LayerResult> prepareLayer(const std::string& video, int layerIndex, con
         pending.light.frameCount = 1;
         pending.light.occluded = t.state == TrackState::Occluded;
     }
-    if (Status s = flush(pending, folder, out.lights, fileIndex); !s) return s.error();
+    if (Status s = flush(pending, folder, storage, out.lights, fileIndex); !s) return s.error();
     return out;
 }
 
 }  // namespace
 
 Status prepareCapture(const std::vector<std::string>& videos, const PrepareParams& params, const fs::path& folder,
-                      Progress& progress) {
+                      Progress& progress, LightStorage storage) {
     if (videos.empty()) return Error::usage("lightpaint prepare needs at least one capture video.");
     std::error_code ec;
     fs::create_directories(folder / "L", ec);
@@ -336,7 +334,7 @@ Status prepareCapture(const std::vector<std::string>& videos, const PrepareParam
     int fileIndex = 0, w = 0, h = 0;
     for (std::size_t i = 0; i < videos.size(); ++i) {
         Linearization l;
-        auto r = prepareLayer(videos[i], static_cast<int>(i), params, folder, fileIndex, w, h, l, progress);
+        auto r = prepareLayer(videos[i], static_cast<int>(i), params, folder, storage, fileIndex, w, h, l, progress);
         if (!r) return r.error();
         if (i == 0) {
             lin = l;
@@ -348,7 +346,7 @@ Status prepareCapture(const std::vector<std::string>& videos, const PrepareParam
         layers.push_back(r->layer);
         lights.insert(lights.end(), r->lights.begin(), r->lights.end());
     }
-    nlohmann::json j = bundleManifest(w, h, lin, layers, lights, writeFields(params));
+    nlohmann::json j = bundleManifest(storage, w, h, lin, layers, lights, writeFields(params));
     std::FILE* f = std::fopen((folder / "bundle.json").c_str(), "wb");
     if (!f) return Error::badInput(quoted((folder / "bundle.json").string()) + ": cannot write.");
     const std::string text = j.dump(1);
@@ -358,7 +356,7 @@ Status prepareCapture(const std::vector<std::string>& videos, const PrepareParam
 }
 
 Status exportCapture(const std::vector<std::string>& videos, const PrepareParams& params, const fs::path& target,
-                     Progress& progress) {
+                     Progress& progress, LightStorage storage) {
     const fs::path abs = fs::absolute(target);
     const fs::path tmp = abs.parent_path() / ("." + abs.filename().string() + ".tmp-" + std::to_string(::getpid()));
     std::error_code ec;
@@ -370,7 +368,7 @@ Status exportCapture(const std::vector<std::string>& videos, const PrepareParams
             if (!p.empty()) fs::remove_all(p, e);
         }
     } cleanup{tmp};
-    if (Status s = prepareCapture(videos, params, tmp, progress); !s) return s;
+    if (Status s = prepareCapture(videos, params, tmp, progress, storage); !s) return s;
     if (fs::exists(abs)) {
         if (!fs::exists(abs / "bundle.json") && !fs::is_empty(abs, ec))
             return Error::badInput(quoted(target.string()) + " exists and is not a capture bundle; choose another folder.");

@@ -64,14 +64,17 @@ std::string prepareKeyText(const std::vector<std::string>& videos, const Prepare
 
 /// Prepare the videos into `folder` (which must exist and be empty; the caller makes it appear
 /// atomically). Errors: unreadable or corrupt video, too short, no light found, a video of
-/// another size than the first, cancellation.
+/// another size than the first, cancellation. `storage`: compressed lighting images (bundle
+/// version 2) or raw halves (version 1).
 Status prepareCapture(const std::vector<std::string>& videos, const PrepareParams& params,
-                      const std::filesystem::path& folder, Progress& progress);
+                      const std::filesystem::path& folder, Progress& progress,
+                      LightStorage storage = LightStorage::Compressed);
 
 /// prepareCapture into a temporary folder beside `target`, then renamed to `target` (an existing
 /// bundle there is replaced only on success).
 Status exportCapture(const std::vector<std::string>& videos, const PrepareParams& params,
-                     const std::filesystem::path& target, Progress& progress);
+                     const std::filesystem::path& target, Progress& progress,
+                     LightStorage storage = LightStorage::Compressed);
 
 /// The ambient-frame rule on per-frame data (see the header comment): firstSeen is the first
 /// frame with a tracked light (−1 for none), brightness the mean encoded value per frame.
