@@ -5,7 +5,10 @@
 // one control point of a 20-stroke painting moves (targets: median ≤ 16 ms, 95th percentile
 // ≤ 33 ms per pointer event; ≤ 100 ms per control-point edit), and the peak resident memory of
 // preparing 10 s and 30 s 1080p captures (each in a child process, getrusage RUSAGE_CHILDREN
-// maxrss; it must not grow with the length).
+// maxrss; it must not grow with the length), and the lighting images' storage at 1080p (bytes per
+// image and per minute at 30 fps, encode and decode time, the relit strokes' PSNR against raw
+// halves). The 960x540 painting benchmarks run on both storages side by side: the compressed
+// bundle (version 2, what prepare writes) and raw halves (version 1).
 //
 //   build-X/bench/lightpaint_bench [--benchmark_filter=...]
 //   TL_LIGHTPAINT_PEAK_SECONDS="10,30" (default) sets the capture lengths of the memory runs.
@@ -22,10 +25,12 @@
 #include <map>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "core/document/document.h"
+#include "lightpaint/capture/light_codec.h"
 #include "lightpaint/preview.h"
 #include "lightpaint/render.h"
 #include "lightpaint/sample_capture.h"
@@ -104,25 +109,32 @@ void BM_PreparePerFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_PreparePerFrame)->Args({960, 540})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->Iterations(1);
 
-/// A prepared 960x540 capture (60 frames per pass), opened.
-std::shared_ptr<Relighter> relighter960(bool personAware) {
-    static std::shared_ptr<CaptureBundle> bundle = [] {
+const char* storageName(LightStorage s) { return s == LightStorage::Raw ? "bundle960-raw" : "bundle960"; }
+
+/// A prepared 960x540 capture (60 frames per pass), opened: its lighting images compressed
+/// (bundle version 2, the default) or raw halves (version 1), so the same run times both.
+std::shared_ptr<Relighter> relighter960(bool personAware, LightStorage storage = LightStorage::Compressed) {
+    static std::map<LightStorage, std::shared_ptr<CaptureBundle>> bundles;
+    auto& bundle = bundles[storage];
+    if (!bundle) {
         const std::string video = captureVideo(960, 540, 60);
-        const fs::path out = benchDir() / "bundle960";
+        const fs::path out = benchDir() / storageName(storage);
         SilentProgress progress;
         if (!fs::exists(out)) {
-            Status s = exportCapture({video}, prepareParams(), out, progress);
+            Status s = exportCapture({video}, prepareParams(), out, progress, storage);
             if (!s) std::fprintf(stderr, "%s\n", s.error().message.c_str());
         }
         auto b = CaptureBundle::open(out);
-        return b ? *b : nullptr;
-    }();
+        if (b) bundle = *b;
+    }
     if (!bundle) return nullptr;
     RelightParams rp;
     rp.personAware = personAware;
     auto r = Relighter::create(bundle, rp);
     return r ? *r : nullptr;
 }
+
+LightStorage storageArg(std::int64_t a) { return a ? LightStorage::Raw : LightStorage::Compressed; }
 
 Stroke strokeOf(int samples, float y0, float seed) {
     Stroke s;
@@ -139,7 +151,7 @@ Stroke strokeOf(int samples, float y0, float seed) {
 }
 
 void BM_AddStrokeAndRedisplay960(benchmark::State& state) {
-    auto r = relighter960(state.range(0) != 0);
+    auto r = relighter960(state.range(0) != 0, storageArg(state.range(1)));
     if (!r) { state.SkipWithError("no bundle"); return; }
     Painting painting(r);
     std::vector<LightSample> samples = sampleStroke(strokeOf(200, 270.0f, 0.3f));
@@ -152,10 +164,11 @@ void BM_AddStrokeAndRedisplay960(benchmark::State& state) {
     state.counters["samples"] = static_cast<double>(samples.size());
     state.counters["images_touched"] = static_cast<double>(painting.coefficients(samples).terms().size());
 }
-BENCHMARK(BM_AddStrokeAndRedisplay960)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+// Args: person-aware, raw storage (1: version 1's halves, 0: compressed).
+BENCHMARK(BM_AddStrokeAndRedisplay960)->Args({1, 0})->Args({1, 1})->Args({0, 0})->Args({0, 1})->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_FullRerender5000Samples960(benchmark::State& state) {
-    auto r = relighter960(true);
+    auto r = relighter960(true, storageArg(state.range(0)));
     if (!r) { state.SkipWithError("no bundle"); return; }
     std::vector<std::vector<LightSample>> strokes;
     std::size_t n = 0;
@@ -173,15 +186,17 @@ void BM_FullRerender5000Samples960(benchmark::State& state) {
     }
     state.counters["samples"] = static_cast<double>(n);
 }
-BENCHMARK(BM_FullRerender5000Samples960)->Unit(benchmark::kMillisecond)->Iterations(3);
+// Arg: raw storage. The first iteration of the compressed bundle decodes the images it touches.
+BENCHMARK(BM_FullRerender5000Samples960)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 /// A light painting document on the 960x540 bundle with `strokes` (JSON), as the studio hands it
 /// to its preview: the project's path and its root.
-LoadedDocument paintingOn960(const nlohmann::json& strokes) {
-    static const bool made = relighter960(true) != nullptr;  // makes the bundle, once
-    if (!made) return {};
+LoadedDocument paintingOn960(const nlohmann::json& strokes, LightStorage storage = LightStorage::Compressed) {
+    static std::map<LightStorage, bool> made;  // the bundle, made once (not timed in the events)
+    if (!made.count(storage)) made[storage] = relighter960(true, storage) != nullptr;
+    if (!made[storage]) return {};
     static const std::string project = (benchDir() / "painting.json").string();
-    nlohmann::json root = {{"capture", {{"bundle", (benchDir() / "bundle960").string()}}}, {"strokes", strokes}};
+    nlohmann::json root = {{"capture", {{"bundle", (benchDir() / storageName(storage)).string()}}}, {"strokes", strokes}};
     if (!fs::exists(project) && !saveDocument(project, "lightpaint", root).ok()) std::fprintf(stderr, "could not save\n");
     auto doc = loadDocument(project);
     if (!doc) return {};
@@ -203,6 +218,7 @@ double percentile(std::vector<double> v, double q) {
 /// stroke so far) through LightpaintPreview::update to the composed image B shows. Reports the
 /// median and 95th percentile per event (the studio's texture upload and paint come on top).
 void BM_PreviewBrushDrag960(benchmark::State& state) {
+    const LightStorage storage = storageArg(state.range(0));
     nlohmann::json strokes = nlohmann::json::array();
     for (int k = 0; k < 20; ++k) {
         nlohmann::json pts = nlohmann::json::array();
@@ -216,7 +232,7 @@ void BM_PreviewBrushDrag960(benchmark::State& state) {
         RenderOptions o;
         o.gpu = "none";
         o.quiet = true;
-        if (!preview.update(paintingOn960(strokes), o, progress).ok()) { state.SkipWithError("first update failed"); return; }
+        if (!preview.update(paintingOn960(strokes, storage), o, progress).ok()) { state.SkipWithError("first update failed"); return; }
         nlohmann::json drag = nlohmann::json::array();
         for (int e = 0; e < 120; ++e) {
             drag.push_back(pointJson(120.0f + 5.0f * e, 270.0f + 60.0f * std::sin(e / 12.0f)));
@@ -224,7 +240,7 @@ void BM_PreviewBrushDrag960(benchmark::State& state) {
             nlohmann::json all = strokes;
             all.push_back({{"kind", "polyline"}, {"points", drag}});
             const auto t0 = std::chrono::steady_clock::now();
-            auto img = preview.update(paintingOn960(all), o, progress);
+            auto img = preview.update(paintingOn960(all, storage), o, progress);
             perEvent.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
             if (!img) { state.SkipWithError("update failed"); return; }
             benchmark::DoNotOptimize(img->view().data());
@@ -234,11 +250,14 @@ void BM_PreviewBrushDrag960(benchmark::State& state) {
     state.counters["p95_ms"] = percentile(perEvent, 0.95);
     state.counters["events"] = static_cast<double>(perEvent.size());
 }
-BENCHMARK(BM_PreviewBrushDrag960)->Unit(benchmark::kMillisecond)->Iterations(3);
+// Arg: raw storage (each iteration opens the bundle anew: the compressed one decodes what the
+// first update's 20 strokes touch, then the drag's new images as it reaches them).
+BENCHMARK(BM_PreviewBrushDrag960)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 /// Moving one control point of a 20-stroke painting, through the preview (the stroke changes
 /// from its first light that moves; the rest is kept).
 void BM_PreviewMoveAControlPoint960(benchmark::State& state) {
+    const LightStorage storage = storageArg(state.range(0));
     auto strokesWith = [](float dy) {
         nlohmann::json strokes = nlohmann::json::array();
         for (int k = 0; k < 20; ++k) {
@@ -254,16 +273,112 @@ void BM_PreviewMoveAControlPoint960(benchmark::State& state) {
     RenderOptions o;
     o.gpu = "none";
     o.quiet = true;
-    if (!preview.update(paintingOn960(strokesWith(0)), o, progress).ok()) { state.SkipWithError("first update failed"); return; }
+    if (!preview.update(paintingOn960(strokesWith(0), storage), o, progress).ok()) { state.SkipWithError("first update failed"); return; }
     float dy = 0;
     for (auto _ : state) {
         dy = dy == 0 ? 12.0f : 0.0f;
-        auto img = preview.update(paintingOn960(strokesWith(dy)), o, progress);
+        auto img = preview.update(paintingOn960(strokesWith(dy), storage), o, progress);
         if (!img) { state.SkipWithError("update failed"); return; }
         benchmark::DoNotOptimize(img->view().data());
     }
 }
-BENCHMARK(BM_PreviewMoveAControlPoint960)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PreviewMoveAControlPoint960)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+/// The lighting images' storage at 1080p: a short 1080p capture (46 frames, the light moving
+/// 96 px a frame) prepared with raw halves; each image encoded as prepare does (timed), decoded
+/// (timed), and a compressed copy of the bundle made from them, so that the relit strokes can be
+/// compared (PSNR where the light reaches: the raw relit lighting above 1 % of its maximum, peak
+/// that maximum). Arg: the capture's sensor noise in 8-bit code values × 10.
+void BM_LightingStorage1080(benchmark::State& state) {
+    const float noise = static_cast<float>(state.range(0)) / 10.0f;
+    SampleCaptureParams cp = captureParams(1920, 1080, 20);
+    cp.noise = noise;
+    const std::string key = "storage1080-" + std::to_string(state.range(0));
+    const std::string video = (benchDir() / (key + ".mkv")).string();
+    const fs::path raw = benchDir() / (key + "-raw"), packed = benchDir() / (key + "-packed");
+    SilentProgress progress;
+    Status made = writeSampleCapture(cp, video);
+    if (made) made = exportCapture({video}, prepareParams(), raw, progress, LightStorage::Raw);
+    if (!made) {
+        std::fprintf(stderr, "%s\n", made.error().message.c_str());
+        state.SkipWithError("prepare failed");
+        return;
+    }
+    auto rawBundle = CaptureBundle::open(raw);
+    if (!rawBundle) { state.SkipWithError("open failed"); return; }
+    const int n = static_cast<int>((*rawBundle)->lights().size());
+    double bytes = 0, encodeMs = 0, decodeMs = 0;
+    fs::create_directories(packed / "L");
+    fs::copy_file(raw / "ambient_0.exr", packed / "ambient_0.exr");
+    for (auto _ : state) {
+        bytes = encodeMs = decodeMs = 0;
+        for (int i = 0; i < n; ++i) {
+            auto L = (*rawBundle)->light(i);
+            if (!L) { state.SkipWithError("read failed"); return; }
+            const auto t0 = std::chrono::steady_clock::now();
+            const std::vector<std::uint8_t> file = encodeLightImage(L->view);
+            const auto t1 = std::chrono::steady_clock::now();
+            auto layout = readLightLayout(file, 1920, 1080, "x");
+            Image out = Image::uninitialized({1920, 1080, 3, PixelType::Half});
+            if (!layout || !decodeLightImage(file, *layout, out.view(), "x").ok()) { state.SkipWithError("decode failed"); return; }
+            const auto t2 = std::chrono::steady_clock::now();
+            encodeMs += std::chrono::duration<double, std::milli>(t1 - t0).count();
+            decodeMs += std::chrono::duration<double, std::milli>(t2 - t1).count();
+            bytes += static_cast<double>(file.size());
+            std::FILE* f = std::fopen((packed / lightFileName(i, LightStorage::Compressed)).c_str(), "wb");
+            if (f) {
+                std::fwrite(file.data(), 1, file.size(), f);
+                std::fclose(f);
+            }
+        }
+    }
+    // The compressed copy's manifest: the raw one's, version 2, the new file names.
+    std::ifstream in(raw / "bundle.json");
+    nlohmann::json j = nlohmann::json::parse(in);
+    j["version"] = kBundleVersion;
+    for (std::size_t i = 0; i < j["lights"].size(); ++i) j["lights"][i]["file"] = lightFileName(static_cast<int>(i), LightStorage::Compressed);
+    std::ofstream(packed / "bundle.json") << j.dump();
+    auto packedBundle = CaptureBundle::open(packed);
+    if (!packedBundle) { state.SkipWithError(packedBundle.error().message.c_str()); return; }
+    std::vector<LightSample> samples;
+    for (int k = 0; k < 4; ++k) {
+        auto v = sampleStroke(strokeOf(900, 300.0f + 150.0f * k, 0.5f * k));
+        samples.insert(samples.end(), v.begin(), v.end());
+    }
+    auto relit = [&](const std::shared_ptr<CaptureBundle>& b) {
+        auto r = Relighter::create(b, RelightParams{});
+        Painting p(*r);
+        if (!p.add(samples, false).ok()) std::fprintf(stderr, "add failed\n");
+        return p.lighting().clone();
+    };
+    const Image a = relit(*rawBundle), b = relit(*packedBundle);
+    double peak = 0, se = 0, count = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            const float* r = a.row<float>(y) + 3 * x;
+            peak = std::max(peak, (r[0] + r[1] + r[2]) / 3.0);
+        }
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x) {
+            const float* r = a.row<float>(y) + 3 * x;
+            const float* t = b.row<float>(y) + 3 * x;
+            if ((r[0] + r[1] + r[2]) / 3.0 < 0.01 * peak) continue;
+            for (int c = 0; c < 3; ++c) se += (double(r[c]) - t[c]) * (double(r[c]) - t[c]);
+            count += 3;
+        }
+    const double perImage = bytes / n;
+    state.counters["noise_codes"] = noise;
+    state.counters["images"] = n;
+    state.counters["raw_MB_per_image"] = 1920.0 * 1080 * 6 / 1e6;
+    state.counters["MB_per_image"] = perImage / 1e6;
+    state.counters["bytes_per_px"] = perImage / (1920.0 * 1080);
+    state.counters["GB_per_min_30fps"] = perImage * 1800 / 1e9;
+    state.counters["encode_ms"] = encodeMs / n;
+    state.counters["decode_ms"] = decodeMs / n;
+    state.counters["psnr_lit_dB"] = 10.0 * std::log10(peak * peak / (se / count));
+    state.counters["lit_fraction"] = count / 3 / (1920.0 * 1080);
+}
+BENCHMARK(BM_LightingStorage1080)->Arg(0)->Arg(15)->Unit(benchmark::kSecond)->Iterations(1);
 
 /// Peak RSS (MiB) of preparing a 1080p capture of `seconds` at 30 fps, in a child process.
 double peakPrepareMiB(int seconds) {

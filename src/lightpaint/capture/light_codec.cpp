@@ -40,16 +40,16 @@ T get(const std::uint8_t* p) {
     return v;
 }
 
-/// The index of |v| (finite, ≥ 0, ≤ 65504): see the header.
+/// The index of |v| (finite, ≥ 0, ≤ 65504): see the header. Ties round away from zero. On the
+/// float's bits: above the floor, adding half a unit of the m-bit mantissa and shifting rounds it
+/// (a carry moves into the exponent by itself); the floor is a multiply by a power of two (exact).
 int magnitudeIndex(float a, int m, int s) {
-    const double step = std::ldexp(1.0, s);
     const int e0 = s + m;
-    if (a < std::ldexp(1.0, e0)) return static_cast<int>(std::nearbyint(a / step));
-    int ex = 0;
-    const double fr = std::frexp(static_cast<double>(a), &ex);  // a = fr · 2^ex, fr in [0.5, 1)
-    const int j = ex - 1 - e0;
-    int f = static_cast<int>(std::nearbyint((2.0 * fr - 1.0) * std::ldexp(1.0, m)));
-    return (j + 1) * (1 << m) + f;  // f == 2^m carries into the next binade by itself
+    if (a < std::ldexp(1.0f, e0)) return static_cast<int>(a * std::ldexp(1.0f, -s) + 0.5f);
+    std::uint32_t b;
+    std::memcpy(&b, &a, 4);
+    const int r = static_cast<int>((b + (1u << (22 - m))) >> (23 - m));
+    return r - ((e0 + 126) << m);
 }
 
 double indexValue(int n, int m, int s) {
@@ -67,10 +67,11 @@ int largestIndex(int m, int s) {
     return n;
 }
 
-int signedIndex(float v, int m, int s) {
+/// `top`: largestIndex(m, s), computed once by the caller.
+int signedIndex(float v, int m, int s, int top) {
     if (std::isnan(v)) return 0;
     const float a = std::min(std::fabs(v), kHalfMax);
-    const int n = std::min(magnitudeIndex(a, m, s), largestIndex(m, s));
+    const int n = std::min(magnitudeIndex(a, m, s), top);
     return v < 0 ? -n : n;
 }
 
@@ -114,7 +115,7 @@ int floorStepLog2(float sigma, const LightCodecParams& p) {
 }
 
 float quantizeLightValue(float v, int m, int s) {
-    const int n = signedIndex(v, m, s);
+    const int n = signedIndex(v, m, s, largestIndex(m, s));
     const double a = indexValue(std::abs(n), m, s);
     return static_cast<float>(n < 0 ? -a : a);
 }
@@ -124,22 +125,25 @@ std::vector<std::uint8_t> encodeLightImage(ConstImageView rgb, const LightCodecP
     const int s = std::clamp(floorStepLog2(estimateLightNoise(rgb), p), -24, -2);  // always validParams
     const int rows = std::max(1, p.bandRows);
     const int bands = (h + rows - 1) / rows;
+    const int top = largestIndex(m, s);
     std::vector<std::vector<std::uint8_t>> packed(bands);
     parallelFor(bands, [&](int b0, int b1) {
         ZSTD_CCtx* cctx = ZSTD_createCCtx();
         ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, p.zstdLevel);
         ZSTD_CCtx_setParameter(cctx, ZSTD_c_checksumFlag, 1);
         std::vector<std::uint8_t> planes;
+        std::vector<float> row(3 * static_cast<std::size_t>(w));
         for (int b = b0; b < b1; ++b) {
             const int y0 = b * rows, y1 = std::min(h, y0 + rows);
             const std::size_t n = static_cast<std::size_t>(y1 - y0) * w * 3;
             planes.assign(2 * n, 0);
             std::size_t k = 0;
             for (int y = y0; y < y1; ++y) {
+                for (int i = 0; i < 3 * w; ++i) row[i] = sample(rgb, y, i);
                 int left[3] = {0, 0, 0};
                 for (int x = 0; x < w; ++x)
                     for (int c = 0; c < 3; ++c, ++k) {
-                        const int q = signedIndex(sample(rgb, y, 3 * x + c), m, s);
+                        const int q = signedIndex(row[3 * x + c], m, s, top);
                         const int r = q - left[c];
                         left[c] = q;
                         const auto z = static_cast<std::uint16_t>(r < 0 ? -2 * r - 1 : 2 * r);

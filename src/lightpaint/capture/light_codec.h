@@ -8,7 +8,7 @@
 // Quantization (linear units of one frame's exposure, per sample, sign kept):
 //   |v| < 2^(s+m):  v̂ = round(v / 2^s) · 2^s                 (uniform, step 2^s: the noise floor)
 //   |v| ≥ 2^(s+m):  v̂ = v rounded to m mantissa bits           (relative error ≤ 2^−(m+1))
-// m = mantissa bits (6: ≤ 0.39 % relative error, under half an 8-bit code of the capture at every
+// (ties away from zero), m = mantissa bits (6: ≤ 0.39 % relative error, under half an 8-bit code of the capture at every
 // level up to white), s = the noise-floor step: the largest power of two ≤ the image's own noise
 // σ (estimated from the median absolute second difference of horizontal neighbours), clamped to
 // [2^−16, 2^−8]. Rounding to a step of σ or less adds at most σ²/12 of variance: the capture's
