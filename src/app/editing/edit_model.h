@@ -50,6 +50,9 @@ struct Geometry {
     std::vector<QPointF> points;
     double width = 0.0;
     bool arrow = false;  // a polyline drawn with an arrowhead at its last point (a motion)
+    /// Drawn as the Catmull-Rom curve through the points (core/geometry/spline.h,
+    /// sampleCatmullRom), as an engine reads a curved path; the points stay the handles.
+    bool curve = false;
     bool operator==(const Geometry&) const = default;
 };
 

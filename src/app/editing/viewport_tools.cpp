@@ -737,7 +737,9 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
     auto drawGeometry = [&](const Geometry& g, QColor c, bool selected, bool dashed) {
         if (g.points.empty()) return;
         std::vector<QPointF> s;
-        for (const QPointF& q : g.points) s.push_back(t.map(q));
+        const std::vector<QPointF> drawn =
+            g.curve && g.points.size() >= 3 ? fromGlm(sampleCatmullRom(toGlm(g.points), {.maxDeviationPx = 0.25f})) : g.points;
+        for (const QPointF& q : drawn) s.push_back(t.map(q));
         const double screenWidth = g.width * t.m11();
         // A brush stroke shows its width as a translucent band under a constant-width centre line.
         if (screenWidth > 2.0 && g.shape == Shape::Polyline) {

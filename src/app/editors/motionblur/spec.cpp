@@ -162,6 +162,7 @@ ItemKind objectKind() {
             g.shape = Shape::Polyline;
             g.arrow = true;
             g.points = pointsFromJson(m.value("path", json::array()));
+            g.curve = m.value("curve", false);
         } else if (!std::isnan(at.x())) {
             g.points = {at};
         }
