@@ -194,6 +194,14 @@ TEST(LightpaintEditor, AnImportedDrawingIsPlacedInTheFrameAndLightsIt) {
     const json rect = view->project()->root()["drawings"][0]["rect"];
     EXPECT_NEAR(rect[2].get<double>(), 90.0, 1.0);
     EXPECT_NEAR(rect[3].get<double>(), 45.0, 1.0);
+    // With Shift the corner keeps the drawing's aspect (2:1): a mostly sideways drag.
+    const QPointF corner(40 + rect[2].get<double>(), 25 + rect[3].get<double>());
+    std::vector<QPointF> sideways;
+    for (QPointF q : {corner, corner + QPointF(5, 1), corner + QPointF(10, 2)}) sideways.push_back(QPointF(test::spot(vp, q).widget));
+    test::drag(vp, sideways, Qt::ShiftModifier);
+    const json kept = view->project()->root()["drawings"][0]["rect"];
+    EXPECT_NEAR(kept[2].get<double>() / kept[3].get<double>(), 2.0, 0.02) << kept.dump();
+    EXPECT_GT(kept[2].get<double>(), rect[2].get<double>() + 5);
     test::settlePreview(view);
 }
 

@@ -370,7 +370,10 @@ void ViewportTools::move(QMouseEvent* e) {
             m_curved.push_back(int(m_points.size()) - 1);
         break;
     case Mode::MovingItems: m_moveDelta = ip - m_pressImage; break;
-    case Mode::MovingPoint: m_pointTo = ip; break;
+    case Mode::MovingPoint:
+        m_pointTo = ip;
+        m_keepAspect = e->modifiers() & Qt::ShiftModifier;
+        break;
     case Mode::RubberBand: {
         const QRectF band = QRectF(m_pressImage, ip).normalized();
         QList<ItemRef> sel = m_bandBase;
@@ -412,6 +415,7 @@ void ViewportTools::release(QMouseEvent* e) {
         break;
     case Mode::MovingPoint:
         m_pointTo = ip;
+        m_keepAspect = e->modifiers() & Qt::ShiftModifier;
         if (m_dragged) commitMove();
         m_mode = Mode::Idle;
         m_pointIndex = -1;
@@ -643,6 +647,15 @@ Geometry ViewportTools::withHandleMoved(const Geometry& g, int handle, QPointF t
     Geometry out = g;
     if (g.shape == Shape::Rect) {
         QRectF r = rectOf(g);
+        if (m_keepAspect && r.width() > 0 && r.height() > 0) {
+            // Shift: the rectangle keeps its aspect; the corner follows the larger of the two
+            // moves and the opposite corner stays.
+            const QPointF fixed = handle == 0 ? r.bottomRight() : handle == 1 ? r.bottomLeft() : handle == 2 ? r.topLeft() : r.topRight();
+            const double aspect = r.height() / r.width();
+            const QPointF d = to - fixed;
+            const double w = std::max(std::abs(d.x()), std::abs(d.y()) / aspect);
+            to = fixed + QPointF(d.x() < 0 ? -w : w, d.y() < 0 ? -w * aspect : w * aspect);
+        }
         // Each corner moves its own two edges.
         if (handle == 0 || handle == 3) r.setLeft(to.x());
         else r.setRight(to.x());

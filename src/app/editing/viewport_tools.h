@@ -166,6 +166,7 @@ private:
     ItemRef m_pointItem;                  // moving a point: which item and handle
     int m_pointIndex = -1;
     QPointF m_pointTo;
+    bool m_keepAspect = false;            // moving a rectangle's corner with Shift
     QList<ItemRef> m_bandBase;            // rubber band: the selection it adds to
     std::optional<QPointF> m_hover;       // widget point under the cursor
     std::vector<DrawnHandle> m_drawnHandles;
