@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <type_traits>
 
 #if defined(__SSE2__)
@@ -209,6 +210,56 @@ float maxFieldLength(ConstImageView field, PixelRect region) {
         for (int x = r.x0; x < r.x1; ++x) best = std::max(best, f[2 * x] * f[2 * x] + f[2 * x + 1] * f[2 * x + 1]);
     }
     return std::sqrt(best);
+}
+
+Expected<std::vector<Polyline>> fieldStreamlines(int width, int height, std::span<const FieldAnnotation> annotations,
+                                                PixelRect region, float spacingPx) {
+    constexpr float kScale = 4.0f;
+    const int w = std::max(8, static_cast<int>(width / kScale)), h = std::max(8, static_cast<int>(height / kScale));
+    std::vector<FieldAnnotation> small;
+    for (const FieldAnnotation& a : annotations) {
+        FieldAnnotation q = a;
+        q.from /= kScale;
+        q.to /= kScale;
+        q.widthPx = std::max(1.0f, a.widthPx / kScale);
+        for (glm::vec2& b : q.brush) b /= kScale;
+        q.brushWidthPx = std::max(1.0f, a.brushWidthPx / kScale);
+        small.push_back(std::move(q));
+    }
+    if (small.empty()) return std::vector<Polyline>{};
+    SilentProgress quiet;
+    auto field = diffuseMotionField(w, h, small, {}, quiet);
+    if (!field) return field.error();
+    auto direction = [&](glm::vec2 q) -> std::optional<glm::vec2> {
+        const int x = std::clamp(static_cast<int>(q.x), 0, w - 1), y = std::clamp(static_cast<int>(q.y), 0, h - 1);
+        const glm::vec2 m(field->at<float>(x, y, 0), field->at<float>(x, y, 1));
+        const float l = glm::length(m);
+        if (l < 0.25f / kScale) return std::nullopt;  // no motion there
+        return m / l;
+    };
+    if (region.empty()) region = {0, 0, width, height};
+    std::vector<Polyline> out;
+    const float step = spacingPx / kScale;
+    for (float y = region.y0 / kScale + step / 2; y < region.y1 / kScale; y += step)
+        for (float x = region.x0 / kScale + step / 2; x < region.x1 / kScale; x += step) {
+            // Half a line each way from the seed.
+            Polyline back, ahead;
+            for (int sign : {-1, 1}) {
+                Polyline& half = sign < 0 ? back : ahead;
+                glm::vec2 q(x, y);
+                for (int i = 0; i < 5; ++i) {
+                    auto d = direction(q);
+                    if (!d || q.x < 0 || q.y < 0 || q.x >= w || q.y >= h) break;
+                    q += *d * (0.8f * static_cast<float>(sign));
+                    half.push_back(q * kScale);
+                }
+            }
+            Polyline line(back.rbegin(), back.rend());
+            line.push_back(glm::vec2(x, y) * kScale);
+            line.insert(line.end(), ahead.begin(), ahead.end());
+            if (line.size() >= 3) out.push_back(std::move(line));
+        }
+    return out;
 }
 
 }  // namespace tl::motionblur

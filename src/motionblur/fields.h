@@ -25,6 +25,7 @@
 #include <glm/vec2.hpp>
 
 #include "core/error.h"
+#include "core/geometry/polyline.h"
 #include "core/geometry/raster.h"
 #include "core/image/image.h"
 #include "core/progress.h"
@@ -54,6 +55,14 @@ struct FieldBlurParams {
 /// same size and channels, distinct; field: Float 2 channels, same size.
 void integrateField(ConstImageView src, ConstImageView field, const FieldBlurParams& params, ImageView dst,
                     PixelRect region = {});
+
+/// The field of `annotations` on a width × height photo as streamlines for a person to read
+/// (the studio's overlay): diffused at a quarter of the size (only directions are drawn), one
+/// line seeded every `spacingPx` inside `region` (empty: the whole photo), traced a few steps
+/// each way re-reading the direction, in photo pixels, ending where the motion goes. Lines
+/// shorter than three points (no motion there) are left out. Errors: none but cancellation.
+Expected<std::vector<Polyline>> fieldStreamlines(int width, int height, std::span<const FieldAnnotation> annotations,
+                                                PixelRect region = {}, float spacingPx = 24.0f);
 
 /// Largest |M| over the field (px).
 float maxFieldLength(ConstImageView field, PixelRect region = {});

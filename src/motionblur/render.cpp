@@ -267,13 +267,8 @@ CacheKey labelsCacheKey(const MotionBlurDocument& d, const LoadedDocument& doc) 
     return key;
 }
 
-Expected<Scene> sceneFromLabels(const MotionBlurDocument& d, Image labels, const JsonLocation& at) {
-    Scene s;
-    s.width = labels.width();
-    s.height = labels.height();
-    s.labels = std::move(labels);
-    Components comps = layerComponents(s.labels.view());
-
+Expected<std::vector<int>> componentOwners(const MotionBlurDocument& d, const Components& comps, const JsonLocation& at,
+                                           bool strict) {
     // Claim components: first the objects picked by a point, then whole-layer objects.
     const int nc = static_cast<int>(comps.list.size());
     std::vector<int> owner(nc, -1);  // index into d.objects
@@ -281,6 +276,7 @@ Expected<Scene> sceneFromLabels(const MotionBlurDocument& d, Image labels, const
         const ObjectSpec& o = d.objects[i];
         if (o.at.empty()) continue;
         int c = componentAt(comps, o.layer, toPoint(o.at));
+        if (!strict && (c < 0 || owner[c] >= 0)) continue;
         JsonLocation oat = at.child("objects").child(i).child("at");
         if (c < 0) {
             char where[64];
@@ -308,6 +304,21 @@ Expected<Scene> sceneFromLabels(const MotionBlurDocument& d, Image labels, const
             if (q.x >= r.x0 - 8 && q.x < r.x1 + 8 && q.y >= r.y0 - 8 && q.y < r.y1 + 8) owner[c] = owner[b];
         }
     }
+    return owner;
+}
+
+std::vector<FieldAnnotation> fieldAnnotations(const Motion& m) { return annotationsOf(m); }
+
+Expected<Scene> sceneFromLabels(const MotionBlurDocument& d, Image labels, const JsonLocation& at) {
+    Scene s;
+    s.width = labels.width();
+    s.height = labels.height();
+    s.labels = std::move(labels);
+    Components comps = layerComponents(s.labels.view());
+    const int nc = static_cast<int>(comps.list.size());
+    auto owners = componentOwners(d, comps, at, true);
+    if (!owners) return owners.error();
+    const std::vector<int>& owner = *owners;
 
     // Objects back to front: background, then by layer (document order inside a layer), with
     // `order` permuting the named objects among their slots.

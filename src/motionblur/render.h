@@ -19,6 +19,7 @@
 #include "core/document/mode_registry.h"
 #include "motionblur/composite.h"
 #include "motionblur/document.h"
+#include "motionblur/fields.h"
 #include "motionblur/segmentation.h"
 
 namespace tl::motionblur {
@@ -48,6 +49,18 @@ Expected<Scene> buildScene(const MotionBlurDocument& d, ConstImageView photo, st
 Expected<Image> documentLabels(const MotionBlurDocument& d, ConstImageView photo, std::array<Image, 4> masks,
                                const JsonLocation& at, Progress& progress);
 Expected<Scene> sceneFromLabels(const MotionBlurDocument& d, Image labels, const JsonLocation& at);
+
+/// Which document object owns each component of `comps` (index into d.objects, −1: none; a
+/// component no object owns is a static object of its layer): the objects picked by a point,
+/// then whole-layer objects, then components below min_object_px join the object whose picked
+/// component's box (+8 px) holds their centre. `strict`: an object whose point is on no component
+/// of its layer, or on one another object picked, is an error naming `at`; otherwise it picks
+/// nothing (the studio's overlay, while a selection is being segmented again).
+Expected<std::vector<int>> componentOwners(const MotionBlurDocument& d, const Components& comps, const JsonLocation& at,
+                                           bool strict = true);
+
+/// The annotations of a field motion, as the render diffuses them (fields.h).
+std::vector<FieldAnnotation> fieldAnnotations(const Motion& m);
 
 /// The cache key of a document's label image: the photo's and the masks' identities and every
 /// field the segmentation reads (rect, scribbles, masks, segmentation, edge_grow_px).

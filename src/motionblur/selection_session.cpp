@@ -1,6 +1,8 @@
 #include "motionblur/selection_session.h"
 
 #include <mutex>
+
+#include "motionblur/render.h"
 #include <vector>
 
 namespace tl::motionblur {
@@ -94,8 +96,12 @@ int componentCount(const SelectionSnapshot& s) { return s.components ? static_ca
 
 const Component& componentInfo(const SelectionSnapshot& s, int c) { return s.components->list.at(static_cast<std::size_t>(c)); }
 
-int pickedComponent(const SelectionSnapshot& s, int layer, glm::vec2 at) {
-    return s.components ? componentAt(*s.components, layer, at) : -1;
+std::vector<int> snapshotOwners(const LoadedDocument& doc, const SelectionSnapshot& s) {
+    if (!s.components) return {};
+    auto d = readMotionBlurDocument(doc);
+    if (!d) return {};
+    auto owners = componentOwners(*d, *s.components, doc.at(), false);
+    return owners ? *owners : std::vector<int>{};
 }
 
 void addSelectionListener(std::function<void()> listener) {

@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/document/document.h"
 #include "motionblur/segmentation.h"
 
 namespace tl::motionblur {
@@ -40,8 +41,11 @@ std::optional<SelectionSnapshot> lastSelection();
 int componentUnder(const SelectionSnapshot& s, int x, int y);
 int componentCount(const SelectionSnapshot& s);
 const Component& componentInfo(const SelectionSnapshot& s, int c);
-/// The component an object of `layer` with the point `at` picks (componentAt's rule); −1: none.
-int pickedComponent(const SelectionSnapshot& s, int layer, glm::vec2 at);
+
+/// The document object owning each of the snapshot's components (componentOwners, not
+/// strict: an object whose point is on none picks nothing); empty for a document that does not
+/// read.
+std::vector<int> snapshotOwners(const LoadedDocument& doc, const SelectionSnapshot& s);
 
 /// Called (on the thread that kept the labels) after each keepSelection.
 void addSelectionListener(std::function<void()> listener);

@@ -159,3 +159,25 @@ TEST(MotionField, SpinAnnotationsBlurAlongCircles) {
 }
 
 }  // namespace tl::motionblur
+
+namespace tl::motionblur {
+
+TEST(MotionField, StreamlinesFollowTheDiffusedDirectionInsideTheirRegion) {
+    // One segment pointing right and down at 45°: every streamline runs that way (the field is
+    // constant), seeded every 24 px inside the region only.
+    FieldAnnotation a;
+    a.from = {100, 100};
+    a.to = {130, 130};
+    auto lines = fieldStreamlines(320, 240, std::vector<FieldAnnotation>{a}, PixelRect{0, 0, 160, 120});
+    ASSERT_TRUE(lines.ok());
+    ASSERT_EQ(lines->size(), 5u * 7u);  // 160 / 24 by 120 / 24 seeds, rounded up
+    for (const Polyline& l : *lines) {
+        ASSERT_GE(l.size(), 3u);
+        const glm::vec2 d = l.back() - l.front();
+        EXPECT_NEAR(std::atan2(d.y, d.x), std::numbers::pi / 4, 0.05);
+        EXPECT_LT(l[l.size() / 2].x, 160.0f + 12.0f);
+    }
+    EXPECT_TRUE(fieldStreamlines(320, 240, {}).value().empty()) << "no annotation, no field";
+}
+
+}  // namespace tl::motionblur

@@ -22,7 +22,6 @@
 #include "app/editing/edit_model.h"
 #include "app/editors/editors.h"
 #include "core/io/image_io.h"
-#include "core/progress.h"
 #include "motionblur/document.h"
 #include "motionblur/fields.h"
 #include "motionblur/render.h"
@@ -67,33 +66,15 @@ struct Target {
     int layer = 0;    // 0: the background
 };
 
-/// The document object that picks component `c` of the snapshot (by its point, or a whole-layer
-/// object of its layer when no point picks it); −1 if none.
-int objectPicking(const json& root, const motionblur::SelectionSnapshot& s, int c) {
-    const json objects = root.value("objects", json::array());
-    if (!objects.is_array()) return -1;
-    const int layer = motionblur::componentInfo(s, c).layer;
-    int wholeLayer = -1;
-    for (std::size_t i = 0; i < objects.size(); ++i) {
-        const json& o = objects[i];
-        if (!o.is_object()) continue;
-        const int l = o.value("layer", 1);
-        if (!o.contains("at") || o["at"].is_null()) {
-            if (l == layer && wholeLayer < 0) wholeLayer = int(i);
-            continue;
-        }
-        const QPointF at = pointOf(o["at"], QPointF(-1e9, -1e9));
-        if (motionblur::pickedComponent(s, l, glm::vec2(float(at.x()), float(at.y()))) == c) return int(i);
-    }
-    return wholeLayer;
-}
+/// The object owning component `c` (motionblur::snapshotOwners, the render's own rule), or −1.
+int ownerOf(const std::vector<int>& owners, int c) { return c >= 0 && c < int(owners.size()) ? owners[std::size_t(c)] : -1; }
 
-Target targetAt(const json& root, QPointF p) {
+Target targetAt(const LoadedDocument& doc, QPointF p) {
     const auto s = motionblur::lastSelection();
     if (!s) return {};
     const int c = motionblur::componentUnder(*s, int(std::floor(p.x())), int(std::floor(p.y())));
     if (c < 0) return {};
-    return {objectPicking(root, *s, c), motionblur::componentInfo(*s, c).layer};
+    return {ownerOf(motionblur::snapshotOwners(doc, *s), c), motionblur::componentInfo(*s, c).layer};
 }
 
 /// An id no object has yet: "object1", "object2"...
@@ -108,9 +89,10 @@ std::string newObjectId(const json& objects) {
 
 /// Set the motion of what lies under `from`: the object there, a new object picking the
 /// component there, or the background.
-DocumentEdit motionEdit(const json& root, QPointF from, const std::function<json(const json& old)>& motion,
+DocumentEdit motionEdit(const LoadedDocument& doc, QPointF from, const std::function<json(const json& old)>& motion,
                         const QString& what) {
-    const Target t = targetAt(root, from);
+    const json& root = doc.root;
+    const Target t = targetAt(doc, from);
     if (t.layer == 0) {
         json bg = root.value("background", json::object());
         if (!bg.is_object()) bg = json::object();
@@ -264,10 +246,11 @@ void drawSelection(QPainter& p, const QTransform& t, const LoadedDocument& doc) 
     f.setBold(true);
     p.setFont(f);
     const int minArea = doc.root.value("min_object_px", 16);
+    const std::vector<int> owners = motionblur::snapshotOwners(doc, *s);
     for (int c = 0; c < motionblur::componentCount(*s); ++c) {
         const motionblur::Component& info = motionblur::componentInfo(*s, c);
         if (info.area < minArea) continue;
-        const int o = objectPicking(doc.root, *s, c);
+        const int o = ownerOf(owners, c);
         const json objects = doc.root.value("objects", json::array());
         const QString name = o >= 0 ? QString::fromStdString(objects[std::size_t(o)].value("id", ""))
                                     : QString("layer %1").arg(info.layer);
@@ -280,86 +263,31 @@ void drawSelection(QPainter& p, const QTransform& t, const LoadedDocument& doc) 
     }
 }
 
-/// A field motion's direction field as streamlines: the segments diffused as the render does
-/// (fields.h), at a quarter of the photo's size (only directions are drawn), kept per motion.
-struct Streamlines {
-    std::string key;
-    std::vector<QPolygonF> lines;  // image pixels
-};
-
-std::vector<QPolygonF> streamlinesOf(const json& motion, int width, int height, QRectF region) {
-    constexpr int kScale = 4;
-    const int w = std::max(8, width / kScale), h = std::max(8, height / kScale);
-    std::vector<motionblur::FieldAnnotation> annotations;
-    for (const json& sg : motion.value("segments", json::array())) {
-        if (!sg.is_object()) continue;
-        motionblur::FieldAnnotation a;
-        const QPointF from = pointOf(sg.value("from", json())) / kScale, to = pointOf(sg.value("to", json())) / kScale;
-        a.from = {float(from.x()), float(from.y())};
-        a.to = {float(to.x()), float(to.y())};
-        a.widthPx = std::max(1.0f, sg.value("width_px", 3.0f) / kScale);
-        for (const QPointF& q : pointsFromJson(sg.value("brush", json::array()))) a.brush.push_back({float(q.x() / kScale), float(q.y() / kScale)});
-        a.brushWidthPx = std::max(1.0f, sg.value("brush_width_px", 24.0f) / kScale);
-        annotations.push_back(std::move(a));
-    }
-    if (annotations.empty()) return {};
-    SilentProgress progress;
-    auto field = motionblur::diffuseMotionField(w, h, annotations, {}, progress);
-    if (!field) return {};
-    auto direction = [&](QPointF q) -> std::optional<QPointF> {
-        const int x = std::clamp(int(q.x()), 0, w - 1), y = std::clamp(int(q.y()), 0, h - 1);
-        const QPointF m(field->at<float>(x, y, 0), field->at<float>(x, y, 1));
-        const double l = std::hypot(m.x(), m.y());
-        if (l < 0.25 / kScale) return std::nullopt;  // no motion there
-        return m / l;
-    };
-    std::vector<QPolygonF> out;
-    const double step = 24.0 / kScale;  // a line every 24 photo pixels
-    for (double y = region.top() / kScale + step / 2; y < region.bottom() / kScale; y += step)
-        for (double x = region.left() / kScale + step / 2; x < region.right() / kScale; x += step) {
-            // Half a line each way from the seed, re-reading the direction at every step.
-            QPolygonF line;
-            for (int sign : {-1, 1}) {
-                QPolygonF half;
-                QPointF q(x, y);
-                for (int i = 0; i < 5; ++i) {
-                    auto d = direction(q);
-                    if (!d || q.x() < 0 || q.y() < 0 || q.x() >= w || q.y() >= h) break;
-                    q += *d * (0.8 * sign);
-                    half << q * kScale;
-                }
-                if (sign < 0) {
-                    std::reverse(half.begin(), half.end());
-                    line = half;
-                    line << QPointF(x, y) * kScale;
-                } else {
-                    line += half;
-                }
-            }
-            if (line.size() >= 3) out.push_back(line);
-        }
-    return out;
-}
-
-/// Every field motion's streamlines: the background's over the photo, an object's over its
-/// component's box; the arrowhead at the end of each line gives the direction.
+/// Every field motion's streamlines (motionblur::fieldStreamlines): the background's over the
+/// photo, an object's over its component's box; the arrowhead at the end of each line gives the
+/// direction. Kept per motion and region: they are diffused once, not at every repaint.
 void drawDirectionFields(QPainter& p, const QTransform& t, const LoadedDocument& doc) {
     const auto s = motionblur::lastSelection();
     if (!s || !s->labels || s->labels->empty()) return;
+    auto d = motionblur::readMotionBlurDocument(doc);
+    if (!d) return;
     const int w = s->labels->width(), h = s->labels->height();
-    static std::map<std::string, std::vector<QPolygonF>> cache;  // by motion and region
-    auto draw = [&](const json& motion, QRectF region) {
-        if (!motion.is_object() || motion.value("type", "") != "field") return;
-        const std::string key = motion.dump() + QString("%1 %2 %3 %4 %5 %6").arg(w).arg(h).arg(region.x()).arg(region.y())
-                                                      .arg(region.width()).arg(region.height()).toStdString();
+    static std::map<std::string, std::vector<Polyline>> cache;  // by motion and region
+    auto draw = [&](const motionblur::Motion& motion, PixelRect region) {
+        if (motion.type != motionblur::MotionType::Field) return;
+        const std::string key = writeFields(motion).dump() + " " + std::to_string(w) + "x" + std::to_string(h) + " " +
+                                std::to_string(region.x0) + "," + std::to_string(region.y0) + "," + std::to_string(region.x1) +
+                                "," + std::to_string(region.y1);
         auto it = cache.find(key);
         if (it == cache.end()) {
             if (cache.size() > 64) cache.clear();
-            it = cache.emplace(key, streamlinesOf(motion, w, h, region)).first;
+            auto lines = motionblur::fieldStreamlines(w, h, motionblur::fieldAnnotations(motion), region);
+            it = cache.emplace(key, lines ? std::move(*lines) : std::vector<Polyline>{}).first;
         }
         p.setRenderHint(QPainter::Antialiasing);
-        for (const QPolygonF& line : it->second) {
-            const QPolygonF on = t.map(line);
+        for (const Polyline& line : it->second) {
+            QPolygonF on;
+            for (const glm::vec2& q : line) on << t.map(QPointF(q.x, q.y));
             p.setPen(QPen(QColor(0, 0, 0, 90), 3.0));
             p.drawPolyline(on);
             p.setPen(QPen(QColor(230, 255, 250, 200), 1.2));
@@ -373,21 +301,16 @@ void drawDirectionFields(QPainter& p, const QTransform& t, const LoadedDocument&
             }
         }
     };
-    const json bg = doc.root.value("background", json::object());
-    if (bg.is_object()) draw(bg.value("motion", json()), QRectF(0, 0, w, h));
-    const json objects = doc.root.value("objects", json::array());
-    if (!objects.is_array()) return;
-    for (std::size_t i = 0; i < objects.size(); ++i) {
-        const json& o = objects[i];
-        if (!o.is_object()) continue;
-        QRectF region(0, 0, w, h);
+    draw(d->background.motion, {0, 0, w, h});
+    const std::vector<int> owners = motionblur::snapshotOwners(doc, *s);
+    for (std::size_t i = 0; i < d->objects.size(); ++i) {
+        PixelRect region{0, 0, w, h};
         for (int c = 0; c < motionblur::componentCount(*s); ++c)
-            if (objectPicking(doc.root, *s, c) == int(i)) {
-                const PixelRect b = motionblur::componentInfo(*s, c).bounds;
-                region = QRectF(b.x0, b.y0, b.x1 - b.x0, b.y1 - b.y0);
+            if (ownerOf(owners, c) == int(i)) {
+                region = motionblur::componentInfo(*s, c).bounds;
                 break;
             }
-        draw(o.value("motion", json()), region);
+        draw(d->objects[i].motion, region);
     }
 }
 
@@ -404,8 +327,7 @@ std::vector<DerivedGroup> layerRows(const LoadedDocument& doc) {
     auto objectName = [&](int o) { return QString::fromStdString(objects[std::size_t(o)].value("id", "")); };
     const int minArea = doc.root.value("min_object_px", 16);
     const int n = motionblur::componentCount(*s);
-    std::vector<int> owner(std::size_t(n), -1);
-    for (int c = 0; c < n; ++c) owner[std::size_t(c)] = objectPicking(doc.root, *s, c);
+    const std::vector<int> owners = motionblur::snapshotOwners(doc, *s);  // small pieces joined as the render does
     g.rows.push_back({"Background", labelColour(0), "Every pixel no layer holds", std::nullopt, 0});
     for (int layer = 1; layer <= 4; ++layer) {
         std::vector<DerivedRow> rows;
@@ -414,22 +336,15 @@ std::vector<DerivedGroup> layerRows(const LoadedDocument& doc) {
             const motionblur::Component& info = motionblur::componentInfo(*s, c);
             if (info.layer != layer) continue;
             if (info.area >= minArea) {
-                const int o = owner[std::size_t(c)];
+                const int o = ownerOf(owners, c);
                 const QString tip = QString("%1 px, box %2,%3 – %4,%5").arg(info.area).arg(info.bounds.x0).arg(info.bounds.y0)
                                         .arg(info.bounds.x1).arg(info.bounds.y1);
                 rows.push_back({o >= 0 ? objectName(o) : QString("component %1 (static)").arg(c + 1), labelColour(layer), tip,
                                 o >= 0 ? std::optional<ItemRef>(ItemRef{"object", o, -1}) : std::nullopt, 1});
                 continue;
             }
-            QString into;
-            for (int p = 0; p < n && into.isEmpty(); ++p) {
-                const motionblur::Component& big = motionblur::componentInfo(*s, p);
-                if (p == c || owner[std::size_t(p)] < 0 || big.area < minArea) continue;
-                if (info.centre.x >= big.bounds.x0 - 8 && info.centre.x <= big.bounds.x1 + 8 && info.centre.y >= big.bounds.y0 - 8 &&
-                    info.centre.y <= big.bounds.y1 + 8)
-                    into = objectName(owner[std::size_t(p)]);
-            }
-            ++joined[into];
+            const int o = ownerOf(owners, c);
+            ++joined[o >= 0 ? objectName(o) : QString()];
         }
         if (rows.empty() && joined.empty()) continue;
         g.rows.push_back({QString("Layer %1").arg(layer), labelColour(layer), "", std::nullopt, 0});
@@ -514,7 +429,7 @@ void registerMotionBlurEditor() {
     vector.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
         const QPointF v = g.points.back() - g.points.front();
         const std::string anchor = g.options.value("anchor", "middle");
-        return motionEdit(doc.root, g.points.front(), [&](const json&) {
+        return motionEdit(doc, g.points.front(), [&](const json&) {
             return json{{"type", "vector"}, {"vector", pointJson(v)}, {"anchor", anchor}};
         }, "Motion vector");
     };
@@ -527,7 +442,7 @@ void registerMotionBlurEditor() {
         const std::vector<QPointF>& pts = g.controlPoints.empty() ? g.points : g.controlPoints;
         const bool curve = g.options.value("curve", false) || !g.curved.empty();
         const std::string anchor = g.options.value("anchor", "middle");
-        return motionEdit(doc.root, pts.front(), [&](const json&) {
+        return motionEdit(doc, pts.front(), [&](const json&) {
             return json{{"type", "path"}, {"path", pointsToJson(pts)}, {"curve", curve}, {"anchor", anchor}};
         }, "Motion path");
     };
@@ -540,7 +455,7 @@ void registerMotionBlurEditor() {
     field.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
         const json segment = {{"from", pointJson(g.points.front())}, {"to", pointJson(g.points.back())},
                               {"width_px", g.options.value("width_px", 3.0)}};
-        return motionEdit(doc.root, g.points.front(), [&](const json& old) {
+        return motionEdit(doc, g.points.front(), [&](const json& old) {
             // Another segment of the same field, or a field replacing another kind of motion.
             json m = old.is_object() && old.value("type", "") == "field" ? old : json{{"type", "field"}, {"segments", json::array()}};
             if (!m["segments"].is_array()) m["segments"] = json::array();
@@ -555,7 +470,7 @@ void registerMotionBlurEditor() {
     area.title = "Direction area";
     area.key = 'U';
     area.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
-        const Target t = targetAt(doc.root, g.points.front());
+        const Target t = targetAt(doc, g.points.front());
         const std::string pointer = t.layer == 0 ? "/background/motion" : t.object >= 0 ? "/objects/" + std::to_string(t.object) + "/motion" : "";
         const json motion = pointer.empty() ? json() : doc.root.value(json::json_pointer(pointer), json());
         if (!motion.is_object() || motion.value("type", "") != "field" || !motion.value("segments", json()).is_array() ||
@@ -605,7 +520,7 @@ void registerMotionBlurEditor() {
 
     // A click on an object's segmented region selects it.
     spec.pick = [](const LoadedDocument& doc, QPointF at) -> std::optional<ItemRef> {
-        const Target t = targetAt(doc.root, at);
+        const Target t = targetAt(doc, at);
         if (t.object < 0) return std::nullopt;
         return ItemRef{"object", t.object, -1};
     };
