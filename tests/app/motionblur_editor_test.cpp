@@ -62,6 +62,12 @@ std::vector<DemoProject> streetDemo(const test::ScratchDir& dir) {
     return demos ? *demos : std::vector<DemoProject>{};
 }
 
+/// The demo's objects project (the car and the ball on the street), made in `dir`; "" if not.
+std::string streetProject(const test::ScratchDir& dir) {
+    const auto demos = streetDemo(dir);
+    return demos.empty() ? std::string() : demos.front().project;
+}
+
 ProjectView* open(test::Studio& studio, const std::string& project) {
     ProjectView* view = studio.window->openFile(QString::fromStdString(project));
     EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
@@ -238,9 +244,8 @@ TEST(MotionBlurEditor, ABoxAndTwoScribblesSelectAsTheCommandLineDoesIncrementall
 TEST(MotionBlurEditor, AVectorDraggedFromTheCarIsItsMotionAndThePreviewIsTheRender) {
     SKIP_WITHOUT_DISPLAY();
     test::ScratchDir dir;
-    const auto demos = streetDemo(dir);
-    ASSERT_FALSE(demos.empty());
-    const std::string project = demos.front().project;
+    const std::string project = streetProject(dir);
+    ASSERT_FALSE(project.empty());
     test::Studio studio;
     ProjectView* view = open(studio, project);
     ASSERT_NE(view, nullptr);
@@ -306,9 +311,8 @@ TEST(MotionBlurEditor, AVectorDraggedFromTheCarIsItsMotionAndThePreviewIsTheRend
 TEST(MotionBlurEditor, ReorderingTwoObjectsInTheOutlinerSwapsWhoCoversWhom) {
     SKIP_WITHOUT_DISPLAY();
     test::ScratchDir dir;
-    const auto demos = streetDemo(dir);
-    ASSERT_FALSE(demos.empty());
-    const std::string project = demos.front().project;
+    const std::string project = streetProject(dir);
+    ASSERT_FALSE(project.empty());
     test::Studio studio;
     ProjectView* view = open(studio, project);
     ASSERT_NE(view, nullptr);
@@ -367,10 +371,10 @@ TEST(MotionBlurEditor, ReorderingTwoObjectsInTheOutlinerSwapsWhoCoversWhom) {
 TEST(MotionBlurEditor, APathAndDirectionSegmentsAreDrawnFromTheirObjects) {
     SKIP_WITHOUT_DISPLAY();
     test::ScratchDir dir;
-    const auto demos = streetDemo(dir);
-    ASSERT_FALSE(demos.empty());
+    const std::string project = streetProject(dir);
+    ASSERT_FALSE(project.empty());
     test::Studio studio;
-    ProjectView* view = open(studio, demos.front().project);
+    ProjectView* view = open(studio, project);
     ASSERT_NE(view, nullptr);
     Viewport* vp = view->viewport();
 
@@ -446,9 +450,8 @@ namespace tl {
 TEST(MotionBlurEditor, AnImportedMaskTakesOverItsLayerAndAWrongSizeIsRefused) {
     SKIP_WITHOUT_DISPLAY();
     test::ScratchDir dir;
-    const auto demos = streetDemo(dir);
-    ASSERT_FALSE(demos.empty());
-    const std::string project = demos.front().project;
+    const std::string project = streetProject(dir);
+    ASSERT_FALSE(project.empty());
     test::Studio studio;
     ProjectView* view = open(studio, project);
     ASSERT_NE(view, nullptr);
