@@ -503,3 +503,53 @@ TEST(MotionBlurEditor, AnImportedMaskTakesOverItsLayerAndAWrongSizeIsRefused) {
 }
 
 }  // namespace tl
+
+namespace tl {
+
+TEST(MotionBlurEditor, TheHdrAndMirrorAxisToolsDrawWhatTheEngineReads) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const std::string project = streetProject(dir);
+    ASSERT_FALSE(project.empty());
+    test::Studio studio;
+    ProjectView* view = open(studio, project);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+    const std::size_t regions = view->project()->root()["hdr"].size();
+    const QImage before = vp->grab().toImage();
+
+    // G: an HDR region over the sky, exactly the dragged rectangle.
+    QTest::keyClick(vp, Qt::Key_G);
+    ASSERT_TRUE(view->findChild<QAction*>("tool-hdr")->isChecked());
+    const test::Spot a = test::spot(vp, {40, 40}), b = test::spot(vp, {100, 80});
+    test::drag(vp, {QPointF(a.widget), QPointF((a.widget + b.widget) / 2), QPointF(b.widget)});
+    const json hdr = view->project()->root()["hdr"];
+    ASSERT_EQ(hdr.size(), regions + 1);
+    EXPECT_NEAR(hdr.back()["rect"][0].get<double>(), a.image.x(), 1e-3);
+    EXPECT_NEAR(hdr.back()["rect"][3].get<double>(), b.image.y(), 1e-3);
+
+    // X: the mirror axis, from and to where the drag began and ended.
+    QTest::keyClick(vp, Qt::Key_X);
+    ASSERT_TRUE(view->findChild<QAction*>("tool-mirror")->isChecked());
+    const test::Spot top = test::spot(vp, {500, 20}), bottom = test::spot(vp, {500, 340});
+    test::drag(vp, {QPointF(top.widget), QPointF((top.widget + bottom.widget) / 2), QPointF(bottom.widget)});
+    const json mirror = view->project()->root()["mirror"];
+    ASSERT_TRUE(mirror.is_object());
+    EXPECT_NEAR(pointOf(mirror["from"]).y(), top.image.y(), 1e-3);
+    EXPECT_NEAR(pointOf(mirror["to"]).y(), bottom.image.y(), 1e-3);
+
+    // Both are drawn on the viewer: pixels along the axis and the region's edge changed.
+    test::settlePreview(view);
+    const QImage after = vp->grab().toImage();
+    int onAxis = 0, onEdge = 0;
+    for (int y = top.widget.y() + 5; y < bottom.widget.y() - 5; ++y)
+        onAxis += after.pixel(top.widget.x(), y) != before.pixel(top.widget.x(), y);
+    for (int x = a.widget.x() + 3; x < b.widget.x() - 3; ++x) onEdge += after.pixel(x, a.widget.y()) != before.pixel(x, a.widget.y());
+    EXPECT_GT(onAxis, (bottom.widget.y() - top.widget.y()) / 2);
+    EXPECT_GT(onEdge, (b.widget.x() - a.widget.x()) / 2);
+    // And the preview is still the saved project's render.
+    ASSERT_TRUE(studio.window->save(view));
+    EXPECT_LE(meanDifference(vp->image(Viewport::B)->view(), renderOf(project, dir.file("cli.exr")).view()), 1e-4);
+}
+
+}  // namespace tl
