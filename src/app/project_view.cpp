@@ -100,6 +100,18 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
         if (const editing::EditorSpec* spec = m_session->spec()) {
             // The document's values in stops and the mode's overlay layers, at the row's end.
             for (const editing::StopsField& f : spec->stopsFields) addStopsField(row, f);
+            if (spec->outputTimeline) {
+                // The timeline walks the output's frames (each at its input frame), or the input's.
+                auto* a = new QAction("Output frames", this);
+                a->setObjectName("timeline-output");
+                a->setCheckable(true);
+                a->setChecked(m_timelineShowsOutput);
+                a->setToolTip("The timeline shows the output's frames; off: the input's frames, and the render at each");
+                connect(a, &QAction::toggled, this, [this](bool on) { setTimelineShowsOutput(on); });
+                auto* button = new QToolButton;
+                button->setDefaultAction(a);
+                row->addWidget(button);
+            }
             for (const editing::OverlayLayer& o : spec->overlays) {
                 auto* a = new QAction(o.label, this);
                 a->setObjectName("overlay-" + o.id);
@@ -187,7 +199,7 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     connect(m_viewport, &Viewport::readoutChanged, this, [this](const QString& t) { m_readout->setText(t.isEmpty() ? " " : t); });
     connect(m_viewport, &Viewport::zoomChanged, zoomLabel, [zoomLabel](double z) { zoomLabel->setText(QString("%1%").arg(z * 100, 0, 'f', z < 0.1 ? 1 : 0)); });
     connect(m_timeline, &Timeline::frameChanged, this, &ProjectView::showFrame);
-    connect(m_timeline, &Timeline::frameChanged, m_session, [this](int f) { m_session->setFrame(f); });
+    connect(m_timeline, &Timeline::frameChanged, m_session, [this](int f) { m_session->setFrame(m_session->itemTimeOf(f)); });
     // Scrubbing renders the frame asked for; the newest request wins (a stale one is cancelled).
     connect(m_timeline, &Timeline::frameChanged, this, [this] {
         if (canRender() && previewsTimelineFrame()) schedulePreview();
@@ -434,8 +446,15 @@ void ProjectView::openInput() {
     showFrame(m_timeline->frame());
 }
 
-void ProjectView::showFrame(int frame) {
+void ProjectView::showFrame(int timelineFrame) {
     if (!m_source) return;
+    // The input frame at the timeline's frame (an output timeline shows each output frame's).
+    int frame = timelineFrame;
+    if (const editing::OutputTimeline* ot = outputTimeline()) {
+        const double t = m_session->itemTimeOf(timelineFrame);
+        frame = ot->inputFrameOf ? ot->inputFrameOf(m_project->root(), t) : int(std::lround(t));
+        frame = std::clamp(frame, 0, std::max(0, m_inputClip.first - 1));
+    }
     if (m_reader) return m_reader->request(frame, m_timeline->playSpeed());
     const ColorSpace cs = m_project->inputColorSpace();
     auto f = linearFrame(*m_source, frame, cs, PixelType::Float);
@@ -460,10 +479,63 @@ void ProjectView::fitTimelineToOutput() {
     std::pair<int, double> clip = m_inputClip;
     if (spec && spec->outputClip)
         if (auto own = spec->outputClip(m_project->root())) clip = *own;
+    if (const editing::OutputTimeline* ot = outputTimeline()) {
+        const nlohmann::json& root = m_project->root();
+        if (m_timelineShowsOutput) {
+            clip = ot->clip(root, m_inputClip.first, m_inputClip.second);
+            clip.first = std::max(1, clip.first);
+        }
+        setTimeMap(clip.first);
+    }
     if (clip == m_timelineClip) return;
     m_timelineClip = clip;
     m_timeline->setClip(clip.first, clip.second);
     m_timeline->setVisible(m_page.video || clip.first > 1);
+}
+
+const editing::OutputTimeline* ProjectView::outputTimeline() const {
+    const editing::EditorSpec* spec = m_session ? m_session->spec() : nullptr;
+    return spec && spec->outputTimeline ? &*spec->outputTimeline : nullptr;
+}
+
+void ProjectView::setTimeMap(int timelineFrames) {
+    const editing::OutputTimeline* ot = outputTimeline();
+    // The items' time of a timeline frame (fractional frames between two output frames' times),
+    // read from the document as it is now; and back, by bisection (the map increases).
+    auto itemTime = [this, ot](double f) {
+        const nlohmann::json& root = m_project->root();
+        auto at = [&](int i) {
+            if (m_timelineShowsOutput) return ot->itemTime(root, i);
+            return ot->itemTimeOfInput ? ot->itemTimeOfInput(root, i) : double(i);
+        };
+        const int i = int(std::floor(f));
+        const double a = at(i);
+        return f == i ? a : a + (f - i) * (at(i + 1) - a);
+    };
+    auto timelineFrame = [itemTime, timelineFrames](double t) {
+        double lo = -1, hi = std::max(1, timelineFrames);
+        if (itemTime(lo) >= t) return lo;
+        if (itemTime(hi) <= t) return hi;
+        for (int k = 0; k < 40; ++k) {
+            const double mid = (lo + hi) / 2;
+            (itemTime(mid) < t ? lo : hi) = mid;
+        }
+        return (lo + hi) / 2;
+    };
+    m_session->setTimeMap(itemTime, timelineFrame);
+    m_session->setFrame(itemTime(m_timeline->frame()));
+}
+
+void ProjectView::setTimelineShowsOutput(bool on) {
+    if (on == m_timelineShowsOutput) return;
+    // The same moment stays on screen: the frame nearest the items' time now.
+    const double t = m_session->frame();
+    m_timelineShowsOutput = on;
+    m_timelineClip = {-1, 0.0};
+    fitTimelineToOutput();
+    m_timeline->setFrame(int(std::lround(std::clamp(m_session->timelineFrameOf(t), 0.0, double(m_timeline->frameCount() - 1)))));
+    showFrame(m_timeline->frame());
+    if (canRender()) schedulePreview();
 }
 
 nlohmann::json ProjectView::previewRoot() const {
@@ -533,12 +605,19 @@ bool ProjectView::renderPreview() {
     // sequence, bit-identical to that frame of a full render); a document whose output is a
     // still (or that has fewer output frames) renders its still.
     const bool atFrame = previewsTimelineFrame();
-    const int frame = m_timeline->frame();
+    int frame = m_timeline->frame();
+    if (const editing::OutputTimeline* ot = outputTimeline(); ot && atFrame && !m_timelineShowsOutput && ot->rootAtTime) {
+        // The timeline walks the input: the output as it would be at this input frame.
+        doc.root = ot->rootAtTime(doc.root, m_session->frame());
+        frame = 0;
+    }
     const std::string gpu = Preferences::load().gpuChoice();
     // The full size that follows a proxy keeps the proxy's label ("… rendering the full size").
     if (!(m_fullSizeNext && m_lastPreview == "proxy")) m_viewport->setImageLabel(Viewport::B, "B · rendering…");
     m_updatingIncrementally = mode->incrementalPreview && !atFrame && rendersStill();
     if (m_updatingIncrementally) return updateIncrementally(*mode, doc, gpu);
+    if (const editing::EditorSpec* spec = m_session->spec(); atFrame && spec && spec->frameRenderer)
+        return renderWithFrameRenderer(*spec, doc, frame, gpu);
     m_viewport->setPlaceholder(Viewport::B, "Rendering…");
     // After an edit a proxy first (the mode's reduced size), then the full size replaces it.
     const bool proxy = mode->proxyScale > 0 && mode->proxyScale < 1 && !m_fullSizeNext && !m_timeline->isPlaying();
@@ -606,6 +685,40 @@ bool ProjectView::renderPreview() {
                                                             ? QString(" · slower than playback: %1 frames dropped").arg(m_droppedPreviewFrames)
                                                             : QString())
                                              : "B · render · " + m_project->mode());
+        ++m_shownPreviews;
+    });
+}
+
+bool ProjectView::renderWithFrameRenderer(const editing::EditorSpec& spec, const LoadedDocument& doc, int frame, const std::string& gpu) {
+    if (!m_frameRenderer) m_frameRenderer = std::shared_ptr<editing::FrameRenderer>(spec.frameRenderer());
+    auto result = std::make_shared<Image>();
+    // The renderer is used on the worker alone while the job runs; the job holds it.
+    return m_jobs->start("Rendering the frame", [renderer = m_frameRenderer, doc, frame, gpu, result](Progress& p) -> Status {
+        RenderOptions o;
+        o.quiet = true;
+        o.gpu = gpu;
+        auto img = renderer->render(doc, frame, o, p);
+        if (!img) return img.error();
+        *result = std::move(*img);
+        return {};
+    }, [self = QPointer<ProjectView>(this), this, result, frame](const Status& s) {
+        if (!self) return;
+        m_previewPending = false;
+        if (!s) {
+            if (s.error().kind == ErrorKind::Cancelled) return;
+            m_viewport->setImage(Viewport::B, nullptr);
+            m_viewport->setPlaceholder(Viewport::B, "The render failed: " + QString::fromStdString(s.error().message));
+            return;
+        }
+        m_lastPreview = "frame: " + QString::fromStdString(m_frameRenderer->lastUpdate());
+        const QString at = m_timelineShowsOutput || !outputTimeline() ? QString("frame %1").arg(frame)
+                                                                      : QString("at input frame %1").arg(m_session->frame());
+        m_viewport->setImage(Viewport::B, std::make_shared<const Image>(std::move(*result)),
+                             m_previewQueued ? "B · rendering…"
+                                             : QString("B · render · %1 · %2%3").arg(m_project->mode(), at)
+                                                   .arg(m_timeline->isPlaying() && m_droppedPreviewFrames > 0
+                                                            ? QString(" · slower than playback: %1 frames dropped").arg(m_droppedPreviewFrames)
+                                                            : QString()));
         ++m_shownPreviews;
     });
 }

@@ -46,6 +46,9 @@ class Inspector;
 class KeyframeLanes;
 class Outliner;
 class ViewportTools;
+struct EditorSpec;
+struct OutputTimeline;
+class FrameRenderer;
 struct StopsField;
 }  // namespace editing
 class Viewport;
@@ -83,6 +86,11 @@ public:
     int shownFrame() const { return m_shownFrame; }
     FrameReader* reader() const { return m_reader.get(); }
 
+    /// A page whose timeline shows the document's output frames (EditorSpec::outputTimeline):
+    /// whether it does now, or the input's frames (the toolbar's "Output frames").
+    bool timelineShowsOutput() const { return m_timelineShowsOutput; }
+    void setTimelineShowsOutput(bool on);
+
     /// True when the document's mode has a render engine in this build.
     bool canRender() const;
     /// True when the document renders one still (its mode says so: ModeInfo::stillOutput).
@@ -109,17 +117,24 @@ protected:
 private:
     /// The timeline shows the output clip the mode's spec names (EditorSpec::outputClip), else the input.
     void fitTimelineToOutput();
+    /// The spec's output timeline, if the page has one.
+    const editing::OutputTimeline* outputTimeline() const;
+    /// The session's map between the timeline's frames and the items' time (see OutputTimeline).
+    void setTimeMap(int timelineFrames);
     void buildToolBar();
     /// A document multiplier in stops on the tool bar (EditorSpec::stopsFields).
     void addStopsField(QHBoxLayout* row, const editing::StopsField& f);
     void openInput();
-    void showFrame(int frame);
+    void showFrame(int timelineFrame);
     void documentChanged(const QString& pointer);
     /// Render the preview on the next event-loop turn, a proxy first when the mode has one.
     void schedulePreview();
     /// What the preview renders: the document without its hidden items, with the item a live
     /// tool is drawing.
     nlohmann::json previewRoot() const;
+    /// The timeline's frame through the page's FrameRenderer (EditorSpec::frameRenderer).
+    bool renderWithFrameRenderer(const editing::EditorSpec& spec, const LoadedDocument& doc, int frame, const std::string& gpu);
+    std::shared_ptr<editing::FrameRenderer> m_frameRenderer;
     /// The mode's incremental preview (ModeInfo::incrementalPreview) updated on the worker.
     bool updateIncrementally(const ModeInfo& mode, const LoadedDocument& doc, const std::string& gpu);
     QString previewPath() const;
@@ -139,6 +154,7 @@ private:
     editing::Outliner* m_outliner = nullptr;
     /// The timeline's clip: the input's frames and rate, or the output's own (an animation).
     std::pair<int, double> m_inputClip{1, 0.0}, m_timelineClip{1, 0.0};
+    bool m_timelineShowsOutput = true;  // a page with an output timeline (EditorSpec::outputTimeline)
     editing::Inspector* m_inspector;
     editing::KeyframeLanes* m_lanes;
     QScrollArea* m_inspectorScroll;

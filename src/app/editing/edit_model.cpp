@@ -19,17 +19,18 @@ const char* toolName(ToolId t) {
     case ToolId::Lasso: return "lasso";
     case ToolId::Hand: return "hand";
     case ToolId::Line: return "line";
+    case ToolId::Probe: return "probe";
     }
     return "";
 }
 
 QChar toolKey(ToolId t) {
-    static const char keys[] = {'V', 'R', 'B', 'E', 'P', 'Q', 'H', 'M'};
+    static const char keys[] = {'V', 'R', 'B', 'E', 'P', 'Q', 'H', 'M', 'X'};
     return QChar(keys[int(t)]);
 }
 
 QString toolTitle(ToolId t) {
-    static const char* titles[] = {"Select", "Rectangle", "Brush", "Erase", "Pen", "Lasso", "Hand", "Line"};
+    static const char* titles[] = {"Select", "Rectangle", "Brush", "Erase", "Pen", "Lasso", "Hand", "Line", "Probe"};
     return titles[int(t)];
 }
 

@@ -24,6 +24,8 @@ class QTransform;
 #include <nlohmann/json.hpp>
 
 #include "core/document/document.h"
+#include "core/document/mode_registry.h"
+#include "core/image/image.h"
 
 #include <functional>
 #include <optional>
@@ -34,7 +36,8 @@ namespace tl::app::editing {
 
 /// The viewport tools of the toolkit (the gestures); each mode binds the creating ones to its
 /// item kinds. Line: a drag from one point to another (an arrow: a motion, a direction).
-enum class ToolId { Select, Rectangle, Brush, Erase, Pen, Lasso, Hand, Line };
+/// Probe: a click reads what the mode computes at a pixel (EditorSpec::probe), changing nothing.
+enum class ToolId { Select, Rectangle, Brush, Erase, Pen, Lasso, Hand, Line, Probe };
 
 /// "select", "rectangle", ..., the key that picks the tool (V R B E P Q H M) and its title.
 const char* toolName(ToolId t);
@@ -70,6 +73,10 @@ struct Gesture {
     std::vector<double> times;
     /// The tool's options as the user set them (ToolBinding::options: {key: value}).
     nlohmann::json options = nlohmann::json::object();
+    /// For a binding of a nested kind: the parent item the new item would go into (the selected
+    /// one, EditSession::activeParent), −1 when none is; and the page's time (the items' time).
+    int parent = -1;
+    double time = 0.0;
 };
 
 /// One item of a document: which kind, its index in the kind's list (0 for a single item) and,
@@ -123,6 +130,9 @@ struct ItemKind {
     /// A new item from a gesture of a tool bound to this kind (the binding's template merged in).
     std::function<nlohmann::json(const Gesture& g, double frame)> create;
     std::function<QColor(const nlohmann::json& item)> colour;
+    /// The colour from the whole document, for a nested kind drawn in its parent's colour (a
+    /// shutter's annotations); takes precedence over `colour`.
+    std::function<QColor(const nlohmann::json& root, const ItemRef& item)> colourIn;
 };
 
 /// A creating tool bound to a kind on this mode's page, with the status bar's hint.
@@ -182,9 +192,38 @@ struct OverlayLayer {
     QString tip;
     bool shownByDefault = true;
     std::function<void(QPainter& painter, const QTransform& imageToWidget, const LoadedDocument& doc)> draw;
+    /// The same for a picture that changes in time: it gets the page's time (the items' time).
+    std::function<void(QPainter& painter, const QTransform& imageToWidget, const LoadedDocument& doc, double time)> drawAt;
     /// The tool bar offers the layer's opacity (0–1) beside its toggle; it starts at this.
     bool adjustableOpacity = false;
     double defaultOpacity = 1.0;
+};
+
+/// What the probe tool (ToolId::Probe) shows for an image point at the page's time: bars (a
+/// pixel's interpolated shutter) in a small graph beside the cursor, with a title and a line of
+/// text under it.
+struct ProbeReading {
+    QString title;
+    std::vector<float> values;  // the bars, each in [0, 1]
+    QString text;
+    QColor colour = QColor(255, 255, 255);
+};
+
+/// How a page whose timeline shows the document's own output frames (a shutter's every 8th
+/// frame) relates them to the input's: the items' keys and the A slot stay in input frames.
+struct OutputTimeline {
+    /// The output's length and rate for an input of `inputFrames` frames at `inputFps`.
+    std::function<std::pair<int, double>(const nlohmann::json& root, int inputFrames, double inputFps)> clip;
+    /// The items' time (input frame, where keys sit) of output frame i.
+    std::function<double(const nlohmann::json& root, int outputFrame)> itemTime;
+    /// The items' time of input frame f when the timeline shows the input instead (a prepared
+    /// clip's time runs k + 1 times faster than the file's frames); empty: f.
+    std::function<double(const nlohmann::json& root, int inputFrame)> itemTimeOfInput;
+    /// The input frame the A slot shows at an items' time; empty: the time rounded.
+    std::function<int(const nlohmann::json& root, double itemTime)> inputFrameOf;
+    /// The document rendering the output at an items' time as its output frame 0, for the
+    /// preview while the timeline shows the input.
+    std::function<nlohmann::json(const nlohmann::json& root, double itemTime)> rootAtTime;
 };
 
 /// A row the outliner shows for something the mode derives from the document rather than an
@@ -223,6 +262,18 @@ struct ItemAction {
     std::function<Expected<DocumentEdit>(const ItemRef& item, const LoadedDocument& doc)> apply;
 };
 
+/// A renderer a page keeps for its timeline's frames (a shutter's caches across playback and
+/// edits), used instead of the mode's render when the spec gives one. Its frame must be the
+/// render's (the command line's) frame. Used on the worker thread, one frame at a time.
+class FrameRenderer {
+public:
+    virtual ~FrameRenderer() = default;
+    /// Output frame `frame` of the document, linear float.
+    virtual Expected<Image> render(const LoadedDocument& doc, int frame, const RenderOptions& options, Progress& progress) = 0;
+    /// What the last frame cost ("weighted sum", "coefficients, weights, ..."), for the label and tests.
+    virtual std::string lastUpdate() const = 0;
+};
+
 struct EditorSpec {
     /// The studio page documents of this mode open on, when it is not the mode's own ("" → own).
     QString page;
@@ -246,6 +297,14 @@ struct EditorSpec {
     /// The item a click at an image point selects when no item's drawn geometry is under it (an
     /// object's segmented region); may be empty.
     std::function<std::optional<ItemRef>(const LoadedDocument& doc, QPointF imagePoint)> pick;
+    /// The timeline shows output frames of the document's own (see OutputTimeline); unset: the
+    /// input's frames (or outputClip's).
+    std::optional<OutputTimeline> outputTimeline;
+    /// Makes the page's FrameRenderer (empty: every timeline frame is a one-frame render).
+    std::function<std::unique_ptr<FrameRenderer>()> frameRenderer;
+    /// The probe tool's reading at an image point and time (the tool is offered when set; key I
+    /// is the timeline's in mark, so the probe answers to the binding's key).
+    std::function<std::optional<ProbeReading>(const LoadedDocument& doc, QPointF imagePoint, double time)> probe;
     const ItemKind* kind(const QString& id) const;
     /// The first binding of a gesture.
     const ToolBinding* binding(ToolId t) const;

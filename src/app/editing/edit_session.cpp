@@ -122,6 +122,19 @@ void EditSession::setLocked(const ItemRef& r, bool on) {
     emit viewStateChanged();
 }
 
+QColor EditSession::colour(const ItemRef& r, int kindIndex) const {
+    const ItemKind* k = kind(r.kind);
+    if (!k) return {};
+    if (k->colourIn) return k->colourIn(m_project->root(), r);
+    return itemColour(*k, item(r), kindIndex);
+}
+
+void EditSession::setTimeMap(std::function<double(double)> itemTime, std::function<double(double)> timelineFrame) {
+    m_itemTime = std::move(itemTime);
+    m_timelineFrame = std::move(timelineFrame);
+    emit viewStateChanged();
+}
+
 void EditSession::setFrame(double f) {
     if (f == m_frame) return;
     m_frame = f;

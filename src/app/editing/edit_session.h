@@ -9,6 +9,8 @@
 #include <QObject>
 #include <QSet>
 
+#include <functional>
+
 #include <nlohmann/json.hpp>
 
 #include "app/editing/edit_model.h"
@@ -36,6 +38,9 @@ public:
     /// The item's geometry at the session's frame.
     Geometry geometry(const ItemRef& r) const;
     QString name(const ItemRef& r) const;
+    /// The colour it is drawn and listed with (ItemKind::colourIn, colour, or the palette by the
+    /// kind's place in the spec, `kindIndex`).
+    QColor colour(const ItemRef& r, int kindIndex) const;
 
     const QList<ItemRef>& selection() const { return m_selection; }
     bool isSelected(const ItemRef& r) const { return m_selection.contains(r); }
@@ -50,6 +55,11 @@ public:
 
     double frame() const { return m_frame; }
     void setFrame(double f);
+    /// Between the timeline's frames and the items' time (where keys sit): the identity, unless
+    /// the page's timeline shows output frames of the document's own (EditorSpec::outputTimeline).
+    void setTimeMap(std::function<double(double timelineFrame)> itemTime, std::function<double(double itemTime)> timelineFrame);
+    double itemTimeOf(double timelineFrame) const { return m_itemTime ? m_itemTime(timelineFrame) : timelineFrame; }
+    double timelineFrameOf(double itemTime) const { return m_timelineFrame ? m_timelineFrame(itemTime) : itemTime; }
 
     // Edits, each one undo step (gesture ids merge the steps of one drag).
     /// Replace one item by `after` (a move, a reshape, a field edit).
@@ -102,6 +112,7 @@ private:
     std::map<QString, int> m_counts;
     std::map<QString, int> m_lastParent;  // the parent last selected, per parent list
     double m_frame = 0.0;
+    std::function<double(double)> m_itemTime, m_timelineFrame;
 };
 
 }  // namespace tl::app::editing

@@ -57,7 +57,8 @@ void KeyframeLanes::refresh() {
 QPointF KeyframeLanes::diamondCentre(int i) const {
     const std::vector<double> t = times();
     if (i < 0 || i >= int(t.size())) return {};
-    const double f = (i == m_dragKey && m_dragTo >= 0) ? m_dragTo : t[std::size_t(i)];
+    // Keys sit at the items' time; the timeline may show output frames (a shutter's every 8th).
+    const double f = (i == m_dragKey && m_dragTo >= 0) ? m_dragTo : m_session->timelineFrameOf(t[std::size_t(i)]);
     return {m_timeline->xOfFrame(f, width()), height() / 2.0};
 }
 
@@ -107,7 +108,7 @@ void KeyframeLanes::mousePressEvent(QMouseEvent* e) {
     m_dragTo = -1;
     if (i >= 0 && e->button() == Qt::LeftButton) {
         m_dragKey = i;
-        m_timeline->setFrame(int(std::lround(times()[std::size_t(i)])));  // a click jumps to the key
+        m_timeline->setFrame(int(std::lround(m_session->timelineFrameOf(times()[std::size_t(i)]))));  // a click jumps to the key
     }
     update();
 }
@@ -126,22 +127,23 @@ void KeyframeLanes::mouseReleaseEvent(QMouseEvent* e) {
     m_dragTo = -1;
     auto r = shownItem();
     const std::vector<double> t = times();
-    if (!r || to < 0 || key >= int(t.size()) || double(to) == t[std::size_t(key)]) return update();
+    const double toTime = to >= 0 ? std::round(m_session->itemTimeOf(to)) : -1.0;  // whole input frames
+    if (!r || to < 0 || key >= int(t.size()) || toTime == t[std::size_t(key)]) return update();
     // Move the key in time: a key already at the target is replaced by the moved one, and the
     // keys stay in time order.
     const ItemKind* k = m_session->kind(r->kind);
     json item = m_session->item(*r);
     json& keys = item[k->keyed->keysKey];
     json moved = keys[std::size_t(key)];
-    moved[k->keyed->timeKey] = to;
+    moved[k->keyed->timeKey] = static_cast<long long>(toTime);
     keys.erase(std::size_t(key));
     json out = json::array();
     bool placed = false;
     int index = 0;
     for (const json& x : keys) {
         const double tx = x.value(k->keyed->timeKey, 0.0);
-        if (tx == to) continue;
-        if (!placed && tx > to) { index = int(out.size()); out.push_back(moved); placed = true; }
+        if (tx == toTime) continue;
+        if (!placed && tx > toTime) { index = int(out.size()); out.push_back(moved); placed = true; }
         out.push_back(x);
     }
     if (!placed) { index = int(out.size()); out.push_back(moved); }

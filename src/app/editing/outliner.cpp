@@ -101,7 +101,7 @@ void Outliner::rebuild() {
             for (const ItemRef& r : itemsOf(k, m_session->project()->root())) {
                 auto* row = new QTreeWidgetItem(branch, {m_session->name(r)});
                 row->setData(NameColumn, kRefRole, QString("%1|%2|%3").arg(k.id).arg(r.index).arg(r.parent));
-                row->setIcon(NameColumn, swatch(itemColour(k, m_session->item(r), kindIndex)));
+                row->setIcon(NameColumn, swatch(m_session->colour(r, kindIndex)));
                 Qt::ItemFlags flags = Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsUserCheckable;
                 if (!k.nameKey.empty()) flags |= Qt::ItemIsEditable;
                 if (k.ordered && !k.single) flags |= Qt::ItemIsDragEnabled;

@@ -1,5 +1,6 @@
 #include "app/editing/viewport_tools.h"
 
+#include <QFontMetricsF>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
@@ -68,7 +69,7 @@ ViewportTools::~ViewportTools() {
 
 QList<ToolId> ViewportTools::availableTools() const {
     QList<ToolId> out{ToolId::Select};
-    for (ToolId t : {ToolId::Rectangle, ToolId::Brush, ToolId::Erase, ToolId::Pen, ToolId::Lasso, ToolId::Line})
+    for (ToolId t : {ToolId::Rectangle, ToolId::Brush, ToolId::Erase, ToolId::Pen, ToolId::Lasso, ToolId::Line, ToolId::Probe})
         if (m_session->spec() && m_session->spec()->binding(t)) out.push_back(t);
     out.push_back(ToolId::Hand);
     return out;
@@ -151,6 +152,7 @@ QString ViewportTools::hint() const {
         return (what.isEmpty() ? "Drag around an area" : what) + " · Alt: click by click, Enter finishes · Esc cancels";
     case ToolId::Hand: return "Drag to pan · wheel zooms";
     case ToolId::Line: return (what.isEmpty() ? "Drag from one point to another" : what) + " · Esc cancels";
+    case ToolId::Probe: return (what.isEmpty() ? "Click a pixel to read it" : what) + " · drag to follow · Esc hides";
     }
     return {};
 }
@@ -341,7 +343,27 @@ void ViewportTools::press(QMouseEvent* e) {
         break;
     }
     case ToolId::Hand: break;
+    case ToolId::Probe:
+        m_mode = Mode::Probing;
+        probeAt(m_pressImage);
+        break;
     }
+    changed();
+}
+
+void ViewportTools::probeAt(QPointF imagePoint) {
+    const EditorSpec* spec = m_session->spec();
+    if (!spec || !spec->probe) return;
+    m_probePoint = imagePoint;
+    m_probe = spec->probe(m_session->project()->loaded(), imagePoint, m_session->frame());
+    emit probeChanged();
+}
+
+void ViewportTools::clearProbe() {
+    if (!m_probe && !m_probePoint) return;
+    m_probe.reset();
+    m_probePoint.reset();
+    emit probeChanged();
     changed();
 }
 
@@ -370,6 +392,7 @@ void ViewportTools::move(QMouseEvent* e) {
             m_curved.push_back(int(m_points.size()) - 1);
         break;
     case Mode::MovingItems: m_moveDelta = ip - m_pressImage; break;
+    case Mode::Probing: probeAt(ip); break;
     case Mode::MovingPoint:
         m_pointTo = ip;
         m_keepAspect = e->modifiers() & Qt::ShiftModifier;
@@ -406,6 +429,10 @@ void ViewportTools::release(QMouseEvent* e) {
             m_times.push_back(m_times.empty() ? 0.0 : m_times.back());
         }
         finishCreating();
+        break;
+    case Mode::Probing:
+        probeAt(ip);
+        m_mode = Mode::Idle;
         break;
     case Mode::MovingItems:
         m_moveDelta = ip - m_pressImage;
@@ -452,6 +479,9 @@ Gesture ViewportTools::gesture() const {
     g.width = (m_tool == ToolId::Brush || m_tool == ToolId::Erase) ? m_brushWidth : 0.0;
     if ((m_tool == ToolId::Brush || m_tool == ToolId::Erase) && m_times.size() == m_points.size()) g.times = m_times;
     g.options = options();
+    if (const ToolBinding* b = activeBinding())
+        if (const ItemKind* k = m_session->kind(b->kind); k && isNested(*k)) g.parent = m_session->activeParent(*k);
+    g.time = m_session->frame();
     return g;
 }
 
@@ -589,6 +619,7 @@ bool ViewportTools::handleKey(QKeyEvent* e) {
     if (mods & ~Qt::ShiftModifier) return false;
     if (key == Qt::Key_Escape) {
         if (m_mode != Mode::Idle) cancelGesture();
+        else if (m_probe) clearProbe();
         else if (!m_session->selection().isEmpty()) m_session->setSelection({});
         else return false;
         return true;
@@ -788,10 +819,11 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
     if (spec && !spec->overlays.empty()) {
         const LoadedDocument doc = m_session->project()->loaded();
         for (const OverlayLayer& o : spec->overlays)
-            if (o.draw && overlayShown(o.id)) {
+            if ((o.draw || o.drawAt) && overlayShown(o.id)) {
                 p.save();
                 p.setOpacity(overlayOpacity(o.id));
-                o.draw(p, t, doc);
+                if (o.drawAt) o.drawAt(p, t, doc, m_session->frame());
+                else o.draw(p, t, doc);
                 p.restore();
             }
     }
@@ -801,7 +833,7 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
             for (const ItemRef& r : itemsOf(k, m_session->project()->root())) {
                 if (m_session->isHidden(r)) continue;
                 const bool selected = m_session->isSelected(r);
-                QColor c = itemColour(k, m_session->item(r), kindIndex);
+                QColor c = m_session->colour(r, kindIndex);
                 if (m_session->isLocked(r)) c.setAlpha(110);
                 const Geometry g = shownGeometry(r);
                 drawGeometry(g, selected ? c.lighter(130) : c, selected, false);
@@ -819,8 +851,12 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
             ++kindIndex;
         }
     }
-    // The gesture in progress.
-    const QColor live(255, 255, 255);
+    // The gesture in progress, in the colour of what it will make (a shutter's annotation: its
+    // shutter's), else white.
+    QColor live(255, 255, 255);
+    if (const ToolBinding* b = activeBinding(); b && spec)
+        if (const ItemKind* k = spec->kind(b->kind); k && k->colourIn)
+            live = k->colourIn(m_session->project()->root(), ItemRef{k->id, -1, isNested(*k) ? m_session->activeParent(*k) : -1});
     if (m_mode == Mode::Drawing || m_mode == Mode::Pen) {
         Geometry g;
         // The pen's path as it will be made: curved at its curved points.
@@ -846,6 +882,49 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
         p.setBrush(QColor(120, 160, 255, 40));
         p.drawRect(QRectF(t.map(m_pressImage), t.map(m_lastImage)).normalized());
     }
+    if (m_probe && m_probePoint && record) paintProbe(p, t.map(*m_probePoint));
+}
+
+void ViewportTools::paintProbe(QPainter& p, QPointF at) {
+    // A cross on the pixel, and beside it a small graph of the reading's bars.
+    p.setRenderHint(QPainter::Antialiasing);
+    for (const QPen& pen : {QPen(QColor(0, 0, 0, 200), 3.0), QPen(m_probe->colour, 1.2)}) {
+        p.setPen(pen);
+        p.drawLine(at + QPointF(-7, 0), at + QPointF(-2, 0));
+        p.drawLine(at + QPointF(2, 0), at + QPointF(7, 0));
+        p.drawLine(at + QPointF(0, -7), at + QPointF(0, -2));
+        p.drawLine(at + QPointF(0, 2), at + QPointF(0, 7));
+    }
+    const int n = int(m_probe->values.size());
+    QFont f = p.font();
+    f.setPointSizeF(8.0);
+    p.setFont(f);
+    const QFontMetricsF metrics(f);
+    const double barW = n > 0 ? std::clamp(160.0 / n, 3.0, 12.0) : 0.0;
+    const double plotW = std::max({120.0, barW * n, metrics.horizontalAdvance(m_probe->title), metrics.horizontalAdvance(m_probe->text)});
+    const double plotH = 56.0;
+    QRectF box(at + QPointF(14, 14), QSizeF(plotW + 12, plotH + 44));
+    // Kept inside the viewport: to the cursor's left or above it near the edges.
+    if (box.right() > m_viewport->width()) box.moveRight(at.x() - 14);
+    if (box.bottom() > m_viewport->height()) box.moveBottom(at.y() - 14);
+    m_probeBox = box;
+    p.setPen(QPen(QColor(255, 255, 255, 90), 1.0));
+    p.setBrush(QColor(20, 22, 26, 225));
+    p.drawRoundedRect(box, 4, 4);
+    p.setPen(QColor(235, 235, 235));
+    p.drawText(QRectF(box.left() + 6, box.top() + 3, plotW, 14), Qt::AlignLeft | Qt::AlignVCenter, m_probe->title);
+    const QRectF plot(box.left() + 6, box.top() + 20, plotW, plotH);
+    p.setPen(QPen(QColor(255, 255, 255, 50), 1.0));
+    p.drawLine(plot.bottomLeft(), plot.bottomRight());
+    p.setPen(Qt::NoPen);
+    p.setBrush(m_probe->colour);
+    for (int i = 0; i < n; ++i) {
+        const double v = std::clamp(double(m_probe->values[std::size_t(i)]), 0.0, 1.0);
+        const double x = plot.left() + i * (plotW / n);
+        p.drawRect(QRectF(x + 0.5, plot.bottom() - v * plotH, std::max(1.0, plotW / n - 1.0), v * plotH));
+    }
+    p.setPen(QColor(200, 200, 200));
+    p.drawText(QRectF(box.left() + 6, plot.bottom() + 3, plotW, 16), Qt::AlignLeft | Qt::AlignVCenter, m_probe->text);
 }
 
 QPointF ViewportTools::overA(QPointF w) const {

@@ -95,6 +95,13 @@ public:
         QPointF at;
     };
     const std::vector<DrawnHandle>& drawnHandles() const { return m_drawnHandles; }
+    /// The probe's last reading (ToolId::Probe), its image point and the box it was drawn in.
+    const std::optional<ProbeReading>& probeReading() const { return m_probe; }
+    std::optional<QPointF> probePoint() const { return m_probePoint; }
+    QRectF probeBox() const { return m_probeBox; }
+    /// Read the probe at an image point (as a click there does); clearProbe hides it.
+    void probeAt(QPointF imagePoint);
+    void clearProbe();
 
 signals:
     void toolChanged(ToolId tool);
@@ -102,12 +109,13 @@ signals:
     void hintChanged(const QString& hint);
     /// The live item appeared, grew or went (the gesture ended or was cancelled).
     void liveItemChanged();
+    void probeChanged();
 
 protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
-    enum class Mode { Idle, Drawing, Pen, MovingItems, MovingPoint, RubberBand };
+    enum class Mode { Idle, Drawing, Pen, MovingItems, MovingPoint, RubberBand, Probing };
 
     void press(QMouseEvent* e);
     void move(QMouseEvent* e);
@@ -117,6 +125,7 @@ private:
     /// The items, the selection's handles and the gesture drawn through one slot's transform;
     /// `record` keeps the handles drawn for drawnHandles().
     void paintOver(QPainter& p, const QTransform& imageToWidget, bool record);
+    void paintProbe(QPainter& p, QPointF widgetPoint);
     /// A widget point over the render (side by side) moved to the same image point over the input.
     QPointF overA(QPointF widgetPoint) const;
 
@@ -170,6 +179,9 @@ private:
     QList<ItemRef> m_bandBase;            // rubber band: the selection it adds to
     std::optional<QPointF> m_hover;       // widget point under the cursor
     std::vector<DrawnHandle> m_drawnHandles;
+    std::optional<ProbeReading> m_probe;
+    std::optional<QPointF> m_probePoint;
+    QRectF m_probeBox;
 };
 
 }  // namespace tl::app::editing

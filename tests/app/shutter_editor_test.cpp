@@ -1,0 +1,280 @@
+// The shutter page driven as an editor uses it, with real mouse and key events on the window: a
+// new shutter painted on its bars, a scribble drawn with B into it, keys at two frames and the
+// interpolated shape, coefficient overlay and probe between them; the timeline walks the output's
+// frames, and the page's frame is the command line's render of the saved project.
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QApplication>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTest>
+#include <QToolButton>
+#include <QTreeWidgetItem>
+
+#include <cmath>
+#include <filesystem>
+
+#include "app/editing/bar_graph_editor.h"
+#include "app/editing/edit_session.h"
+#include "app/editing/inspector.h"
+#include "app/editing/keyframe_lanes.h"
+#include "app/editing/outliner.h"
+#include "app/editing/viewport_tools.h"
+#include "app/project.h"
+#include "app/project_view.h"
+#include "app/timeline.h"
+#include "app/viewport.h"
+#include "app_test.h"
+#include "core/document/mode_registry.h"
+#include "shutter/render.h"
+#include "studio_support.h"
+#include "support/test_support.h"
+
+namespace tl {
+
+namespace fs = std::filesystem;
+using app::ProjectView;
+using app::Viewport;
+using app::editing::BarGraphEditor;
+using nlohmann::json;
+
+namespace {
+
+/// The demo clip (320 × 180, 96 frames at 240 fps) in `dir`, and a project on it with `shutters`
+/// (window 16, every 8th frame, a sharp default).
+std::string project(const test::ScratchDir& dir, const json& shutters) {
+    SilentProgress progress;
+    auto demo = shutter::makeShutterDemo(dir.path(), progress);
+    EXPECT_TRUE(demo.ok()) << (demo ? "" : demo.error().message);
+    json f = shutter::demoProjectFields("media/speeds.####.exr", 320, 180);
+    f["shutters"] = shutters;
+    const std::string path = dir.file("design.json");
+    EXPECT_TRUE(saveDocument(path, "shutter", f).ok());
+    return path;
+}
+
+ProjectView* open(test::Studio& studio, const std::string& path) {
+    ProjectView* view = studio.window->openFile(QString::fromStdString(path));
+    EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
+    if (view) test::settlePreview(view);
+    return view;
+}
+
+void clickRow(app::editing::Outliner* o, const app::editing::ItemRef& r) {
+    QTreeWidgetItem* row = o->rowOf(r);
+    ASSERT_NE(row, nullptr) << r.kind.toStdString() << " " << r.index;
+    o->scrollToItem(row);
+    QTest::mouseClick(o->viewport(), Qt::LeftButton, {}, o->visualItemRect(row).center());
+    QTest::qWait(20);
+}
+
+void goToFrame(ProjectView* view, int frame) {
+    view->timeline()->setFrame(frame);
+    QTest::qWait(20);
+    test::settlePreview(view);
+}
+
+/// Mean absolute difference over RGB.
+double meanDifference(ConstImageView a, ConstImageView b) {
+    if (a.width() != b.width() || a.height() != b.height()) return 1e9;
+    double sum = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x)
+            for (int c = 0; c < 3; ++c) sum += std::abs(sampleAsFloat(a, x, y, c) - sampleAsFloat(b, x, y, c));
+    return sum / (3.0 * a.width() * a.height());
+}
+
+QPointF pointOf(const json& j) { return {j[0].get<double>(), j[1].get<double>()}; }
+
+/// The viewport's pixel over an image point of slot A, as the user sees it.
+QColor shownAt(Viewport* vp, QPointF image) {
+    const QImage shot = vp->grab().toImage();
+    return shot.pixelColor(test::spot(vp, image).widget);
+}
+
+const std::vector<float> kOnes(16, 1.0f);
+
+}  // namespace
+
+TEST(ShutterEditor, ANewShutterPaintedOnItsBarsAndAScribbleDrawnWithBAreTheDocumentAndTheRender) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const std::string path = project(dir, json::array());
+    test::Studio studio;
+    ProjectView* view = open(studio, path);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+
+    // The timeline walks the output: every 8th frame whose 16-frame window fits 96 frames.
+    EXPECT_EQ(view->timeline()->frameCount(), 11);
+
+    // The default shutter's row, then "New shutter": a box over the window, selected.
+    clickRow(view->outliner(), {"default", 0});
+    auto* add = studio.window->findChild<QPushButton*>("action-new-shutter");
+    ASSERT_NE(add, nullptr);
+    QTest::mouseClick(add, Qt::LeftButton);
+    QTest::qWait(30);
+    ASSERT_EQ(view->project()->root()["shutters"].size(), 1u);
+    EXPECT_EQ(view->project()->root()["shutters"][0]["name"], "shutter 1");
+    const app::editing::ItemRef first{"shutter", 0};
+    ASSERT_EQ(view->session()->selection().size(), 1);
+    EXPECT_EQ(view->session()->selection().front(), first);
+
+    // Paint its bars: the second half closed, in one drag across bars 8 … 15 at height 0.
+    auto* bars = qobject_cast<BarGraphEditor*>(view->inspector()->editorFor("/shutters/0/weights"));
+    ASSERT_NE(bars, nullptr);
+    const QPointF from = bars->barPoint(8, 0.0), to = bars->barPoint(15, 0.0);
+    test::drag(bars, {from, (from + to) / 2, to});
+    const json w = view->project()->root()["shutters"][0]["weights"];
+    ASSERT_EQ(w.size(), 16u);
+    for (int i = 0; i < 16; ++i) EXPECT_NEAR(w[std::size_t(i)].get<double>(), i < 8 ? 1.0 : 0.0, 1e-6) << "bar " << i;
+
+    // B: a scribble on the current frame goes into the selected shutter, as drawn.
+    QTest::keyClick(vp, Qt::Key_B);
+    ASSERT_EQ(view->tools()->toolNamed(), "brush");
+    const std::vector<QPointF> drawn = {{40, 120}, {70, 126}, {100, 130}, {130, 128}};
+    test::dragImage(vp, drawn);
+    test::settlePreview(view);
+    const json annotations = view->project()->root()["shutters"][0]["annotations"];
+    ASSERT_EQ(annotations.size(), 1u);
+    const json& a = annotations[0];
+    EXPECT_EQ(a["kind"], "scribble");
+    EXPECT_DOUBLE_EQ(a["width"].get<double>(), view->tools()->brushWidth());
+    ASSERT_EQ(a["keys"].size(), 1u);
+    EXPECT_EQ(a["keys"][0]["t"], 0);
+    ASSERT_EQ(a["keys"][0]["points"].size(), drawn.size());
+    for (std::size_t i = 0; i < drawn.size(); ++i) {
+        const QPointF at = test::spot(vp, drawn[i]).image;
+        EXPECT_NEAR(pointOf(a["keys"][0]["points"][i]).x(), at.x(), 1e-3) << i;
+        EXPECT_NEAR(pointOf(a["keys"][0]["points"][i]).y(), at.y(), 1e-3) << i;
+    }
+
+    // The page's frame at output frame 3 is the command line's render of the saved file there.
+    ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
+    goToFrame(view, 3);
+    EXPECT_EQ(view->session()->frame(), 24.0) << "output frame 3 sits at input frame M(3) = 24";
+    ASSERT_TRUE(test::waitShown(view, 24));
+    ASSERT_TRUE(vp->image(Viewport::B));
+    test::renderSaved(path, dir.file("cli.####.exr"), FrameRange{3, 3});
+    const Image cli = test::readLinear(dir.file("cli.0003.exr"));
+    ASSERT_FALSE(cli.empty());
+    EXPECT_LE(meanDifference(vp->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
+    EXPECT_TRUE(view->lastPreview().startsWith("frame: ")) << view->lastPreview().toStdString();
+
+    // The timeline shows the input's frames instead: the same moment, every input frame.
+    auto* output = studio.window->findChild<QAction*>("timeline-output");
+    ASSERT_NE(output, nullptr);
+    output->trigger();
+    test::settlePreview(view);
+    EXPECT_EQ(view->timeline()->frameCount(), 96);
+    EXPECT_EQ(view->timeline()->frame(), 24);
+    EXPECT_EQ(view->session()->frame(), 24.0);
+    // There B is the output as it would be at that input frame: the same frame 3 here.
+    EXPECT_LE(meanDifference(vp->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
+    output->trigger();
+    EXPECT_EQ(view->timeline()->frameCount(), 11);
+    EXPECT_EQ(view->timeline()->frame(), 3);
+
+    test::settlePreview(view);
+    clickRow(view->outliner(), {"shutter", 0});
+    view->grab().save(QString::fromStdString((test::artifactDir() / "shutter-bars.png").string()));
+
+    // K on the shutter keys its weights at this frame, on its lane.
+    QTest::keyClick(vp, Qt::Key_K);
+    const json keys = view->project()->root()["shutters"][0]["keys"];
+    ASSERT_EQ(keys.size(), 1u);
+    EXPECT_EQ(keys[0]["t"], 24);
+    EXPECT_EQ(keys[0]["weights"], w);
+    ASSERT_TRUE(view->lanes()->shownItem().has_value());
+    EXPECT_EQ(view->lanes()->shownItem()->kind, "shutter");
+    EXPECT_NEAR(view->lanes()->diamondCentre(0).x(), view->timeline()->xOfFrame(3, view->lanes()->width()), 0.5)
+        << "the key at input frame 24 sits at output frame 3";
+}
+
+TEST(ShutterEditor, KeysAtTwoFramesInterpolateTheScribbleAndTheOverlayAndProbeFollowIt) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const json longExposure = {
+        {"name", "long"},
+        {"weights", kOnes},
+        {"annotations", {{{"kind", "scribble"}, {"width", 20}, {"influence_radius", 0.05},
+                          {"keys", {{{"t", 0}, {"points", {{60, 90}, {80, 90}}}}}}}}}};
+    const std::string path = project(dir, json::array({longExposure}));
+    test::Studio studio;
+    ProjectView* view = open(studio, path);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+    const app::editing::ItemRef scribble{"annotation", 0, 0};
+
+    // At output frame 8 (input frame 64) the scribble is dragged 80 px right: a key there.
+    clickRow(view->outliner(), scribble);
+    goToFrame(view, 8);
+    ASSERT_EQ(view->session()->frame(), 64.0);
+    QTest::keyClick(vp, Qt::Key_V);
+    test::dragImage(vp, {{70, 90}, {100, 90}, {150, 90}});
+    const QPointF moved = test::spot(vp, {150, 90}).image - test::spot(vp, {70, 90}).image;
+    EXPECT_NEAR(moved.x(), 80.0, 1.0);
+    json keys = view->project()->root()["shutters"][0]["annotations"][0]["keys"];
+    ASSERT_EQ(keys.size(), 2u);
+    EXPECT_EQ(keys[0]["t"], 0);
+    EXPECT_EQ(keys[1]["t"], 64);
+    EXPECT_NEAR(pointOf(keys[1]["points"][0]).x(), 60 + moved.x(), 1e-3);
+    EXPECT_NEAR(pointOf(keys[1]["points"][1]).x(), 80 + moved.x(), 1e-3);
+    // K at the first key's frame keeps the shape as it is there (no new key).
+    goToFrame(view, 0);
+    QTest::keyClick(vp, Qt::Key_K);
+    keys = view->project()->root()["shutters"][0]["annotations"][0]["keys"];
+    ASSERT_EQ(keys.size(), 2u);
+    EXPECT_EQ(pointOf(keys[0]["points"][0]), QPointF(60, 90));
+
+    // The middle frame: output 4, input 32, the scribble half way.
+    goToFrame(view, 4);
+    const app::editing::Geometry g = view->session()->geometry(scribble);
+    ASSERT_EQ(g.points.size(), 2u);
+    // Off the centre line (drawn over the overlay), inside the scribble's band.
+    const QPointF middle((60 + 80) / 2.0 + moved.x() / 2, 96);
+    EXPECT_NEAR(g.points[0].x(), 60 + moved.x() / 2, 1e-3);
+    EXPECT_NEAR(g.points[1].x(), 80 + moved.x() / 2, 1e-3);
+
+    // The coefficient overlay, opaque: the shutter's colour on the scribble where it is now, the
+    // default's far from it and where the scribble was at the first key.
+    auto* overlay = studio.window->findChild<QAction*>("overlay-coefficients");
+    ASSERT_NE(overlay, nullptr);
+    overlay->setChecked(true);
+    auto* opacity = studio.window->findChild<QSpinBox*>("overlay-opacity-coefficients");
+    ASSERT_NE(opacity, nullptr);
+    opacity->setValue(100);
+    view->session()->setSelection({});
+    QTest::qWait(30);
+    const QColor on = shownAt(vp, middle), far = shownAt(vp, {250, 40}), before = shownAt(vp, {58, 90});
+    EXPECT_NEAR(on.red(), 255, 3);
+    EXPECT_NEAR(on.green(), 160, 3);
+    EXPECT_NEAR(on.blue(), 50, 3);
+    EXPECT_NEAR(far.red(), 200, 3);
+    EXPECT_NEAR(far.blue(), 200, 3);
+    EXPECT_GT(before.blue() - on.blue(), 60) << "the first key's place is no longer the shutter's";
+    view->grab().save(QString::fromStdString((test::artifactDir() / "shutter-coefficients.png").string()));
+
+    // The probe (X): under the scribble that shutter's weights exactly; far from it the default's.
+    QTest::keyClick(vp, Qt::Key_X);
+    ASSERT_EQ(view->tools()->toolNamed(), "probe");
+    QTest::mouseClick(vp, Qt::LeftButton, {}, test::spot(vp, middle).widget);
+    ASSERT_TRUE(view->tools()->probeReading().has_value());
+    EXPECT_EQ(view->tools()->probeReading()->values, kOnes);
+    EXPECT_TRUE(view->tools()->probeReading()->text.startsWith("long 1.00")) << view->tools()->probeReading()->text.toStdString();
+    view->grab().save(QString::fromStdString((test::artifactDir() / "shutter-probe.png").string()));
+    QTest::mouseClick(vp, Qt::LeftButton, {}, test::spot(vp, {250, 40}).widget);
+    ASSERT_TRUE(view->tools()->probeReading().has_value());
+    std::vector<float> sharp(16, 0.0f);
+    sharp[0] = 1.0f;  // the demo's default: a delta at the window's first frame
+    EXPECT_EQ(view->tools()->probeReading()->values, sharp);
+    EXPECT_FALSE(view->tools()->probeBox().isEmpty());
+    // Esc hides it; the document never changed for the probe.
+    const json root = view->project()->root();
+    QTest::keyClick(vp, Qt::Key_Escape);
+    EXPECT_FALSE(view->tools()->probeReading().has_value());
+    EXPECT_EQ(view->project()->root(), root);
+}
+
+}  // namespace tl
