@@ -4,6 +4,13 @@
 // diffusion of two lines and two lassos; the box shutter as a direct sum and as a running sum
 // (compare with bench/shutter_peers.sh, ffmpeg tmix); playback at 960×540.
 //
+// The studio page's path (BM_Page*): the demo's project on a 960×540, 96-frame EXR clip on disk,
+// rendered as the page renders its timeline's frames — one ShutterFrameRenderer kept across
+// frames, the document read again whenever it changed — window 16, N = 3 (the sharp default, the
+// long exposure lasso, the echo scribble): playback of the output (every 8th frame) with the
+// scribble static or keyframed, the first pass decoding the clip ("cold") and the next ones from
+// the frame cache; and an edit (a bar of a shutter dragged, a scribble added) to the updated frame.
+//
 // Frames: RGBA half, a pool of 8 distinct frames cycled over the window (8 × 16.6 MB at full HD is
 // far beyond the caches, so the sum stays memory-bound without gigabytes of input).
 // The exact methods are timed on a band of rows and scaled to the frame (counter frame_ms); the
@@ -14,8 +21,17 @@
 #include <chrono>
 #include <cmath>
 
+#include <filesystem>
+#include <unistd.h>
+
+#include "core/cache/frame_cache.h"
+#include "core/document/document.h"
 #include "core/image/image.h"
+#include "core/io/image_io.h"
 #include "core/progress.h"
+#include "shutter/frame_renderer.h"
+#include "shutter/render.h"
+#include "shutter/sample_clip.h"
 #include "gpu/select.h"
 #include "shutter/coefficients.h"
 #include "temporal/gpu_temporal_sum.h"
@@ -229,6 +245,122 @@ void BM_ShutterPlayback960(benchmark::State& state) {
     state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_ShutterPlayback960)->ArgsProduct({{2, 3, 4}, {8, 16, 32}})->Iterations(10)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The demo's project on a 960×540 clip written once per process; `keyed`: the echo scribble
+/// follows the square (diffusion every frame), else it stays where its first key puts it.
+struct PageClip {
+    std::filesystem::path dir;
+    PageClip() {
+        dir = std::filesystem::temp_directory_path() / ("timelight-shutter-page-bench-" + std::to_string(::getpid()));
+        std::filesystem::create_directories(dir / "media");
+        shutter::ShutterClipParams p;
+        p.width = 960;
+        p.height = 540;
+        for (int f = 0; f < p.frames; ++f) {
+            char name[64];
+            std::snprintf(name, sizeof name, "speeds.%04d.exr", 1001 + f);
+            Image frame = shutter::renderShutterClipFrame(p, f);
+            if (Status st = writeImage((dir / "media" / name).string(), convert(frame.view(), PixelType::Half)); !st) {
+                std::fprintf(stderr, "%s\n", st.error().message.c_str());
+                std::abort();
+            }
+        }
+    }
+    ~PageClip() {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+    }
+    LoadedDocument document(bool keyed) const {
+        nlohmann::json f = shutter::demoProjectFields("media/speeds.####.exr", 960, 540);
+        auto& keys = f["shutters"][1]["annotations"][0]["keys"];
+        if (!keyed) keys.erase(1);
+        LoadedDocument d;
+        d.path = (dir / "page.json").string();
+        d.folder = dir;
+        d.mode = "shutter";
+        d.root = f;
+        d.root["timelight"] = 1;
+        d.root["mode"] = "shutter";
+        return d;
+    }
+};
+const PageClip& pageClip() {
+    static PageClip clip;
+    return clip;
+}
+
+/// The page's renderer: the document read again when it changed, then the frame.
+struct PageRenderer {
+    shutter::ShutterFrameRenderer renderer;
+    std::string key;
+    Image out;
+    void frame(const LoadedDocument& doc, int i) {
+        SilentProgress p;
+        RenderOptions o;
+        o.quiet = true;
+        o.gpu = "none";
+        if (doc.root.dump() != key) {
+            if (Status st = renderer.setDocument(doc, o, p); !st) {
+                std::fprintf(stderr, "%s\n", st.error().message.c_str());
+                std::abort();
+            }
+            key = doc.root.dump();
+        }
+        if (Status st = renderer.render(i, out); !st) {
+            std::fprintf(stderr, "%s\n", st.error().message.c_str());
+            std::abort();
+        }
+    }
+};
+
+void BM_PagePlayback960(benchmark::State& state) {
+    const bool keyed = state.range(0) != 0;
+    const LoadedDocument doc = pageClip().document(keyed);
+    FrameCache::global().clear();
+    PageRenderer page;
+    page.frame(doc, 0);
+    const int n = page.renderer.outputFrames();
+    double cold = 0, warm = 0;
+    int coldFrames = 0, warmFrames = 0, i = 1;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        page.frame(doc, i % n);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        (i < n ? cold : warm) += s;
+        (i < n ? coldFrames : warmFrames) += 1;
+        ++i;
+    }
+    state.counters["cold_fps"] = coldFrames / std::max(cold, 1e-9);
+    state.counters["cached_fps"] = warmFrames / std::max(warm, 1e-9);
+    state.counters["solves"] = page.renderer.solves();
+}
+BENCHMARK(BM_PagePlayback960)->Arg(0)->Arg(1)->Iterations(44)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PageEditToFrame960(benchmark::State& state) {
+    const bool scribble = state.range(0) != 0;
+    LoadedDocument doc = pageClip().document(false);
+    PageRenderer page;
+    page.frame(doc, 4);
+    page.frame(doc, 4);  // the weights of the static annotations, as after a moment of playback
+    int i = 0;
+    for (auto _ : state) {
+        if (scribble) {
+            // A short scribble more for the long exposure, somewhere new each time.
+            const double x = 100 + 40 * (i % 16);
+            doc.root["shutters"][0]["annotations"].push_back(
+                {{"kind", "scribble"}, {"width", 24}, {"keys", {{{"t", 0}, {"points", {{x, 60.0}, {x + 30, 70.0}}}}}}});
+        } else {
+            // A bar of the echo shutter dragged to a new height.
+            auto& w = doc.root["shutters"][1]["weights"];
+            if (!w.is_array()) w = std::vector<float>(16, 0.0f), w[0] = 1.0;
+            w[std::size_t(1 + i % 14)] = 0.05 * (i % 20);
+        }
+        ++i;
+        page.frame(doc, 4);
+    }
+    state.counters["solves"] = page.renderer.solves();
+}
+BENCHMARK(BM_PageEditToFrame960)->Arg(0)->Arg(1)->Iterations(12)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
