@@ -1,5 +1,8 @@
 #include "app/main_window.h"
 
+#include "app/editing/edit_model.h"
+#include "app/editors/editors.h"
+
 #include "app/shortcuts.h"
 
 #include <QAction>
@@ -270,7 +273,21 @@ ProjectView* MainWindow::openFile(const QString& given) {
 }
 
 ProjectView* MainWindow::newProject(const QString& mode, const QString& inputPath) {
-    return place(Project::create(mode, inputPath));
+    auto project = Project::create(mode, inputPath);
+    editors::registerModeEditors();
+    if (const editing::EditorSpec* spec = editing::editorSpec(mode); spec && spec->newDocumentQuestion) {
+        // The mode asks what the file cannot say (how the clip was shot) before the page opens.
+        const editing::NewDocumentQuestion& q = *spec->newDocumentQuestion;
+        const std::string input = QFileInfo(inputPath).absoluteFilePath().toStdString();
+        const int answer = m_prompts.chooseItem(q.title, q.answers(input));
+        if (answer < 0) return nullptr;
+        nlohmann::json root = project->root();
+        q.apply(root, answer, input);
+        for (auto it = root.begin(); it != root.end(); ++it)
+            if (project->root().value(it.key(), nlohmann::json()) != it.value()) project->setValue("/" + it.key(), it.value());
+        project->undoStack()->clear();
+    }
+    return place(std::move(project));
 }
 
 bool MainWindow::save(ProjectView* view, const QString& path) {

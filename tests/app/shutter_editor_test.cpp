@@ -278,3 +278,45 @@ TEST(ShutterEditor, KeysAtTwoFramesInterpolateTheScribbleAndTheOverlayAndProbeFo
 }
 
 }  // namespace tl
+
+namespace tl {
+
+TEST(ShutterEditor, ANewProjectOnAClipAsksHowItWasShot) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    project(dir, json::array());
+    const QString clip = QString::fromStdString(dir.file("media/speeds.####.exr"));
+    test::Studio studio;
+    QStringList offered;
+    studio.chooseAnswer = [&](const QString&, const QStringList& items) {
+        offered = items;
+        return -1;
+    };
+    // Cancelled: no project.
+    EXPECT_EQ(studio.window->newProject("shutter", clip), nullptr);
+    ASSERT_EQ(studio.chooseAsked.size(), 1);
+    EXPECT_TRUE(studio.chooseAsked[0].contains("shutter angle"));
+    // A sequence has no frame rate: 180° is offered first, fully exposed second.
+    ASSERT_GE(offered.size(), 2);
+    EXPECT_TRUE(offered[0].startsWith("180°")) << offered[0].toStdString();
+    EXPECT_TRUE(offered[1].startsWith("Fully exposed")) << offered[1].toStdString();
+
+    studio.chooseAnswer = [](const QString&, const QStringList&) { return 0; };
+    ProjectView* shot180 = studio.window->newProject("shutter", clip);
+    ASSERT_NE(shot180, nullptr);
+    EXPECT_EQ(shot180->project()->root()["source"], json({{"fully_exposed", false}, {"shutter_angle", 180.0}}));
+    EXPECT_FALSE(shot180->project()->isModified()) << "the answer is the new document, not an edit";
+    // Its timeline walks the output of the prepared clip: 95 intervals × 2 + 1 frames, window 16.
+    EXPECT_EQ(shot180->timeline()->frameCount(), 95 * 2 + 1 - 15);
+    studio.window->jobs()->cancel();
+    test::settle(*studio.window);
+
+    studio.chooseAnswer = [](const QString&, const QStringList&) { return 1; };
+    ProjectView* full = studio.window->newProject("shutter", clip);
+    ASSERT_NE(full, nullptr);
+    EXPECT_EQ(full->project()->root()["source"], json({{"fully_exposed", true}}));
+    EXPECT_EQ(full->timeline()->frameCount(), 96 - 15);
+    test::settle(*studio.window);
+}
+
+}  // namespace tl

@@ -35,12 +35,22 @@ struct Studio {
     };
     QList<SaveAsked> saveAsked;
     std::function<QString(const QString& proposed)> saveAnswer = [](const QString&) { return QString(); };
+    QStringList chooseAsked;
+    std::function<int(const QString& title, const QStringList& items)> chooseAnswer;
     explicit Studio(const QString& clipMode = "shutter") {
         auto& p = window->prompts();
         p.error = [this](const QString& m) { errors << m; };
         p.recover = [this](const QString& project, const QString&) { recoverOffers << project; return true; };
         p.unsaved = [](const QString&) { return MainWindow::Unsaved::Discard; };
         p.chooseMode = [clipMode](const QString&, const QStringList&) { return clipMode; };
+        // A new shutter project asks how its clip was shot: fully exposed, unless a test says.
+        p.chooseItem = [this](const QString& title, const QStringList& items) {
+            chooseAsked << title;
+            if (chooseAnswer) return chooseAnswer(title, items);
+            for (int i = 0; i < items.size(); ++i)
+                if (items[i].startsWith("Fully exposed")) return i;
+            return -1;
+        };
         p.saveFileName = [this](const QString& title, const QString& proposed, const QString& filter) {
             saveAsked.push_back({title, proposed, filter});
             return saveAnswer(proposed);

@@ -226,6 +226,15 @@ struct OutputTimeline {
     std::function<nlohmann::json(const nlohmann::json& root, double itemTime)> rootAtTime;
 };
 
+/// What a new document of a mode asks about its input when it is made (a clip's source shutter
+/// angle): the question, its answers for this input (the first is the default), and what the
+/// chosen answer writes into the new document. Cancelling makes no document.
+struct NewDocumentQuestion {
+    QString title;
+    std::function<QStringList(const std::string& inputPath)> answers;
+    std::function<void(nlohmann::json& root, int answer, const std::string& inputPath)> apply;
+};
+
 /// A row the outliner shows for something the mode derives from the document rather than an
 /// item of it (motion blur's segmented layers and their components); selecting it selects
 /// `item` when it has one. `depth` 1 nests it under the group's last row of depth 0.
@@ -300,6 +309,7 @@ struct EditorSpec {
     /// The timeline shows output frames of the document's own (see OutputTimeline); unset: the
     /// input's frames (or outputClip's).
     std::optional<OutputTimeline> outputTimeline;
+    std::optional<NewDocumentQuestion> newDocumentQuestion;
     /// Makes the page's FrameRenderer (empty: every timeline frame is a one-frame render).
     std::function<std::unique_ptr<FrameRenderer>()> frameRenderer;
     /// The probe tool's reading at an image point and time (the tool is offered when set; key I

@@ -490,6 +490,29 @@ void registerShutterEditor() {
         r.colour = QColor(std::clamp(int(red), 0, 255), std::clamp(int(green), 0, 255), std::clamp(int(blue), 0, 255));
         return r;
     };
+    // How the clip was shot, asked when a new project is made on it: a high-frame-rate capture
+    // (100 fps or more) is taken as fully exposed, anything else as a 180° shutter, by default.
+    NewDocumentQuestion source;
+    source.title = "How was this clip shot? (its shutter angle)";
+    auto angles = [](const std::string& input) {
+        double fps = 0;
+        if (auto src = openFrameSource(input)) fps = (*src)->info().fps;
+        std::vector<double> a = fps >= 100 ? std::vector<double>{360, 180, 270, 90, 45} : std::vector<double>{180, 360, 270, 90, 45};
+        return a;
+    };
+    source.answers = [angles](const std::string& input) {
+        QStringList out;
+        for (double a : angles(input))
+            out << (a >= 360 ? QString("Fully exposed (360°: a high-frame-rate capture, its shutter never closes)")
+                             : QString("%1° (the in-between frames are synthesized first)").arg(a));
+        return out;
+    };
+    source.apply = [angles](json& root, int answer, const std::string& input) {
+        const std::vector<double> a = angles(input);
+        const double angle = a[std::size_t(std::clamp(answer, 0, int(a.size()) - 1))];
+        root["source"] = angle >= 360 ? json{{"fully_exposed", true}} : json{{"fully_exposed", false}, {"shutter_angle", angle}};
+    };
+    spec.newDocumentQuestion = source;
     registerEditorSpec("shutter", spec);
 }
 
