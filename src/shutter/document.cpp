@@ -165,11 +165,9 @@ std::vector<glm::vec2> keyPoints(const Annotation& a, std::size_t k) {
 }
 }  // namespace
 
-AnnotationShape evaluateAnnotation(const Annotation& a, double t, int width, int height) {
-    AnnotationShape out;
-    out.kind = a.kind;
-    const double diag = std::hypot(double(width), double(height));
-    out.radiusPx = a.infinite() ? -1.0 : a.influenceRadius * diag;
+AnnotationKey interpolatedKey(const Annotation& a, double t) {
+    AnnotationKey out;
+    out.t = t;
     if (a.keys.empty()) return out;
     std::size_t k = 0;
     while (k + 1 < a.keys.size() && a.keys[k + 1].t <= t) ++k;
@@ -198,6 +196,26 @@ AnnotationShape evaluateAnnotation(const Annotation& a, double t, int width, int
         rot += (k1->rotation - rot) * u;
         w += (k1->width.value_or(a.width) - w) * u;
     }
+    for (const glm::vec2& q : pts) out.points.push_back({q.x, q.y});
+    out.position = {pos.x, pos.y};
+    out.scale = scale;
+    out.rotation = rot;
+    out.width = w;
+    out.interp = k0.interp;
+    return out;
+}
+
+AnnotationShape evaluateAnnotation(const Annotation& a, double t, int width, int height) {
+    AnnotationShape out;
+    out.kind = a.kind;
+    const double diag = std::hypot(double(width), double(height));
+    out.radiusPx = a.infinite() ? -1.0 : a.influenceRadius * diag;
+    if (a.keys.empty()) return out;
+    const AnnotationKey key = interpolatedKey(a, t);
+    std::vector<glm::vec2> pts;
+    for (const auto& q : key.points) pts.emplace_back(q[0], q[1]);
+    const glm::vec2 pos(key.position[0], key.position[1]);
+    const float scale = key.scale, rot = key.rotation, w = *key.width;
     glm::vec2 centre(0.f);
     for (const auto& p : pts) centre += p;
     if (!pts.empty()) centre /= static_cast<float>(pts.size());

@@ -225,6 +225,10 @@ struct AnnotationShape {
 /// Whether the annotation is active at t, and its shape there (keys interpolated).
 bool annotationActive(const Annotation& a, double t);
 AnnotationShape evaluateAnnotation(const Annotation& a, double t, int width, int height);
+/// The annotation's key as it is at t (its own key there, else its neighbours' interpolated:
+/// points resampled to a common count, position, scale, rotation, width), so a key inserted at
+/// t with it changes nothing; the editor keys an annotation with it.
+AnnotationKey interpolatedKey(const Annotation& a, double t);
 
 /// The shutter's weights at t (keys interpolated by displacement; the static weights otherwise).
 temporal::ShutterFunction evaluateShutter(const Shutter& s, double t, const temporal::InterpolationParams& p = {});

@@ -219,8 +219,11 @@ TEST(ShutterEditor, KeysAtTwoFramesInterpolateTheScribbleAndTheOverlayAndProbeFo
     ASSERT_EQ(keys.size(), 2u);
     EXPECT_EQ(keys[0]["t"], 0);
     EXPECT_EQ(keys[1]["t"], 64);
-    EXPECT_NEAR(pointOf(keys[1]["points"][0]).x(), 60 + moved.x(), 1e-3);
-    EXPECT_NEAR(pointOf(keys[1]["points"][1]).x(), 80 + moved.x(), 1e-3);
+    // The move is the key's position; its shape stays the first key's.
+    EXPECT_EQ(pointOf(keys[1]["points"][0]), QPointF(60, 90));
+    EXPECT_EQ(pointOf(keys[1]["points"][1]), QPointF(80, 90));
+    EXPECT_NEAR(keys[1]["position"][0].get<double>(), moved.x(), 1e-3);
+    EXPECT_NEAR(keys[1]["position"][1].get<double>(), moved.y(), 1e-3);
     // K at the first key's frame keeps the shape as it is there (no new key).
     goToFrame(view, 0);
     QTest::keyClick(vp, Qt::Key_K);
@@ -317,6 +320,61 @@ TEST(ShutterEditor, ANewProjectOnAClipAsksHowItWasShot) {
     EXPECT_EQ(full->project()->root()["source"], json({{"fully_exposed", true}}));
     EXPECT_EQ(full->timeline()->frameCount(), 96 - 15);
     test::settle(*studio.window);
+}
+
+}  // namespace tl
+
+namespace tl {
+
+TEST(ShutterEditor, TheRotateAndScaleHandlesKeyTheTurnAndTheSizeAndTheyInterpolate) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const json longExposure = {
+        {"name", "long"},
+        {"weights", kOnes},
+        {"annotations", {{{"kind", "scribble"}, {"width", 10}, {"keys", {{{"t", 0}, {"points", {{100, 90}, {140, 90}}}}}}}}}};
+    const std::string path = project(dir, json::array({longExposure}));
+    test::Studio studio;
+    ProjectView* view = open(studio, path);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+    const app::editing::ItemRef scribble{"annotation", 0, 0};
+    clickRow(view->outliner(), scribble);
+    goToFrame(view, 8);  // input frame 64
+    QTest::keyClick(vp, Qt::Key_V);
+    auto frame = view->tools()->transformFrame();
+    ASSERT_TRUE(frame.has_value());
+    // A quarter turn clockwise: the handle above the shape dragged round to its right.
+    const QPointF c = frame->centre, v = frame->rotateHandle - c;
+    const QPointF quarter = c + QPointF(-v.y(), v.x());
+    const QPointF half = c + QPointF(v.x() - v.y(), v.y() + v.x()) / std::sqrt(2.0);
+    test::drag(vp, {frame->rotateHandle, half, quarter});
+    json keys = view->project()->root()["shutters"][0]["annotations"][0]["keys"];
+    ASSERT_EQ(keys.size(), 2u);
+    EXPECT_EQ(keys[1]["t"], 64);
+    EXPECT_NEAR(keys[1]["rotation"].get<double>(), 90.0, 1.5);
+    // Twice the size: a corner dragged to twice its distance from the centre.
+    frame = view->tools()->transformFrame();
+    ASSERT_TRUE(frame.has_value());
+    const QPointF corner = frame->box.bottomRight();
+    test::drag(vp, {corner, frame->centre + (corner - frame->centre) * 1.5, frame->centre + (corner - frame->centre) * 2.0});
+    keys = view->project()->root()["shutters"][0]["annotations"][0]["keys"];
+    ASSERT_EQ(keys.size(), 2u);
+    EXPECT_NEAR(keys[1]["scale"].get<double>(), 2.0, 0.05);
+    // The shape at input frame 64: vertical, 80 px long, about the same centre.
+    app::editing::Geometry g = view->session()->geometry(scribble);
+    ASSERT_EQ(g.points.size(), 2u);
+    EXPECT_NEAR(QLineF(g.points[0], g.points[1]).length(), 80.0, 2.0);
+    EXPECT_NEAR(std::abs(g.points[1].x() - g.points[0].x()), 0.0, 2.5);
+    EXPECT_NEAR((g.points[0].x() + g.points[1].x()) / 2, 120.0, 0.5);
+    // Half way (output frame 4, input 32) it has turned 45° and grown by half: a turn, not a fold.
+    goToFrame(view, 4);
+    g = view->session()->geometry(scribble);
+    ASSERT_EQ(g.points.size(), 2u);
+    const QLineF segment(g.points[0], g.points[1]);
+    EXPECT_NEAR(segment.length(), 60.0, 2.0);
+    EXPECT_NEAR(std::fmod(360.0 - segment.angle(), 180.0), 45.0, 1.5) << "clockwise on screen (y down)";
+    view->grab().save(QString::fromStdString((test::artifactDir() / "shutter-transform.png").string()));
 }
 
 }  // namespace tl

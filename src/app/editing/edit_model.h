@@ -109,6 +109,14 @@ struct KeyedProperty {
     std::string interpKey = "interp";  // "" when the keys have no interpolation field
 };
 
+/// A move, scale or rotation of an item's shape about the centroid of its points (degrees
+/// clockwise, image y down), as V drags it: the item, its frame's corner handles, the handle above.
+struct ShapeTransform {
+    QPointF translate;
+    double scale = 1.0;
+    double rotationDeg = 0.0;
+};
+
 struct ItemKind {
     QString id;                        // "scribble"
     QString title;                     // "Scribbles", the outliner's group
@@ -133,6 +141,11 @@ struct ItemKind {
     /// The colour from the whole document, for a nested kind drawn in its parent's colour (a
     /// shutter's annotations); takes precedence over `colour`.
     std::function<QColor(const nlohmann::json& root, const ItemRef& item)> colourIn;
+    /// Write a transform of the item at `frame` as the kind keeps one (a keyed annotation's
+    /// position, scale and rotation in that frame's key; the identity keys the item as it is, K).
+    /// Set: V offers scale and rotate handles for it, and moves go through it. Unset: moves
+    /// rewrite the points through setGeometry, and no scale or rotate handles.
+    std::function<void(nlohmann::json& item, const ShapeTransform& t, double frame)> transform;
 };
 
 /// A creating tool bound to a kind on this mode's page, with the status bar's hint.

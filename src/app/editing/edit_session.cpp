@@ -332,7 +332,8 @@ void EditSession::setKeyHere(const ItemRef& r) {
     const ItemKind* k = kind(r.kind);
     if (!k || !k->keyed || !exists(r)) return;
     json e = item(r);
-    k->setGeometry(e, k->geometry(e, m_frame), m_frame);
+    if (k->transform) k->transform(e, ShapeTransform{}, m_frame);  // the key as the item is there
+    else k->setGeometry(e, k->geometry(e, m_frame), m_frame);
     replaceItem(r, e);
 }
 

@@ -323,6 +323,22 @@ void ViewportTools::press(QMouseEvent* e) {
             m_session->setSelection({h->first}, h->second);
             break;
         }
+        if (auto f = transformFrame()) {
+            // A corner of the frame scales about the shape's centroid; the handle above rotates.
+            const QPointF corners[] = {f->box.topLeft(), f->box.topRight(), f->box.bottomRight(), f->box.bottomLeft()};
+            int hit = -1;
+            for (int i = 0; i < 4; ++i)
+                if (QLineF(corners[i], e->position()).length() <= kHitPx) hit = i;
+            if (QLineF(f->rotateHandle, e->position()).length() <= kHitPx + 1) hit = 4;
+            if (hit >= 0) {
+                m_mode = Mode::Transforming;
+                m_pointItem = f->item;
+                m_rotating = hit == 4;
+                m_transformCentre = f->centre;
+                m_transform = {};
+                break;
+            }
+        }
         const bool add = e->modifiers() & (Qt::ShiftModifier | Qt::ControlModifier);
         if (auto r = itemAt(e->position())) {
             QList<ItemRef> sel = m_session->selection();
@@ -393,6 +409,17 @@ void ViewportTools::move(QMouseEvent* e) {
         break;
     case Mode::MovingItems: m_moveDelta = ip - m_pressImage; break;
     case Mode::Probing: probeAt(ip); break;
+    case Mode::Transforming: {
+        const QPointF from = m_pressWidget - m_transformCentre, to = e->position() - m_transformCentre;
+        if (m_rotating) {
+            m_transform.rotationDeg = (std::atan2(to.y(), to.x()) - std::atan2(from.y(), from.x())) * 180.0 / M_PI;
+            if (e->modifiers() & Qt::ShiftModifier) m_transform.rotationDeg = std::round(m_transform.rotationDeg / 15.0) * 15.0;
+        } else {
+            const double a = std::hypot(from.x(), from.y()), b = std::hypot(to.x(), to.y());
+            m_transform.scale = a > 1e-6 ? std::max(0.01, b / a) : 1.0;
+        }
+        break;
+    }
     case Mode::MovingPoint:
         m_pointTo = ip;
         m_keepAspect = e->modifiers() & Qt::ShiftModifier;
@@ -433,6 +460,11 @@ void ViewportTools::release(QMouseEvent* e) {
     case Mode::Probing:
         probeAt(ip);
         m_mode = Mode::Idle;
+        break;
+    case Mode::Transforming:
+        if (m_dragged) commitMove();
+        m_mode = Mode::Idle;
+        m_transform = {};
         break;
     case Mode::MovingItems:
         m_moveDelta = ip - m_pressImage;
@@ -534,6 +566,14 @@ void ViewportTools::finishCreating() {
 }
 
 void ViewportTools::commitMove() {
+    if (m_mode == Mode::Transforming) {
+        const ItemKind* k = m_session->kind(m_pointItem.kind);
+        if (!k || !k->transform) return;
+        json item = m_session->item(m_pointItem);
+        k->transform(item, m_transform, m_session->frame());
+        m_session->replaceItem(m_pointItem, item);
+        return;
+    }
     if (m_mode == Mode::MovingPoint) {
         const ItemKind* k = m_session->kind(m_pointItem.kind);
         if (!k) return;
@@ -551,10 +591,14 @@ void ViewportTools::nudge(QPointF delta) {
     for (const ItemRef& r : m_session->selection()) {
         const ItemKind* k = m_session->kind(r.kind);
         if (!k || m_session->isLocked(r)) continue;
-        Geometry g = m_session->geometry(r);
-        for (QPointF& q : g.points) q += delta;
         json item = m_session->item(r);
-        k->setGeometry(item, g, m_session->frame());
+        if (k->transform) {
+            k->transform(item, ShapeTransform{delta}, m_session->frame());
+        } else {
+            Geometry g = m_session->geometry(r);
+            for (QPointF& q : g.points) q += delta;
+            k->setGeometry(item, g, m_session->frame());
+        }
         refs.push_back(r);
         after.push_back(item);
     }
@@ -705,7 +749,43 @@ Geometry ViewportTools::shownGeometry(const ItemRef& r) const {
     if (m_mode == Mode::MovingItems && m_dragged && m_session->isSelected(r))
         for (QPointF& q : g.points) q += m_moveDelta;
     if (m_mode == Mode::MovingPoint && m_dragged && r == m_pointItem) g = withHandleMoved(g, m_pointIndex, m_pointTo);
+    if (m_mode == Mode::Transforming && m_dragged && r == m_pointItem) g.points = transformed(g.points, m_transform);
     return g;
+}
+
+std::vector<QPointF> ViewportTools::transformed(std::vector<QPointF> points, const ShapeTransform& t) {
+    QPointF c;
+    for (const QPointF& q : points) c += q;
+    if (!points.empty()) c /= double(points.size());
+    const double a = t.rotationDeg * M_PI / 180.0, cs = std::cos(a), sn = std::sin(a);
+    for (QPointF& q : points) {
+        const QPointF d = (q - c) * t.scale;
+        q = c + QPointF(cs * d.x() - sn * d.y(), sn * d.x() + cs * d.y()) + t.translate;
+    }
+    return points;
+}
+
+std::optional<ViewportTools::TransformFrame> ViewportTools::transformFrame() const {
+    // The single selected item of a kind that keeps transforms, with two or more points.
+    if (m_session->selection().size() != 1) return std::nullopt;
+    const ItemRef r = m_session->selection().front();
+    const ItemKind* k = m_session->kind(r.kind);
+    if (!k || !k->transform || m_session->isLocked(r)) return std::nullopt;
+    const Geometry g = m_session->geometry(r);
+    if (g.points.size() < 2 || g.shape == Shape::Rect || g.shape == Shape::Point) return std::nullopt;
+    const QTransform t = m_viewport->imageToWidget(Viewport::A);
+    QRectF box;
+    QPointF c;
+    for (const QPointF& q : g.points) {
+        const QPointF w = t.map(q);
+        box = box.isNull() ? QRectF(w, QSizeF(0.001, 0.001)) : box.united(QRectF(w, QSizeF(0.001, 0.001)));
+        c += w;
+    }
+    c /= double(g.points.size());
+    // At least a few pixels of frame around the shape, so a straight line still has corners.
+    const double pad = 8.0 + g.width * t.m11() / 2.0;
+    box.adjust(-pad, -pad, pad, pad);
+    return TransformFrame{r, box, c, QPointF(box.center().x(), box.top() - 22.0)};
 }
 
 std::optional<ItemRef> ViewportTools::itemAt(QPointF w) const {
@@ -849,6 +929,29 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
                 }
             }
             ++kindIndex;
+        }
+    }
+    // The transform frame of a single selected shape: corners scale, the handle above rotates.
+    if (record) {
+        if (auto f = transformFrame()) {
+            QRectF box = f->box;
+            if (m_mode == Mode::Transforming && m_dragged) {
+                const std::vector<QPointF> c = transformed({box.topLeft(), box.topRight(), box.bottomRight(), box.bottomLeft()},
+                                                           ShapeTransform{{}, m_transform.scale, m_transform.rotationDeg});
+                p.setPen(QPen(QColor(255, 255, 255, 160), 1.0, Qt::DashLine));
+                p.setBrush(Qt::NoBrush);
+                p.drawPolygon(QPolygonF(QList<QPointF>(c.begin(), c.end())));
+            } else {
+                p.setPen(QPen(QColor(255, 255, 255, 120), 1.0, Qt::DashLine));
+                p.setBrush(Qt::NoBrush);
+                p.drawRect(box);
+                p.drawLine(QPointF(box.center().x(), box.top()), f->rotateHandle);
+                p.setPen(QPen(QColor(0, 0, 0, 200), 1.0));
+                p.setBrush(QColor(255, 255, 255, 220));
+                for (const QPointF& q : {box.topLeft(), box.topRight(), box.bottomRight(), box.bottomLeft()})
+                    p.drawRect(QRectF(q.x() - kHandlePx / 2, q.y() - kHandlePx / 2, kHandlePx, kHandlePx));
+                p.drawEllipse(f->rotateHandle, kHandlePx / 2 + 1, kHandlePx / 2 + 1);
+            }
         }
     }
     // The gesture in progress, in the colour of what it will make (a shutter's annotation: its

@@ -95,6 +95,17 @@ public:
         QPointF at;
     };
     const std::vector<DrawnHandle>& drawnHandles() const { return m_drawnHandles; }
+    /// The frame V shows around a single selected shape whose kind keeps transforms
+    /// (ItemKind::transform), in widget coordinates: corners scale, `rotateHandle` rotates.
+    struct TransformFrame {
+        ItemRef item;
+        QRectF box;
+        QPointF centre;
+        QPointF rotateHandle;
+    };
+    std::optional<TransformFrame> transformFrame() const;
+    /// Points moved, scaled and rotated about their centroid.
+    static std::vector<QPointF> transformed(std::vector<QPointF> points, const ShapeTransform& t);
     /// The probe's last reading (ToolId::Probe), its image point and the box it was drawn in.
     const std::optional<ProbeReading>& probeReading() const { return m_probe; }
     std::optional<QPointF> probePoint() const { return m_probePoint; }
@@ -115,7 +126,7 @@ protected:
     bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
-    enum class Mode { Idle, Drawing, Pen, MovingItems, MovingPoint, RubberBand, Probing };
+    enum class Mode { Idle, Drawing, Pen, MovingItems, MovingPoint, RubberBand, Probing, Transforming };
 
     void press(QMouseEvent* e);
     void move(QMouseEvent* e);
@@ -179,6 +190,9 @@ private:
     QList<ItemRef> m_bandBase;            // rubber band: the selection it adds to
     std::optional<QPointF> m_hover;       // widget point under the cursor
     std::vector<DrawnHandle> m_drawnHandles;
+    bool m_rotating = false;             // transforming: rotate (else scale)
+    QPointF m_transformCentre;           // widget point the transform turns about
+    ShapeTransform m_transform;
     std::optional<ProbeReading> m_probe;
     std::optional<QPointF> m_probePoint;
     QRectF m_probeBox;

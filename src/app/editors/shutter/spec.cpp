@@ -242,6 +242,35 @@ void registerShutterEditor() {
                 if (g.shape == Shape::Polyline && g.width > 0) key["width"] = std::round(g.width * 1000) / 1000;
             }
     };
+    // V's moves, scales and rotations, and K, key the transform at the frame: the key there (one
+    // made from the annotation as it is at that frame when there is none) gets its position,
+    // scale and rotation changed, so between keys a turn turns and a shift slides.
+    annotation.transform = [](json& item, const ShapeTransform& tr, double t) {
+        auto a = annotationOf(item);
+        if (!a) return;
+        json& keys = item["keys"];
+        std::size_t i = 0;
+        while (i < keys.size() && keys[i].value("t", 0.0) < t) ++i;
+        if (i == keys.size() || keys[i].value("t", 0.0) != t) {
+            const shutter::AnnotationKey k = shutter::interpolatedKey(*a, t);
+            json points = json::array();
+            for (const auto& q : k.points) points.push_back({std::round(q[0] * 1000.0) / 1000, std::round(q[1] * 1000.0) / 1000});
+            json key = {{"t", t == std::round(t) ? json(std::llround(t)) : json(t)},
+                        {"points", points},
+                        {"position", {k.position[0], k.position[1]}},
+                        {"scale", k.scale},
+                        {"rotation", k.rotation},
+                        {"interp", k.interp == shutter::KeyInterp::Step ? "step" : k.interp == shutter::KeyInterp::Smooth ? "smooth" : "linear"}};
+            if (a->kind == shutter::AnnotationKind::Scribble) key["width"] = *k.width;
+            keys.insert(keys.begin() + std::ptrdiff_t(i), key);
+        }
+        json& key = keys[i];
+        const json pos = key.value("position", json::array({0.0, 0.0}));
+        key["position"] = {std::round((pos[0].get<double>() + tr.translate.x()) * 1000) / 1000,
+                           std::round((pos[1].get<double>() + tr.translate.y()) * 1000) / 1000};
+        key["scale"] = std::round(key.value("scale", 1.0) * tr.scale * 1e6) / 1e6;
+        key["rotation"] = std::round((key.value("rotation", 0.0) + tr.rotationDeg) * 1000) / 1000;
+    };
     annotation.colourIn = [](const json&, const ItemRef& r) { return shutterColour(r.parent); };
     spec.kinds.push_back(annotation);
 
