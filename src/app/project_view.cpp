@@ -418,7 +418,8 @@ void ProjectView::openInput() {
                         .arg(info.fps > 0 ? QString(", %1 fps").arg(info.fps, 0, 'g', 5) : QString())
                         .arg(QString::fromStdString(info.description).toHtmlEscaped())
                         .arg(QString::fromStdString(colorSpaceName(m_project->inputColorSpace())))
-                        .arg(canRender() ? "<b>Render</b> the " + m_project->mode() + " engine: the document's still, in B"
+                        .arg(canRender() ? "<b>Render</b> the " + m_project->mode() + " engine, in B: " +
+                                               (m_page.video && info.frameCount > 1 && !rendersStill() ? "the timeline's frame" : "the document's still")
                                          : "<b>Render</b> the " + m_project->mode() + " engine is not in this build yet"));
     // An image sequence states no rate; the project may (a high-frame-rate source's, an output's).
     double fps = info.fps;

@@ -308,6 +308,9 @@ TEST(ShutterEditor, ANewProjectOnAClipAsksHowItWasShot) {
     ProjectView* shot180 = studio.window->newProject("shutter", clip);
     ASSERT_NE(shot180, nullptr);
     EXPECT_EQ(shot180->project()->root()["source"], json({{"fully_exposed", false}, {"shutter_angle", 180.0}}));
+    // The default shutter is there to edit: a box over the window.
+    EXPECT_EQ(shot180->project()->root()["default_shutter"], json({{"name", "default"}, {"weights", kOnes}}));
+    ASSERT_NE(shot180->outliner()->rowOf({"default", 0}), nullptr);
     EXPECT_FALSE(shot180->project()->isModified()) << "the answer is the new document, not an edit";
     // Its timeline walks the output of the prepared clip: 95 intervals × 2 + 1 frames, window 16.
     EXPECT_EQ(shot180->timeline()->frameCount(), 95 * 2 + 1 - 15);

@@ -540,6 +540,9 @@ void registerShutterEditor() {
         const std::vector<double> a = angles(input);
         const double angle = a[std::size_t(std::clamp(answer, 0, int(a.size()) - 1))];
         root["source"] = angle >= 360 ? json{{"fully_exposed", true}} : json{{"fully_exposed", false}, {"shutter_angle", angle}};
+        // The default shutter as bars to edit at once: a box over the window, as when absent.
+        if (!root.contains("default_shutter"))
+            root["default_shutter"] = {{"name", "default"}, {"weights", roundedWeights(std::vector<float>(std::size_t(root.value("window", 16)), 1.0f))}};
     };
     spec.newDocumentQuestion = source;
     registerEditorSpec("shutter", spec);
