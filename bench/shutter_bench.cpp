@@ -362,6 +362,34 @@ void BM_PageEditToFrame960(benchmark::State& state) {
 }
 BENCHMARK(BM_PageEditToFrame960)->Arg(0)->Arg(1)->Iterations(12)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// How far the page's accelerations are from the exact method on the page's frame (keyframed
+// scribble, output frame 4): the LUT, 2×2 aggregation, both; max and mean |Δ| over RGB (linear,
+// values in [0, 1]) against 1/255, and the time of each frame once its caches are warm.
+void BM_PageMethodsAgainstExact960(benchmark::State& state) {
+    const int which = static_cast<int>(state.range(0));  // 0 lut, 1 2x2 exact, 2 2x2 lut
+    LoadedDocument exactDoc = pageClip().document(true);
+    exactDoc.root["interpolation"] = {{"method", "exact"}};
+    PageRenderer exact;
+    exact.frame(exactDoc, 4);
+    LoadedDocument doc = pageClip().document(true);
+    doc.root["interpolation"] = {{"method", which == 1 ? "exact" : "lut"}, {"aggregate_2x2", which != 0}};
+    PageRenderer page;
+    for (auto _ : state) page.frame(doc, 4);
+    double worst = 0, sum = 0;
+    const Image& a = exact.out;
+    const Image& b = page.out;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x)
+            for (int c = 0; c < 3; ++c) {
+                const double d = std::abs(double(sampleAsFloat(a.view(), x, y, c)) - sampleAsFloat(b.view(), x, y, c));
+                worst = std::max(worst, d);
+                sum += d;
+            }
+    state.counters["max_diff_x255"] = worst * 255;
+    state.counters["mean_diff_x255"] = sum / (3.0 * a.width() * a.height()) * 255;
+}
+BENCHMARK(BM_PageMethodsAgainstExact960)->DenseRange(0, 2)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 }  // namespace
 
 BENCHMARK_MAIN();
