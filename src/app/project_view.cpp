@@ -690,6 +690,16 @@ bool ProjectView::renderPreview() {
     });
 }
 
+bool ProjectView::previewFailed(const Status& s) {
+    m_previewPending = false;
+    if (s) return false;
+    if (s.error().kind != ErrorKind::Cancelled) {
+        m_viewport->setImage(Viewport::B, nullptr);
+        m_viewport->setPlaceholder(Viewport::B, "The render failed: " + QString::fromStdString(s.error().message));
+    }
+    return true;
+}
+
 bool ProjectView::renderWithFrameRenderer(const editing::EditorSpec& spec, const LoadedDocument& doc, int frame, const std::string& gpu) {
     if (!m_frameRenderer) m_frameRenderer = std::shared_ptr<editing::FrameRenderer>(spec.frameRenderer());
     auto result = std::make_shared<Image>();
@@ -703,14 +713,7 @@ bool ProjectView::renderWithFrameRenderer(const editing::EditorSpec& spec, const
         *result = std::move(*img);
         return {};
     }, [self = QPointer<ProjectView>(this), this, result, frame](const Status& s) {
-        if (!self) return;
-        m_previewPending = false;
-        if (!s) {
-            if (s.error().kind == ErrorKind::Cancelled) return;
-            m_viewport->setImage(Viewport::B, nullptr);
-            m_viewport->setPlaceholder(Viewport::B, "The render failed: " + QString::fromStdString(s.error().message));
-            return;
-        }
+        if (!self || previewFailed(s)) return;
         m_lastPreview = "frame: " + QString::fromStdString(m_frameRenderer->lastUpdate());
         const QString at = m_timelineShowsOutput || !outputTimeline() ? QString("frame %1").arg(frame)
                                                                       : QString("at input frame %1").arg(m_session->frame());
@@ -738,14 +741,7 @@ bool ProjectView::updateIncrementally(const ModeInfo& mode, const LoadedDocument
         *result = std::move(*img);
         return {};
     }, [self = QPointer<ProjectView>(this), this, result](const Status& s) {
-        if (!self) return;
-        m_previewPending = false;
-        if (!s) {
-            if (s.error().kind == ErrorKind::Cancelled) return;
-            m_viewport->setImage(Viewport::B, nullptr);
-            m_viewport->setPlaceholder(Viewport::B, "The render failed: " + QString::fromStdString(s.error().message));
-            return;
-        }
+        if (!self || previewFailed(s)) return;
         m_lastPreview = "incremental: " + QString::fromStdString(m_incremental->lastUpdate());
         m_viewport->setImage(Viewport::B, std::make_shared<const Image>(std::move(*result)),
                              m_previewQueued ? "B · rendering…" : "B · render · " + m_project->mode());

@@ -132,6 +132,8 @@ private:
     /// What the preview renders: the document without its hidden items, with the item a live
     /// tool is drawing.
     nlohmann::json previewRoot() const;
+    /// A preview job ended: false when it succeeded; else B says why (a cancel says nothing).
+    bool previewFailed(const Status& s);
     /// The timeline's frame through the page's FrameRenderer (EditorSpec::frameRenderer).
     bool renderWithFrameRenderer(const editing::EditorSpec& spec, const LoadedDocument& doc, int frame, const std::string& gpu);
     std::shared_ptr<editing::FrameRenderer> m_frameRenderer;

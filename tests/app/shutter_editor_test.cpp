@@ -95,6 +95,25 @@ QColor shownAt(Viewport* vp, QPointF image) {
 
 const std::vector<float> kOnes(16, 1.0f);
 
+/// A box shutter "long" with one scribble (its one key at input frame 0), open on its page, the
+/// scribble selected.
+struct OneScribblePage {
+    test::ScratchDir dir;
+    test::Studio studio;
+    ProjectView* view = nullptr;
+    Viewport* vp = nullptr;
+    const app::editing::ItemRef scribble{"annotation", 0, 0};
+    OneScribblePage(json annotationFields, const json& points) {
+        annotationFields["kind"] = "scribble";
+        annotationFields["keys"] = {{{"t", 0}, {"points", points}}};
+        const std::string path = project(dir, json::array({{{"name", "long"}, {"weights", kOnes}, {"annotations", {annotationFields}}}}));
+        view = open(studio, path);
+        if (!view) return;
+        vp = view->viewport();
+        clickRow(view->outliner(), scribble);
+    }
+};
+
 }  // namespace
 
 TEST(ShutterEditor, ANewShutterPaintedOnItsBarsAndAScribbleDrawnWithBAreTheDocumentAndTheRender) {
@@ -194,21 +213,13 @@ TEST(ShutterEditor, ANewShutterPaintedOnItsBarsAndAScribbleDrawnWithBAreTheDocum
 
 TEST(ShutterEditor, KeysAtTwoFramesInterpolateTheScribbleAndTheOverlayAndProbeFollowIt) {
     SKIP_WITHOUT_DISPLAY();
-    test::ScratchDir dir;
-    const json longExposure = {
-        {"name", "long"},
-        {"weights", kOnes},
-        {"annotations", {{{"kind", "scribble"}, {"width", 20}, {"influence_radius", 0.05},
-                          {"keys", {{{"t", 0}, {"points", {{60, 90}, {80, 90}}}}}}}}}};
-    const std::string path = project(dir, json::array({longExposure}));
-    test::Studio studio;
-    ProjectView* view = open(studio, path);
-    ASSERT_NE(view, nullptr);
-    Viewport* vp = view->viewport();
-    const app::editing::ItemRef scribble{"annotation", 0, 0};
-
+    OneScribblePage page({{"width", 20}, {"influence_radius", 0.05}}, {{60, 90}, {80, 90}});
+    ASSERT_NE(page.view, nullptr);
+    test::Studio& studio = page.studio;
+    ProjectView* view = page.view;
+    Viewport* vp = page.vp;
+    const app::editing::ItemRef scribble = page.scribble;
     // At output frame 8 (input frame 64) the scribble is dragged 80 px right: a key there.
-    clickRow(view->outliner(), scribble);
     goToFrame(view, 8);
     ASSERT_EQ(view->session()->frame(), 64.0);
     QTest::keyClick(vp, Qt::Key_V);
@@ -331,18 +342,11 @@ namespace tl {
 
 TEST(ShutterEditor, TheRotateAndScaleHandlesKeyTheTurnAndTheSizeAndTheyInterpolate) {
     SKIP_WITHOUT_DISPLAY();
-    test::ScratchDir dir;
-    const json longExposure = {
-        {"name", "long"},
-        {"weights", kOnes},
-        {"annotations", {{{"kind", "scribble"}, {"width", 10}, {"keys", {{{"t", 0}, {"points", {{100, 90}, {140, 90}}}}}}}}}};
-    const std::string path = project(dir, json::array({longExposure}));
-    test::Studio studio;
-    ProjectView* view = open(studio, path);
-    ASSERT_NE(view, nullptr);
-    Viewport* vp = view->viewport();
-    const app::editing::ItemRef scribble{"annotation", 0, 0};
-    clickRow(view->outliner(), scribble);
+    OneScribblePage page({{"width", 10}}, {{100, 90}, {140, 90}});
+    ASSERT_NE(page.view, nullptr);
+    ProjectView* view = page.view;
+    Viewport* vp = page.vp;
+    const app::editing::ItemRef scribble = page.scribble;
     goToFrame(view, 8);  // input frame 64
     QTest::keyClick(vp, Qt::Key_V);
     auto frame = view->tools()->transformFrame();
