@@ -71,6 +71,7 @@ if(NOT TL_CORE_ONLY)
   find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Svg Test)
   add_subdirectory(src/app)
   add_subdirectory(src/cli)
+  include(TimelightPackage)  # install rules and `cpack -G DEB`
 endif()
 
 if(TL_BUILD_TESTS)

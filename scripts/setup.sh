@@ -18,6 +18,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth                                                      # the studio's tests (a virtual display)
   libgl1-mesa-dri qt6-qpa-plugins                                 # Qt's X11 platform, Mesa's GLX under Xvfb
+  desktop-file-utils                                              # the package test validates the desktop entry
+  slurm-wlm munge parallel                                        # the farm test: a one-node Slurm cluster; GNU parallel
 )
 
 missing=()

@@ -37,4 +37,8 @@ if(NOT TL_CORE_ONLY)
     add_dependencies(tl_cli_tests tl_enospc_shim)
     target_compile_definitions(tl_cli_tests PRIVATE TL_ENOSPC_SHIM="$<TARGET_FILE:tl_enospc_shim>")
   endif()
+  # The Debian package, unpacked into a fresh root and run from there (tests/package/deb_test.sh).
+  add_test(NAME Package.DebInstallsAndRendersLikeTheBuildTree
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Package.DebInstallsAndRendersLikeTheBuildTree PROPERTIES LABELS package TIMEOUT 300)
 endif()

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <utility>
 
+#include "core/install_layout.h"
 #include "gpu/gl.h"
 
 namespace tl::gpu {
@@ -120,6 +121,7 @@ std::string programLog(GLuint program) {
 
 std::string shaderDir() {
     if (const char* env = std::getenv("TL_SHADER_DIR"); env && *env) return env;
+    if (std::string installed = installedDataDir("shaders"); !installed.empty()) return installed;
     return TL_SHADER_DIR;
 }
 

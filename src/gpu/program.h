@@ -1,9 +1,9 @@
 #pragma once
 // Compute programs loaded from files under shaders/ (never GLSL assembled from C++ strings).
-// The folder is TL_SHADER_DIR (set at build time), or the TL_SHADER_DIR environment variable
-// when set. A line `#include "common/x.glsl"` is replaced by that file (path relative to the
-// shader folder, each file once), with #line directives so that the compiler's messages, which
-// name sources by number, are translated back to file names in the error.
+// The folder is $TL_SHADER_DIR, else an installed tree's share/timelight/shaders
+// (core/install_layout.h), else the build's. A line `#include "common/x.glsl"` is replaced by
+// that file (path relative to the shader folder, each file once), with #line directives so that
+// the compiler's messages, which name sources by number, are translated back to file names in the error.
 #include <array>
 #include <string>
 #include <vector>
@@ -12,7 +12,7 @@
 
 namespace tl::gpu {
 
-/// The shader folder in use (environment first, then the build's).
+/// The shader folder in use (environment first, then the installed tree's, then the build's).
 std::string shaderDir();
 
 struct ShaderSource {

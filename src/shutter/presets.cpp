@@ -6,12 +6,16 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/install_layout.h"
+
 namespace tl::shutter {
 
 namespace fs = std::filesystem;
 
 std::string presetFolder() {
     if (const char* env = std::getenv("TL_RESOURCE_DIR"); env && *env) return (fs::path(env) / "shutters").string();
+    if (std::string installed = installedDataDir("resources"); !installed.empty())
+        return (fs::path(installed) / "shutters").string();
     return (fs::path(TL_RESOURCE_DIR) / "shutters").string();
 }
 

@@ -33,7 +33,7 @@ struct Preset {
     nlohmann::json setup;  // generator "setup" only
 };
 
-/// The folder of the presets: $TL_RESOURCE_DIR/shutters (environment) or the build's.
+/// The presets' folder: $TL_RESOURCE_DIR/shutters, an installed tree's resources/shutters, or the build's.
 std::string presetFolder();
 
 /// Every preset in the folder, sorted by name; an error names a malformed file.
