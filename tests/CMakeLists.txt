@@ -41,4 +41,8 @@ if(NOT TL_CORE_ONLY)
   add_test(NAME Package.DebInstallsAndRendersLikeTheBuildTree
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(Package.DebInstallsAndRendersLikeTheBuildTree PROPERTIES LABELS package TIMEOUT 300)
+  # The farm recipes (scripts/farm/): a one-node Slurm cluster started by the test, and GNU parallel.
+  add_test(NAME Farm.SlurmArrayMatchesOneProcess
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_test.sh $<TARGET_FILE:timelight> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Farm.SlurmArrayMatchesOneProcess PROPERTIES LABELS farm TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
