@@ -2,6 +2,7 @@
 #   bin/timelight                        the launcher
 #   lib/timelight/libtimelight-*.so      the engine, studio and OpenImageIO modules
 #   share/timelight/shaders, resources   found from the modules' own folder (core/install_layout.h)
+#   share/timelight/farm                 the Slurm and shell-farm recipes (docs/farm.md)
 #   share/applications, icons, mime      the desktop entry, its icon, the project MIME type
 # `cmake --build build && cd build && cpack -G DEB` makes timelight_<version>_amd64.deb. Nothing
 # installed names the build tree: the launcher finds the modules from its own path, the studio
@@ -16,6 +17,11 @@ install(TARGETS timelight_engine timelight_studio timelight_oiio LIBRARY DESTINA
 set_target_properties(timelight_studio PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(DIRECTORY ${TL_SHADER_DIR}/ DESTINATION share/timelight/shaders)
 install(DIRECTORY ${TL_RESOURCE_DIR}/ DESTINATION share/timelight/resources)
+# The farm recipes (docs/farm.md), run from there on nodes that have the package.
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/farm/slurm-render.sh ${PROJECT_SOURCE_DIR}/scripts/farm/parallel-render.sh
+                 ${PROJECT_SOURCE_DIR}/scripts/farm/farm-task.sh
+        DESTINATION share/timelight/farm)
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/farm/farm-common.sh DESTINATION share/timelight/farm)
 install(FILES ${PROJECT_SOURCE_DIR}/packaging/timelight.desktop DESTINATION share/applications)
 install(FILES ${PROJECT_SOURCE_DIR}/src/app/icons/timelight.svg DESTINATION share/icons/hicolor/scalable/apps)
 install(FILES ${PROJECT_SOURCE_DIR}/packaging/timelight-mime.xml DESTINATION share/mime/packages

@@ -1,5 +1,5 @@
 # Argument parsing shared by slurm-render.sh and parallel-render.sh (sourced, not run).
-# Sets: project out a b size work tl task extra_args[] wait; the paths made absolute.
+# Sets: project out a b size chunks work tl task wait; the paths made absolute.
 farm_usage_common="PROJECT.json -o OUT --frames A-B [--chunk N] [--work DIR] [--timelight PATH]"
 die() { echo "$(basename "$0"): $*" >&2; exit 2; }
 bad() { echo "$(basename "$0"): $*" >&2; exit 1; }
@@ -7,7 +7,6 @@ abspath() { case "$1" in /*) echo "$1" ;; *) echo "$PWD/$1" ;; esac; }
 
 task="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/farm-task.sh"
 project="" out="" frames="" size=10 work="" tl=${TIMELIGHT:-} wait=0
-extra_args=()
 farm_parse() {
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -47,13 +46,13 @@ farm_parse() {
   [ -x "$tl" ] || bad "\"$tl\" is not an executable"
   project=$(abspath "$project")
   out=$(abspath "$out")
-  mkdir -p "$(dirname "$out")"
   if [ -z "$work" ]; then
     local name
     name=$(basename "$project" .json)
     work="$(dirname "$out")/farm-$name"
   fi
   work=$(abspath "$work")
-  mkdir -p "$work/logs"
   chunks=$(((b - a) / size + 1))
 }
+# The output's folder and WORK/logs, once every check has passed.
+farm_make_dirs() { mkdir -p "$(dirname "$out")" "$work/logs" || bad "could not create $work/logs"; }

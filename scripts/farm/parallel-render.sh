@@ -34,6 +34,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/farm-common.sh"
 farm_parse "$@"
 [ ${#hosts[@]} -gt 0 ] || die "no hosts given (-S host1,host2 or --sshloginfile FILE; ':' is this machine)"
 command -v parallel > /dev/null || bad "GNU parallel is not on PATH (Debian: apt-get install parallel)"
+farm_make_dirs
 export TIMELIGHT=$tl
 
 echo "parallel-render: preparing $project"

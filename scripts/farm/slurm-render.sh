@@ -39,6 +39,7 @@ farm_option() {
 source "$(dirname "${BASH_SOURCE[0]}")/farm-common.sh"
 farm_parse "$@"
 command -v sbatch > /dev/null || bad "sbatch is not on PATH (Debian: apt-get install slurm-client)"
+farm_make_dirs
 
 name=$(basename "$project" .json)
 wrap() { printf '%q ' "$@"; }

@@ -44,7 +44,9 @@ sos=$(grep -E '\.so(\.|$)' <<<"$contents" | sort | tr '\n' ' ')
   || fail "the package's shared objects are: $sos"
 for f in ./usr/bin/timelight ./usr/share/applications/timelight.desktop \
          ./usr/share/icons/hicolor/scalable/apps/timelight.svg ./usr/share/mime/packages/timelight.xml \
-         ./usr/share/doc/timelight/copyright ./usr/share/timelight/resources/shutters/box.json; do
+         ./usr/share/doc/timelight/copyright ./usr/share/timelight/resources/shutters/box.json \
+         ./usr/share/timelight/farm/slurm-render.sh ./usr/share/timelight/farm/parallel-render.sh \
+         ./usr/share/timelight/farm/farm-task.sh ./usr/share/timelight/farm/farm-common.sh; do
   grep -qxF "$f" <<<"$contents" || fail "the package has no $f"
 done
 # Every shader of the source tree, and nothing else under shaders/.
@@ -96,6 +98,10 @@ ldd_out=$(installed ldd "$root/usr/lib/timelight/libtimelight-studio.so" "$root/
 grep -q "$root/usr/lib/timelight/libtimelight-engine.so" <<<"$ldd_out" || fail "the studio module does not find the engine beside it"
 
 [ "$(installed "$root/usr/bin/timelight" --version)" = "timelight $version" ] || fail "the installed --version is wrong"
+for recipe in slurm-render.sh parallel-render.sh; do
+  [ -x "$root/usr/share/timelight/farm/$recipe" ] || fail "the installed $recipe is not executable"
+  installed "$root/usr/share/timelight/farm/$recipe" --help | grep -q "^usage: $recipe" || fail "the installed $recipe --help fails"
+done
 t1=$SECONDS
 installed "$root/usr/bin/timelight" demo --batch -o "$work/installed" > "$work/demo.log" 2>&1 \
   || { tail -20 "$work/demo.log"; fail "the installed timelight demo --batch failed"; }
