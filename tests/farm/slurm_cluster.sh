@@ -27,10 +27,15 @@ slurm_cluster_start() {
   chmod 0700 "$dir/munge"
   dd if=/dev/urandom of="$dir/munge/munge.key" bs=1024 count=1 status=none
   chmod 0400 "$dir/munge/munge.key"
-  munged --force --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.socket" \
+  # Every daemon runs in the foreground as a child of the test, so that it goes with it.
+  munged --foreground --force --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.socket" \
          --pid-file="$dir/munge/munged.pid" --log-file="$dir/log/munged.log" --seed-file="$dir/munge/seed" \
-    || { slurm_cluster_skip "munged did not start: $(tail -2 "$dir/log/munged.log" 2>/dev/null)"; return; }
-  slurm_cluster_pids+=("$(cat "$dir/munge/munged.pid")")
+         > "$dir/log/munged.out" 2>&1 &
+  slurm_cluster_pids+=($!)
+  local i
+  for i in $(seq 50); do [ -S "$dir/munge/munge.socket" ] && break; sleep 0.1; done
+  [ -S "$dir/munge/munge.socket" ] \
+    || { slurm_cluster_skip "munged did not start: $(tail -2 "$dir/log/munged.log" "$dir/log/munged.out" 2>/dev/null | tr '\n' ' ')"; return; }
 
   local host ctl_port node_port cpus memory
   host=$(hostname -s)
@@ -72,7 +77,6 @@ CONF
   slurm_cluster_pids+=($!)
   slurmd -D -f "$SLURM_CONF" -N "$host" > "$dir/log/slurmd.out" 2>&1 &
   slurm_cluster_pids+=($!)
-  local i
   for i in $(seq 60); do
     if sinfo -h -N -o '%t' 2> /dev/null | grep -q '^idle'; then return 0; fi
     sleep 0.5
