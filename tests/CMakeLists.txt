@@ -45,7 +45,7 @@ if(NOT TL_CORE_ONLY)
   add_test(NAME Farm.SlurmArrayMatchesOneProcess
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/slurm_test.sh $<TARGET_FILE:timelight> ${PROJECT_SOURCE_DIR})
   set_tests_properties(Farm.SlurmArrayMatchesOneProcess PROPERTIES LABELS farm TIMEOUT 300 SKIP_RETURN_CODE 77)
-  add_test(NAME Farm.ParallelMovieChunksMatchOneProcess
+  add_test(NAME Farm.ParallelChunksMatchOneProcess
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/farm/parallel_test.sh $<TARGET_FILE:timelight> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Farm.ParallelMovieChunksMatchOneProcess PROPERTIES LABELS farm TIMEOUT 300)
+  set_tests_properties(Farm.ParallelChunksMatchOneProcess PROPERTIES LABELS farm TIMEOUT 300)
 endif()

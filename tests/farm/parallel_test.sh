@@ -3,7 +3,9 @@
 # which runs the chunks as a remote host would, minus ssh). The demo's shutter project made into a
 # 48-frame render from a 180° clip goes to an FFV1 movie in 4 chunks joined by ffmpeg's concat
 # demuxer; every frame of the joined movie (decoded, with its timestamp) equals the same frame of
-# one `timelight render` to a movie. Then the recipes' bad input: each is refused with one line
+# one `timelight render` to a movie. The demo's retime project goes to a PNG sequence in 4 chunks,
+# its masks prepared by `timelight retime segment`, and equals one process's frames byte for
+# byte. Then the recipes' bad input: each is refused with one line
 # and exit status 2 (usage) or 1 (a file), before anything is submitted.
 #
 # usage: parallel_test.sh TIMELIGHT SOURCE_DIR
@@ -47,6 +49,25 @@ frames "$work/single.mkv" > "$work/single.md5"
 [ "$(wc -l < "$work/single.md5")" -eq 48 ] || fail "the single-process movie has $(wc -l < "$work/single.md5") frames, not 48"
 diff "$work/single.md5" "$work/farm.md5" > "$work/diff" || fail "the joined movie's frames differ from one process's: $(head -4 "$work/diff")"
 echo "the joined movie's 48 frames equal the single-process movie's"
+
+# --- a retime project to a PNG sequence: its masks prepared once by `timelight retime segment` ---
+mkdir -p "$work/retime" "$work/retime-single"
+for d in retime retime-single; do
+  cp -r "$work/demo/projects/media" "$work/$d/media"
+  cp "$work/demo/projects/retime-crossing.json" "$work/$d/shot.json"
+done
+bash "$source_dir/scripts/farm/parallel-render.sh" "$work/retime/shot.json" -o "$work/retime/out/f.%04d.png" \
+     --frames 0-31 --chunk 8 -S : --timelight "$tl" > "$work/retime.log" 2>&1 \
+  || { cat "$work/retime.log"; fail "parallel-render.sh failed on the retime project"; }
+grep -q "prepared $work/retime/shot.json (retime)" "$work/retime/out/farm-shot/logs/prepare.log" \
+  || fail "the retime project was not prepared by retime segment: $(cat "$work/retime/out/farm-shot/logs/prepare.log")"
+grep -q "holds all 32 frames 0-31" "$work/retime.log" || fail "the retime sequence was not checked: $(cat "$work/retime.log")"
+"$tl" render "$work/retime-single/shot.json" -o "$work/retime-single/out/f.%04d.png" --quiet || fail "the single retime render failed"
+want=$(cd "$work/retime-single/out" && ls)
+[ "$(wc -l <<<"$want")" -eq 32 ] || fail "the single retime render wrote $(wc -l <<<"$want") frames, not 32"
+[ "$(cd "$work/retime/out" && ls f.*.png)" = "$want" ] || fail "the farm wrote other retime frames than one process"
+for f in $want; do cmp "$work/retime/out/$f" "$work/retime-single/out/$f" || fail "retime $f differs between the farm and one process"; done
+echo "the retime project's 32 frames, chunked, equal one process's"
 
 # --- bad input ----------------------------------------------------------------------------------
 refuse() {  # refuse STATUS MESSAGE ARGS...: the recipe exits STATUS with MESSAGE on stderr
