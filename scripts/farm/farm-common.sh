@@ -1,3 +1,5 @@
+# shellcheck shell=bash disable=SC2034,SC2154
+# (The variables are set for, and by, the recipe that sources this file.)
 # Argument parsing shared by slurm-render.sh and parallel-render.sh (sourced, not run).
 # Sets: project out a b size chunks work tl task wait; the paths made absolute.
 farm_usage_common="PROJECT.json -o OUT --frames A-B [--chunk N] [--work DIR] [--timelight PATH]"

@@ -1,3 +1,4 @@
+# shellcheck shell=bash
 # A one-node Slurm cluster in a temporary folder, for the farm test (sourced): munged with its own
 # key and socket, slurmctld and slurmd with a generated slurm.conf, all as root, on ports that
 # were free. slurm_cluster_start DIR starts it and exports SLURM_CONF (or returns 77 with the
@@ -27,8 +28,9 @@ slurm_cluster_start() {
   chmod 0700 "$dir/munge"
   dd if=/dev/urandom of="$dir/munge/munge.key" bs=1024 count=1 status=none
   chmod 0400 "$dir/munge/munge.key"
-  # Every daemon runs in the foreground as a child of the test, so that it goes with it.
-  munged --foreground --force --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.socket" \
+  # Every daemon runs in the foreground as a child of the test, so that it goes with it, in a
+  # session of its own, so that nothing a daemon signals to its process group reaches the test.
+  setsid munged --foreground --force --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.socket" \
          --pid-file="$dir/munge/munged.pid" --log-file="$dir/log/munged.log" --seed-file="$dir/munge/seed" \
          > "$dir/log/munged.out" 2>&1 &
   slurm_cluster_pids+=($!)
@@ -73,9 +75,9 @@ NodeName=$host NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$memory State=UNKNOWN
 PartitionName=timelight Nodes=$host Default=YES MaxTime=INFINITE State=UP
 CONF
   export SLURM_CONF=$dir/slurm.conf
-  slurmctld -D -f "$SLURM_CONF" > "$dir/log/slurmctld.out" 2>&1 &
+  setsid slurmctld -D -f "$SLURM_CONF" > "$dir/log/slurmctld.out" 2>&1 &
   slurm_cluster_pids+=($!)
-  slurmd -D -f "$SLURM_CONF" -N "$host" > "$dir/log/slurmd.out" 2>&1 &
+  setsid slurmd -D -f "$SLURM_CONF" -N "$host" > "$dir/log/slurmd.out" 2>&1 &
   slurm_cluster_pids+=($!)
   for i in $(seq 60); do
     if sinfo -h -N -o '%t' 2> /dev/null | grep -q '^idle'; then return 0; fi
