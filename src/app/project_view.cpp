@@ -26,6 +26,7 @@
 #include "app/editing/edit_session.h"
 #include "app/editing/inspector.h"
 #include "app/editing/keyframe_lanes.h"
+#include "app/editing/timeline_strips.h"
 #include "app/editing/outliner.h"
 #include "app/editing/tool_options.h"
 #include "app/editing/viewport_tools.h"
@@ -138,6 +139,13 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     }
     m_lanes = new editing::KeyframeLanes(m_session, m_timeline);
     m_timeline->addRow(m_lanes);
+    m_strips = new editing::TimelineStrips(m_session, m_timeline);
+    m_timeline->addRow(m_strips);
+    if (const editing::EditorSpec* spec = m_session->spec(); spec && spec->subscribe)
+        spec->subscribe([strips = QPointer<editing::TimelineStrips>(m_strips)] {
+            // From any thread: the strips are read again on theirs.
+            if (strips) QMetaObject::invokeMethod(strips, [strips] { if (strips) strips->refresh(); }, Qt::QueuedConnection);
+        });
 
     auto* side = new QWidget;
     side->setObjectName("propertiesSide");
@@ -152,6 +160,7 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
         sideSplit->addWidget(titledPanel("Outliner", m_outliner));
     }
     m_inspector = new editing::Inspector(m_project.get(), m_session);
+    connect(m_inspector, &editing::Inspector::jobRequested, this, &ProjectView::runItemJob);
     m_inspectorScroll = new QScrollArea;
     m_inspectorScroll->setWidget(m_inspector);
     m_inspectorScroll->setWidgetResizable(true);
@@ -355,9 +364,47 @@ void ProjectView::addStopsField(QHBoxLayout* row, const editing::StopsField& f) 
     row->addWidget(box);
 }
 
+void ProjectView::runItemJob(const QString& actionId, const editing::ItemRef& item) {
+    const editing::EditorSpec* spec = m_session->spec();
+    if (!spec) return;
+    for (const editing::ItemAction& a : spec->itemActions) {
+        if (a.id != actionId || !a.job) continue;
+        // It goes before any preview: a preview waits for what it would show.
+        if (m_jobs->isRunning()) {
+            m_jobs->cancel();
+            m_jobs->wait(60000);
+        }
+        const LoadedDocument doc = m_project->loaded();
+        m_jobs->start(a.jobTitle.isEmpty() ? a.label(item, doc) : a.jobTitle,
+                      [job = a.job, item, doc](Progress& p) { return job(item, doc, p); },
+                      [self = QPointer<ProjectView>(this), this](const Status& s) {
+                          if (!self) return;
+                          if (!s && s.error().kind != ErrorKind::Cancelled) emit errorRaised(QString::fromStdString(s.error().message));
+                          m_strips->refresh();
+                          m_viewport->update();
+                          if (canRender()) schedulePreview();
+                      });
+        return;
+    }
+}
+
 void ProjectView::keyPressEvent(QKeyEvent* e) {
     // The tools first: their keys, Esc, Delete, the arrows while something is selected.
     if (m_tools->handleKey(e)) return e->accept();
+    // A mode's item action by its key, for the selected item of its kind.
+    if (const editing::EditorSpec* spec = m_session->spec(); spec && m_session->selection().size() == 1) {
+        const editing::ItemRef r = m_session->selection().front();
+        const bool ctrl = e->modifiers() & Qt::ControlModifier;
+        for (const editing::ItemAction& a : spec->itemActions)
+            if (!a.key.isNull() && a.kind == r.kind && a.ctrlKey == ctrl && QChar(e->key()).toUpper() == a.key.toUpper()) {
+                if (a.job) runItemJob(a.id, r);
+                else if (a.apply) {
+                    if (auto edit = a.apply(r, m_project->loaded())) m_session->apply(*edit);
+                    else emit errorRaised(QString::fromStdString(edit.error().message));
+                }
+                return e->accept();
+            }
+    }
     if (e->modifiers() & ~(Qt::KeypadModifier | Qt::ShiftModifier)) return QWidget::keyPressEvent(e);
     const bool shift = e->modifiers() & Qt::ShiftModifier;
     switch (e->key()) {
@@ -687,6 +734,7 @@ bool ProjectView::renderPreview() {
                                                             : QString())
                                              : "B · render · " + m_project->mode());
         ++m_shownPreviews;
+        m_strips->refresh();  // what the render made (masks) may show there
     });
 }
 
@@ -724,6 +772,7 @@ bool ProjectView::renderWithFrameRenderer(const editing::EditorSpec& spec, const
                                                             ? QString(" · slower than playback: %1 frames dropped").arg(m_droppedPreviewFrames)
                                                             : QString()));
         ++m_shownPreviews;
+        m_strips->refresh();  // what the render made (masks) may show there
     });
 }
 
@@ -746,6 +795,7 @@ bool ProjectView::updateIncrementally(const ModeInfo& mode, const LoadedDocument
         m_viewport->setImage(Viewport::B, std::make_shared<const Image>(std::move(*result)),
                              m_previewQueued ? "B · rendering…" : "B · render · " + m_project->mode());
         ++m_shownPreviews;
+        m_strips->refresh();  // what the render made (masks) may show there
     });
 }
 

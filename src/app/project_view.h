@@ -44,6 +44,8 @@ namespace editing {
 class EditSession;
 class Inspector;
 class KeyframeLanes;
+class TimelineStrips;
+struct ItemRef;
 class Outliner;
 class ViewportTools;
 struct EditorSpec;
@@ -68,6 +70,9 @@ public:
     editing::ViewportTools* tools() const { return m_tools; }
     editing::Outliner* outliner() const { return m_outliner; }
     editing::KeyframeLanes* lanes() const { return m_lanes; }
+    editing::TimelineStrips* strips() const { return m_strips; }
+    /// Run a mode's item action that works on the worker (ItemAction::job) for an item.
+    void runItemJob(const QString& actionId, const editing::ItemRef& item);
     /// Preview renders cancelled because a newer edit came (a test hook).
     int cancelledPreviews() const { return m_cancelledPreviews; }
     /// Preview renders finished and shown (full size or incremental; proxies count apart).
@@ -159,6 +164,7 @@ private:
     bool m_timelineShowsOutput = true;  // a page with an output timeline (EditorSpec::outputTimeline)
     editing::Inspector* m_inspector;
     editing::KeyframeLanes* m_lanes;
+    editing::TimelineStrips* m_strips = nullptr;
     QScrollArea* m_inspectorScroll;
     QLabel* m_hint;
     nlohmann::json m_lastPreviewRoot;

@@ -20,6 +20,7 @@
 
 class QPainter;
 class QTransform;
+class QWidget;
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +34,8 @@ class QTransform;
 #include <vector>
 
 namespace tl::app::editing {
+
+class EditSession;
 
 /// The viewport tools of the toolkit (the gestures); each mode binds the creating ones to its
 /// item kinds. Line: a drag from one point to another (an arrow: a motion, a direction).
@@ -74,7 +77,8 @@ struct Gesture {
     /// The tool's options as the user set them (ToolBinding::options: {key: value}).
     nlohmann::json options = nlohmann::json::object();
     /// For a binding of a nested kind: the parent item the new item would go into (the selected
-    /// one, EditSession::activeParent), −1 when none is; and the page's time (the items' time).
+    /// one, EditSession::activeParent); of a top-level kind: the selected item of that kind; −1
+    /// when none is. And the page's time (the items' time).
     int parent = -1;
     double time = 0.0;
 };
@@ -282,6 +286,28 @@ struct ItemAction {
     std::function<QString(const ItemRef& item, const LoadedDocument& doc)> label;
     QString tip;
     std::function<Expected<DocumentEdit>(const ItemRef& item, const LoadedDocument& doc)> apply;
+    /// Instead of an edit, work on the page's worker with a progress bar and Cancel (retime's
+    /// Track: the object's masks through the clip); the page refreshes what it shows after it.
+    std::function<Status(const ItemRef& item, const LoadedDocument& doc, Progress& progress)> job;
+    QString jobTitle;  // "Tracking the object"
+    /// A key on the page that triggers the action for the selected item (with Ctrl: `ctrlKey`).
+    QChar key;
+    bool ctrlKey = false;
+};
+
+/// A panel the inspector shows above a selected item's fields (retime's time-map curve); made
+/// again whenever the inspector is rebuilt, so it reads the document as it is.
+struct ItemPanel {
+    QString kind;
+    std::function<QWidget*(EditSession* session, const ItemRef& item, const LoadedDocument& doc)> make;
+};
+
+/// A row under the timeline's ruler with a value per timeline frame (0…1: a bar's height), in a
+/// colour: retime's tracked masks per object, the frames' hole areas.
+struct TimelineStrip {
+    QString label;
+    QColor colour;
+    std::vector<float> values;
 };
 
 /// A renderer a page keeps for its timeline's frames (a shutter's caches across playback and
@@ -307,6 +333,7 @@ struct EditorSpec {
     std::vector<ToolBinding> tools;
     std::vector<ImportAction> imports;
     std::vector<ItemAction> itemActions;
+    std::vector<ItemPanel> itemPanels;
     /// The outliner's groups of derived rows, after the kinds' (may be empty).
     std::function<std::vector<DerivedGroup>(const LoadedDocument& doc)> derivedRows;
     /// Called once by each page with a function that refreshes what it shows of the mode's
@@ -323,6 +350,9 @@ struct EditorSpec {
     /// input's frames (or outputClip's).
     std::optional<OutputTimeline> outputTimeline;
     std::optional<NewDocumentQuestion> newDocumentQuestion;
+    /// Strips under the timeline (empty: none); `frames` is the timeline's length. They are read
+    /// again after edits, at frame changes and when the spec's subscribe refresh is called.
+    std::function<std::vector<TimelineStrip>(const LoadedDocument& doc, int frames)> timelineStrips;
     /// Makes the page's FrameRenderer (empty: every timeline frame is a one-frame render).
     std::function<std::unique_ptr<FrameRenderer>()> frameRenderer;
     /// The probe tool's reading at an image point and time (the tool is offered when set; key I

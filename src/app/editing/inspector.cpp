@@ -218,11 +218,17 @@ void Inspector::rebuild() {
     if (m_session && m_session->selection().size() == 1 && m_session->spec()) {
         const ItemRef r = m_session->selection().front();
         for (const ItemAction& a : m_session->spec()->itemActions) {
-            if (a.kind != r.kind || !a.apply) continue;
+            if (a.kind != r.kind || (!a.apply && !a.job)) continue;
             const LoadedDocument doc = m_project->loaded();
             auto* button = new QPushButton(a.label ? a.label(r, doc) : QString());
             button->setObjectName("action-" + a.id);
             button->setToolTip(a.tip);
+            if (a.job) {
+                // Work on the page's worker: the page runs it (progress bar, Cancel).
+                connect(button, &QPushButton::clicked, this, [this, r, id = a.id] { emit jobRequested(id, r); });
+                column->addWidget(button);
+                continue;
+            }
             connect(button, &QPushButton::clicked, this, [this, r, apply = a.apply, button] {
                 auto edit = apply(r, m_project->loaded());
                 if (!edit) {
@@ -233,6 +239,9 @@ void Inspector::rebuild() {
             });
             column->addWidget(button);
         }
+        for (const ItemPanel& panel : m_session->spec()->itemPanels)
+            if (panel.kind == r.kind && panel.make)
+                if (QWidget* w = panel.make(m_session, r, m_project->loaded())) column->addWidget(w);
     }
     auto* form = new QFormLayout;
     form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);

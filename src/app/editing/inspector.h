@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/editing/edit_model.h"
 #include "core/keyframes/track.h"
 
 #include <map>
@@ -35,6 +36,10 @@ public:
     QWidget* editorFor(const std::string& pointer) const;
     /// The JSON pointer of the object shown: "" for the document, else the selected item's.
     std::string shownPointer() const { return m_base; }
+
+signals:
+    /// An item action that works on the page's worker (ItemAction::job) was asked for.
+    void jobRequested(const QString& actionId, const tl::app::editing::ItemRef& item);
 
 private:
     void rebuild();

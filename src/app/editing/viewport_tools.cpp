@@ -512,7 +512,12 @@ Gesture ViewportTools::gesture() const {
     if ((m_tool == ToolId::Brush || m_tool == ToolId::Erase) && m_times.size() == m_points.size()) g.times = m_times;
     g.options = options();
     if (const ToolBinding* b = activeBinding())
-        if (const ItemKind* k = m_session->kind(b->kind); k && isNested(*k)) g.parent = m_session->activeParent(*k);
+        if (const ItemKind* k = m_session->kind(b->kind)) {
+            if (isNested(*k)) g.parent = m_session->activeParent(*k);
+            else
+                for (const ItemRef& r : m_session->selection())
+                    if (r.kind == k->id) g.parent = r.index;  // the selected item of the binding's own kind
+        }
     g.time = m_session->frame();
     return g;
 }

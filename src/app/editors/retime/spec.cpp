@@ -1,34 +1,543 @@
 // The retime page's items (mode "retime"): the objects, each by its selection rectangle
-// [x, y, w, h] in whole pixels on its start frame; its scribbles (the brush: object, the
-// erasing brush: background) and its keyed lasso corrections (keys by input frame).
+// [x, y, w, h] in whole pixels on its start frame (each in a colour of its own); its scribbles on
+// that frame (the brush: object, the erasing brush: background) and its corrections on other
+// frames (the same brushes there: added to or removed from that frame's mask, fed back by
+// default); its keyed lasso corrections (keys by input frame). Track (Ctrl+T, or the button)
+// propagates the selected object's masks through the clip as a job; the timeline shows a strip
+// per object of the frames that have masks and a strip of each frame's hole area; "Masks" tints
+// each object's mask on the viewport, "Mismatches" shows the current frame's holes in red and the
+// retimed objects' new places in green; the inspector shows the time-map curve; M drags a
+// spatial shift keyed at the current frame.
+#include <QPainter>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
 #include "app/editing/edit_model.h"
 #include "app/editors/editors.h"
+#include "app/editors/retime/time_map_editor.h"
+#include "core/cache/disk_cache.h"
+#include "retime/composite.h"
+#include "retime/document.h"
+#include "retime/masks/mask_store.h"
+#include "retime/reconstruct/fill.h"
 
 namespace tl::app::editors {
 
 using namespace editing;
 using nlohmann::json;
 
+namespace {
+
+QColor objectColour(int index) {
+    static const QColor palette[] = {QColor(255, 160, 50), QColor(70, 200, 255), QColor(255, 90, 200), QColor(120, 230, 100),
+                                     QColor(170, 130, 255), QColor(240, 225, 80)};
+    return palette[std::max(0, index) % 6];
+}
+
+/// Bumped when tracking made masks: what the pages know of the cache is looked up again.
+std::atomic<int> g_generation{0};
+
+/// Listeners of the page (EditorSpec::subscribe): called when tracking or the survey advanced.
+std::mutex g_listenersMutex;
+std::vector<std::function<void()>> g_listeners;
+void notifyPages() {
+    std::vector<std::function<void()>> copy;
+    {
+        std::lock_guard lock(g_listenersMutex);
+        copy = g_listeners;
+    }
+    for (auto& f : copy) f();
+}
+
+/// Tracking in progress: per project and object id, how many of the object's frames are done.
+struct Tracking {
+    std::mutex mutex;
+    std::map<std::string, std::pair<int, int>> done;  // "project\nid" → (first frame, frames done)
+};
+Tracking& tracking() {
+    static Tracking t;
+    return t;
+}
+
+/// The document read as the render reads it, its clip, and which objects have masks in the
+/// project's cache, for the GUI thread (reopened when the document changes).
+struct Engine {
+    std::string key;
+    std::optional<retime::RetimeDocument> d;
+    std::unique_ptr<retime::RetimeClip> clip;
+    std::vector<bool> masked;                  // per object: its masks are in the cache
+    std::optional<retime::MaskSet> masks;      // every object's, when all are there
+    std::optional<retime::MaskSet> someMasks;  // those of `someObjects`
+    retime::RetimeDocument someDoc;            // the document with only the masked objects
+    std::vector<int> someObjects;              // their indices in the document
+    std::optional<std::chrono::steady_clock::time_point> checked;
+    int generation = -1;
+};
+
+Engine& engineFor(const LoadedDocument& doc) {
+    static Engine e;
+    const std::string key = doc.path + "\n" + doc.folder.string() + "\n" + doc.root.dump();
+    if (key != e.key) {
+        e = Engine{};
+        e.key = key;
+        auto d = retime::readRetimeDocument(doc);
+        if (!d) return e;
+        e.d = std::move(*d);
+        auto clip = retime::RetimeClip::open(doc, *e.d);
+        if (!clip) return e;
+        e.clip = std::move(*clip);
+    }
+    if (!e.d || !e.clip) return e;
+    // Which objects have masks: looked up again (a few file checks: the clip's identity and the
+    // cache entries) at most every 300 ms, or at once after tracking, since tracking and the
+    // preview's render make them without an edit.
+    const auto now = std::chrono::steady_clock::now();
+    const int generation = g_generation.load();
+    if (e.checked && now - *e.checked < std::chrono::milliseconds(300) && generation == e.generation) return e;
+    e.checked = now;
+    e.generation = generation;
+    const std::filesystem::path cache = documentCacheFolder(doc);
+    std::vector<bool> masked;
+    for (const retime::RetimeObject& o : e.d->objects) {
+        const retime::RetimeObject* owner = &o;
+        for (const auto& x : e.d->objects)
+            if (!o.source.empty() && x.id == o.source) owner = &x;
+        masked.push_back(owner->masks.has_value() ||
+                         findCacheEntry(cache, retime::maskKind(*owner), retime::maskKey(*e.clip, *e.d, *owner)).has_value());
+    }
+    if (masked == e.masked && (e.masks || e.someMasks || e.d->objects.empty())) return e;
+    e.masked = masked;
+    e.masks.reset();
+    e.someMasks.reset();
+    e.someObjects.clear();
+    e.someDoc = *e.d;
+    e.someDoc.objects.clear();
+    bool all = true;
+    for (std::size_t i = 0; i < e.d->objects.size(); ++i) {
+        all = all && masked[i];
+        if (masked[i] && e.d->objects[i].source.empty()) {
+            e.someDoc.objects.push_back(e.d->objects[i]);
+            e.someObjects.push_back(int(i));
+        }
+    }
+    SilentProgress quiet;
+    if (all)
+        if (auto m = retime::MaskSet::open(doc, *e.d, *e.clip, true, quiet)) e.masks = std::move(*m);
+    if (!e.someObjects.empty())
+        if (auto m = retime::MaskSet::open(doc, e.someDoc, *e.clip, true, quiet)) e.someMasks = std::move(*m);
+    return e;
+}
+
+/// The holes of every output frame, surveyed on a thread of its own for the timeline's strip
+/// (areas as fractions of the frame), started again when the document changes.
+class HoleSurvey {
+public:
+    ~HoleSurvey() { stop(); }
+    /// The areas found so far for this document (NaN: not yet), starting a survey if needed.
+    std::vector<float> areas(const LoadedDocument& doc, int frames) {
+        const std::string key = doc.path + "\n" + std::to_string(frames) + "\n" + doc.root.dump();
+        std::lock_guard lock(m_mutex);
+        if (key != m_key) {
+            m_stop = true;
+            if (m_thread.joinable()) {
+                m_mutex.unlock();
+                m_thread.join();
+                m_mutex.lock();
+            }
+            m_key = key;
+            m_areas.assign(std::size_t(std::max(0, frames)), std::nanf(""));
+            m_stop = false;
+            m_thread = std::thread([this, doc, frames] { run(doc, frames); });
+        }
+        return m_areas;
+    }
+    void stop() {
+        m_stop = true;
+        if (m_thread.joinable()) m_thread.join();
+    }
+
+private:
+    void run(LoadedDocument doc, int frames) {
+        auto d = retime::readRetimeDocument(doc);
+        if (!d) return;
+        auto clip = retime::RetimeClip::open(doc, *d);
+        if (!clip) return;
+        SilentProgress quiet;
+        auto masks = retime::MaskSet::open(doc, *d, **clip, true, quiet);  // never propagates here
+        if (!masks) return;
+        retime::RetimeScene scene(*d, **clip, *masks);
+        retime::BackgroundAligner aligner(scene, d->staticCamera);
+        if (!d->staticCamera) scene.setAligner(&aligner);
+        const double pixels = double((*clip)->info().width) * (*clip)->info().height;
+        for (int t = 0; t < frames && !m_stop; ++t) {
+            auto c = scene.composite(t, quiet);
+            if (!c) return;
+            long holes = 0;
+            const Image& m = c->mismatch;
+            for (int y = 0; y < m.height(); ++y) {
+                const std::uint8_t* row = m.row<std::uint8_t>(y);
+                for (int x = 0; x < m.width(); ++x) holes += row[x] > 127;
+            }
+            {
+                std::lock_guard lock(m_mutex);
+                if (m_stop) return;
+                m_areas[std::size_t(t)] = float(double(holes) / pixels);
+            }
+            if (t % 4 == 3 || t == frames - 1) notifyPages();
+        }
+    }
+    std::mutex m_mutex;
+    std::string m_key;
+    std::vector<float> m_areas;
+    std::atomic<bool> m_stop{false};
+    std::thread m_thread;
+};
+HoleSurvey& holeSurvey() {
+    static HoleSurvey s;
+    return s;
+}
+
+/// A progress that also records how many frames of an object are done, for its strip.
+class TrackingProgress : public Progress {
+public:
+    TrackingProgress(Progress& outer, std::string key, int first, int frames)
+        : m_outer(outer), m_key(std::move(key)), m_first(first), m_frames(frames) {}
+
+protected:
+    void show(const std::string& stage, double fraction) override {
+        {
+            std::lock_guard lock(tracking().mutex);
+            tracking().done[m_key] = {m_first, int(std::lround(fraction * m_frames))};
+        }
+        if (!m_outer.step(stage, fraction, 1.0)) cancel();
+        notifyPages();
+    }
+
+private:
+    Progress& m_outer;
+    std::string m_key;
+    int m_first, m_frames;
+};
+
+/// A brush stroke as the document stores it.
+json strokeOf(const Gesture& g, bool erase) {
+    return {{"points", pointsToJson(g.points)}, {"width", std::round(g.width * 1000) / 1000}, {"erase", erase}};
+}
+
+}  // namespace
+
 void registerRetimeEditor() {
     EditorSpec spec;
     ItemKind object = rectKind("object", "Objects", "/objects", "rect", false, true, true);
     object.nameKey = "id";
     const auto boxCreate = object.create;
-    // The box selects the object on the frame it was drawn on.
+    // The box selects the object on the frame it was drawn on; ids stay unique.
     object.create = [boxCreate](const Gesture& g, double frame) {
         json o = boxCreate(g, frame);
-        o["start_frame"] = int(frame);
+        o["start_frame"] = int(std::lround(frame));
         return o;
     };
+    object.colourIn = [](const json&, const ItemRef& r) { return objectColour(r.index); };
+    // The rectangle is where the object was selected: drawn on its start frame only.
+    const auto boxGeometry = object.geometry;
+    object.geometry = [boxGeometry](const json& o, double frame) {
+        if (o.is_object() && int(std::lround(frame)) != o.value("start_frame", 0)) return Geometry{};
+        return boxGeometry(o, frame);
+    };
     spec.kinds.push_back(object);
+
     ItemKind scribble = pointListKind("scribble", "Scribbles", "/objects/*/scribbles", "points", "width");
     scribble.colour = [](const json& s) { return s.is_object() && s.value("erase", false) ? QColor(255, 90, 90) : QColor(90, 220, 120); };
     spec.kinds.push_back(scribble);
+    // A correction is drawn on its own frame only.
+    ItemKind correction;
+    correction.id = "correction";
+    correction.title = "Corrections";
+    correction.pointer = "/objects/*/corrections";
+    correction.geometry = [](const json& c, double frame) {
+        Geometry g;
+        if (!c.is_object() || int(std::lround(frame)) != c.value("frame", -1)) return g;
+        const json s = c.value("stroke", json::object());
+        g.points = pointsFromJson(s.value("points", json::array()));
+        g.width = s.value("width", 8.0);
+        return g;
+    };
+    correction.setGeometry = [](json& c, const Geometry& g, double) {
+        c["stroke"]["points"] = pointsToJson(g.points);
+        if (g.width > 0) c["stroke"]["width"] = g.width;
+    };
+    correction.create = [](const Gesture& g, double frame) {
+        return json{{"frame", int(std::lround(frame))}, {"stroke", strokeOf(g, false)}, {"feed_back", true}};
+    };
+    correction.colour = [](const json& c) {
+        return c.is_object() && c.value("stroke", json::object()).value("erase", false) ? QColor(255, 90, 90) : QColor(90, 220, 120);
+    };
+    spec.kinds.push_back(correction);
     spec.kinds.push_back(keyedShapeKind("lasso", "Lassos", "/objects/*/lassos", Shape::Polygon, "keys", "frame", "points", ""));
-    spec.tools = {{ToolId::Rectangle, "object", {{"id", "obj"}}, "Drag a box around the object"},
-                  {ToolId::Brush, "scribble", {{"erase", false}}, "Drag over the selected object"},
-                  {ToolId::Erase, "scribble", {{"erase", true}}, "Drag over background near the selected object"},
-                  {ToolId::Lasso, "lasso", json::object(), "Drag around a correction of the selected object's mask"}};
+
+    // B / E: on the object's start frame a scribble of its selection; on any other frame a
+    // correction of that frame's mask (fed back onwards by default).
+    auto brush = [](bool erase) {
+        return [erase](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+            const json objects = doc.root.value("objects", json::array());
+            const int n = objects.is_array() ? int(objects.size()) : 0;
+            const int o = g.parent >= 0 && g.parent < n ? g.parent : n == 1 ? 0 : -1;
+            if (o < 0) return Error::badInput(n == 0 ? "Draw the object's rectangle (R) first" : "Select the object to correct first");
+            const int frame = int(std::lround(g.time));
+            const json& obj = objects[std::size_t(o)];
+            DocumentEdit e;
+            const std::string base = "/objects/" + std::to_string(o);
+            if (frame == obj.value("start_frame", 0)) {
+                json list = obj.value("scribbles", json::array());
+                list.push_back(strokeOf(g, erase));
+                e.values.push_back({base + "/scribbles", list});
+                e.text = erase ? "Background scribble" : "Object scribble";
+                e.select = ItemRef{"scribble", int(list.size()) - 1, o};
+            } else {
+                json list = obj.value("corrections", json::array());
+                list.push_back({{"frame", frame}, {"stroke", strokeOf(g, erase)}, {"feed_back", true}});
+                e.values.push_back({base + "/corrections", list});
+                e.text = erase ? "Correction: remove" : "Correction: add";
+                e.select = ItemRef{"correction", int(list.size()) - 1, o};
+            }
+            return e;
+        };
+    };
+    ToolBinding box{ToolId::Rectangle, "object", json::object(), "Drag a box around the object on this frame"};
+    // A new object: its box in whole pixels on this frame, and an id no other object has.
+    box.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const QRectF r = QRectF(g.points.front(), g.points.back()).normalized();
+        const int x0 = int(std::lround(r.left())), y0 = int(std::lround(r.top()));
+        const int w = int(std::lround(r.right())) - x0, h = int(std::lround(r.bottom())) - y0;
+        if (w < 1 || h < 1) return Error::badInput("The box is too small");
+        json list = doc.root.value("objects", json::array());
+        std::set<std::string> ids;
+        for (const json& o : list)
+            if (o.is_object()) ids.insert(o.value("id", ""));
+        int n = 1;
+        while (ids.count("obj" + std::to_string(n))) ++n;
+        list.push_back({{"id", "obj" + std::to_string(n)}, {"start_frame", int(std::lround(g.time))}, {"rect", {x0, y0, w, h}}});
+        DocumentEdit e;
+        e.values.push_back({"/objects", list});
+        e.text = "New object";
+        e.select = ItemRef{"object", int(list.size()) - 1, -1};
+        return e;
+    };
+    ToolBinding add{ToolId::Brush, "scribble", json::object(), "Drag over the object (on another frame: a correction)"};
+    add.edit = brush(false);
+    ToolBinding remove{ToolId::Erase, "scribble", json::object(), "Drag over background near the object (on another frame: a correction)"};
+    remove.edit = brush(true);
+    ToolBinding lasso{ToolId::Lasso, "lasso", json::object(), "Drag around a correction of the selected object's mask"};
+    // M: a spatial shift of the selected object, keyed at this frame.
+    ToolBinding move{ToolId::Line, "object", json::object(), "Drag the selected object to a new place (its shift, keyed at this frame)"};
+    move.name = "shift";
+    move.title = "Shift";
+    move.key = 'M';
+    move.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const json objects = doc.root.value("objects", json::array());
+        const int n = objects.is_array() ? int(objects.size()) : 0;
+        int o = g.parent >= 0 && g.parent < n ? g.parent : n == 1 ? 0 : -1;
+        if (o < 0 && n > 0) {
+            // The object under the drag's start, as the frame shows it.
+            Engine& e = engineFor(doc);
+            if (e.masks && e.d) {
+                retime::RetimeScene scene(*e.d, *e.clip, *e.masks);
+                SilentProgress quiet;
+                for (int i = 0; i < n && o < 0; ++i)
+                    if (auto layer = scene.layer(i, int(std::lround(g.time)), quiet)) {
+                        const Image a = layer->alphaImage();
+                        const int x = int(g.points.front().x()), y = int(g.points.front().y());
+                        if (x >= 0 && y >= 0 && x < a.width() && y < a.height() && a.at<float>(x, y) >= 0.5f) o = i;
+                    }
+            }
+        }
+        if (o < 0) return Error::badInput("Select the object to move (or start the drag on it)");
+        auto d = retime::readRetimeDocument(doc);
+        if (!d) return d.error();
+        const double t = std::round(g.time);
+        const glm::vec2 now = retime::evaluateShift(d->objects[std::size_t(o)].shift, t);
+        const QPointF delta = g.points.back() - g.points.front();
+        json keys = objects[std::size_t(o)].value("shift", json::array());
+        json out = json::array();
+        bool placed = false;
+        const json key = {{"t", std::llround(t)}, {"x", std::round((now.x + delta.x()) * 1000) / 1000}, {"y", std::round((now.y + delta.y()) * 1000) / 1000}};
+        for (const json& k : keys) {
+            const double kt = k.value("t", 0.0);
+            if (kt == t) continue;
+            if (!placed && kt > t) out.push_back(key), placed = true;
+            out.push_back(k);
+        }
+        if (!placed) out.push_back(key);
+        DocumentEdit e;
+        e.values.push_back({"/objects/" + std::to_string(o) + "/shift", out});
+        e.text = "Shift";
+        e.select = ItemRef{"object", o, -1};
+        return e;
+    };
+    spec.tools = {box, add, remove, lasso, move};
+
+    // Track: the object's masks through the clip, as a job with a progress bar and Cancel.
+    ItemAction track;
+    track.id = "track";
+    track.kind = "object";
+    track.label = [](const ItemRef&, const LoadedDocument&) { return QString("Track (Ctrl+T)"); };
+    track.tip = "Propagate the object's mask through the clip from its start frame";
+    track.jobTitle = "Tracking the object";
+    track.key = 'T';
+    track.ctrlKey = true;
+    track.job = [](const ItemRef& r, const LoadedDocument& doc, Progress& progress) -> Status {
+        auto d = retime::readRetimeDocument(doc);
+        if (!d) return d.error();
+        if (r.index < 0 || r.index >= int(d->objects.size())) return Error::badInput("The object is gone.");
+        const retime::RetimeObject& o = d->objects[std::size_t(r.index)];
+        if (o.masks || !o.source.empty()) return Error::badInput("\"" + o.id + "\" takes its masks from " + (o.masks ? "its mask files" : "\"" + o.source + "\"") + ": nothing to track.");
+        auto clip = retime::RetimeClip::open(doc, *d);
+        if (!clip) return clip.error();
+        const int first = o.startFrame, last = retime::objectLastFrame(o, (*clip)->info().frameCount);
+        const std::string key = doc.path + "\n" + o.id;
+        TrackingProgress p(progress, key, first, last - first + 1);
+        Status s = retime::propagateObject(**clip, *d, o, documentCacheFolder(doc), p);
+        {
+            std::lock_guard lock(tracking().mutex);
+            tracking().done.erase(key);
+        }
+        ++g_generation;
+        notifyPages();
+        return s;
+    };
+    spec.itemActions = {track};
+    spec.subscribe = [](std::function<void()> refresh) {
+        std::lock_guard lock(g_listenersMutex);
+        g_listeners.push_back(std::move(refresh));
+    };
+
+    // The strips: each object's frames with masks (growing while it is tracked), and the holes.
+    spec.timelineStrips = [](const LoadedDocument& doc, int frames) {
+        std::vector<TimelineStrip> out;
+        Engine& e = engineFor(doc);
+        if (!e.d || !e.clip) return out;
+        const int n = e.clip->info().frameCount;
+        for (std::size_t i = 0; i < e.d->objects.size(); ++i) {
+            const retime::RetimeObject& o = e.d->objects[i];
+            TimelineStrip s{QString::fromStdString(o.name.empty() ? o.id : o.name), objectColour(int(i)),
+                            std::vector<float>(std::size_t(std::max(0, frames)), 0.0f)};
+            int first = o.startFrame, upTo = -1;
+            if (e.masked[i]) upTo = retime::objectLastFrame(o, n);
+            {
+                std::lock_guard lock(tracking().mutex);
+                if (auto it = tracking().done.find(doc.path + "\n" + o.id); it != tracking().done.end())
+                    first = it->second.first, upTo = it->second.first + it->second.second - 1;
+            }
+            for (int f = std::max(0, first); f <= upTo && f < frames; ++f) s.values[std::size_t(f)] = 1.0f;
+            out.push_back(std::move(s));
+        }
+        if (e.masks) {
+            // The hole area of each frame, scaled so the largest fills the row (a tenth of the
+            // frame or more is a full bar).
+            std::vector<float> a = holeSurvey().areas(doc, frames);
+            float top = 0.0f;
+            for (float v : a)
+                if (!std::isnan(v)) top = std::max(top, v);
+            const float scale = top > 0 ? 1.0f / std::min(top, 0.1f) : 0.0f;
+            for (float& v : a) v = std::isnan(v) ? 0.0f : std::min(1.0f, v * scale);
+            out.push_back({"Holes", QColor(255, 70, 70), a});
+        }
+        return out;
+    };
+
+    // Each object's mask at the frame, tinted in its colour.
+    OverlayLayer masks;
+    masks.id = "masks";
+    masks.label = "Masks";
+    masks.tip = "Each tracked object's mask on this frame, in its colour";
+    masks.adjustableOpacity = true;
+    masks.defaultOpacity = 0.45;
+    masks.drawAt = [](QPainter& p, const QTransform& t, const LoadedDocument& doc, double time) {
+        Engine& e = engineFor(doc);
+        if (!e.someMasks) return;
+        const int f = int(std::lround(time));
+        p.save();
+        p.setTransform(t, true);
+        for (std::size_t k = 0; k < e.someObjects.size(); ++k) {
+            auto m = e.someMasks->mask(int(k), f);
+            if (!m) continue;
+            const Image& mask = **m;
+            const QColor c = objectColour(e.someObjects[k]);
+            QImage img(mask.width(), mask.height(), QImage::Format_ARGB32_Premultiplied);
+            img.fill(Qt::transparent);
+            for (int y = 0; y < mask.height(); ++y) {
+                const std::uint8_t* row = mask.row<std::uint8_t>(y);
+                auto* out = reinterpret_cast<QRgb*>(img.scanLine(y));
+                for (int x = 0; x < mask.width(); ++x)
+                    if (row[x] > 127) out[x] = qRgba(c.red(), c.green(), c.blue(), 255);
+            }
+            p.drawImage(QPointF(0, 0), img);
+        }
+        p.restore();
+    };
+    // The current output frame's holes (red) and the objects' new places (green).
+    OverlayLayer mismatches;
+    mismatches.id = "mismatches";
+    mismatches.label = "Mismatches";
+    mismatches.tip = "Holes the edit leaves on this frame (red) and the retimed objects' new places (green)";
+    mismatches.shownByDefault = false;
+    mismatches.adjustableOpacity = true;
+    mismatches.defaultOpacity = 0.6;
+    mismatches.drawAt = [](QPainter& p, const QTransform& t, const LoadedDocument& doc, double time) {
+        struct Cached {
+            std::string key;
+            QImage picture;
+        };
+        static Cached cached;
+        Engine& e = engineFor(doc);
+        if (!e.masks) return;
+        const std::string key = e.key + "\n" + std::to_string(std::lround(time));
+        if (key != cached.key) {
+            cached.key = key;
+            cached.picture = QImage();
+            retime::RetimeScene scene(*e.d, *e.clip, *e.masks);
+            retime::BackgroundAligner aligner(scene, e.d->staticCamera);
+            if (!e.d->staticCamera) scene.setAligner(&aligner);
+            SilentProgress quiet;
+            auto slice = scene.mismatchSlice(int(std::lround(time)), -1, quiet);
+            if (slice) {
+                const Image& holes = slice->mismatch;
+                const Image& objects = slice->objects;
+                QImage img(holes.width(), holes.height(), QImage::Format_ARGB32_Premultiplied);
+                img.fill(Qt::transparent);
+                for (int y = 0; y < holes.height(); ++y) {
+                    auto* out = reinterpret_cast<QRgb*>(img.scanLine(y));
+                    for (int x = 0; x < holes.width(); ++x) {
+                        if (holes.at<std::uint8_t>(x, y) > 127) out[x] = qRgba(255, 40, 40, 255);
+                        else if (objects.at<std::uint8_t>(x, y) > 127) out[x] = qRgba(60, 230, 90, 255);
+                    }
+                }
+                cached.picture = std::move(img);
+            }
+        }
+        if (cached.picture.isNull()) return;
+        p.save();
+        p.setTransform(t, true);
+        p.drawImage(QPointF(0, 0), cached.picture);
+        p.restore();
+    };
+    spec.overlays = {masks, mismatches};
+
+    // The selected object's time map, as a curve.
+    ItemPanel timeMap;
+    timeMap.kind = "object";
+    timeMap.make = [](EditSession* session, const ItemRef& r, const LoadedDocument& doc) -> QWidget* {
+        Engine& e = engineFor(doc);
+        const int frames = e.clip ? e.clip->info().frameCount : 2;
+        return new TimeMapEditor(session, r, frames);
+    };
+    spec.itemPanels = {timeMap};
     registerEditorSpec("retime", spec);
 }
 

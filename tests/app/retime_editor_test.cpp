@@ -1,0 +1,276 @@
+// The retime page driven as an editor uses it, with real mouse and key events on the window: a
+// rectangle and Track give the masks `timelight retime segment` gives; a correction stroke on a
+// frame changes that frame's masks and the later ones only; a time-map key dragged up by six
+// frames is a shift of six and the page's frame is the render; the hole strip is zero where
+// nothing moved and non-zero where a frozen object left its place.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QPushButton>
+#include <QTest>
+#include <QTreeWidgetItem>
+
+#include <cmath>
+#include <filesystem>
+
+#include "app/editing/edit_session.h"
+#include "app/editing/inspector.h"
+#include "app/editing/outliner.h"
+#include "app/editing/timeline_strips.h"
+#include "app/editing/viewport_tools.h"
+#include "app/editors/retime/time_map_editor.h"
+#include "app/project.h"
+#include "app/project_view.h"
+#include "app/timeline.h"
+#include "app/viewport.h"
+#include "app_test.h"
+#include "core/document/mode_registry.h"
+#include "retime/document.h"
+#include "retime/masks/mask_store.h"
+#include "retime/render.h"
+#include "studio_support.h"
+#include "support/test_support.h"
+
+namespace tl {
+
+namespace fs = std::filesystem;
+using app::ProjectView;
+using app::Viewport;
+using nlohmann::json;
+
+namespace {
+
+/// The demo's crossing clip (320 × 180, 32 frames) in `dir` and a project on it with `objects`.
+std::string project(const test::ScratchDir& dir, const json& objects) {
+    SilentProgress progress;
+    auto demo = retime::makeRetimeDemo(dir.path(), progress);
+    EXPECT_TRUE(demo.ok()) << (demo ? "" : demo.error().message);
+    const std::string path = dir.file("edit.json");
+    EXPECT_TRUE(saveDocument(path, "retime",
+                             {{"input", {{"path", "media/crossing.####.exr"}, {"color_space", "linear"}}},
+                              {"static_camera", true},
+                              {"objects", objects}})
+                    .ok());
+    return path;
+}
+
+ProjectView* open(test::Studio& studio, const std::string& path) {
+    ProjectView* view = studio.window->openFile(QString::fromStdString(path));
+    EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
+    if (view) {
+        test::settle(*studio.window, 120000);
+        test::settlePreview(view);
+    }
+    return view;
+}
+
+void clickRow(app::editing::Outliner* o, const app::editing::ItemRef& r) {
+    QTreeWidgetItem* row = o->rowOf(r);
+    ASSERT_NE(row, nullptr) << r.kind.toStdString() << " " << r.index;
+    QTest::mouseClick(o->viewport(), Qt::LeftButton, {}, o->visualItemRect(row).center());
+    QTest::qWait(20);
+}
+
+void goToFrame(ProjectView* view, int frame) {
+    view->timeline()->setFrame(frame);
+    QTest::qWait(20);
+    test::settlePreview(view);
+}
+
+/// Every frame's mask of object `o` as the project's cache has it (empty when missing).
+std::vector<Image> cachedMasks(const std::string& path, int o) {
+    std::vector<Image> out;
+    auto doc = loadDocument(path);
+    if (!doc) return out;
+    auto d = retime::readRetimeDocument(*doc);
+    if (!d) return out;
+    auto clip = retime::RetimeClip::open(*doc, *d);
+    if (!clip) return out;
+    SilentProgress p;
+    auto masks = retime::MaskSet::open(*doc, *d, **clip, true, p);
+    if (!masks) return out;
+    for (int f = 0; f < (*clip)->info().frameCount; ++f) {
+        auto m = masks->mask(o, f);
+        if (!m) return {};
+        out.push_back((*m)->clone());
+    }
+    return out;
+}
+
+bool sameMask(const Image& a, const Image& b) {
+    if (a.width() != b.width() || a.height() != b.height()) return false;
+    for (int y = 0; y < a.height(); ++y)
+        if (std::memcmp(a.row<std::uint8_t>(y), b.row<std::uint8_t>(y), std::size_t(a.width())) != 0) return false;
+    return true;
+}
+
+/// The strip named `label` (null if none).
+const app::editing::TimelineStrip* strip(ProjectView* view, const QString& label) {
+    for (const auto& s : view->strips()->strips())
+        if (s.label == label) return &s;
+    return nullptr;
+}
+
+double meanDifference(ConstImageView a, ConstImageView b) {
+    if (a.width() != b.width() || a.height() != b.height()) return 1e9;
+    double sum = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x)
+            for (int c = 0; c < 3; ++c) sum += std::abs(sampleAsFloat(a, x, y, c) - sampleAsFloat(b, x, y, c));
+    return sum / (3.0 * a.width() * a.height());
+}
+
+}  // namespace
+
+TEST(RetimeEditor, ARectangleAndTrackGiveTheMasksOfRetimeSegmentAndACorrectionChangesFramesFromItsOwnOn) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const std::string path = project(dir, json::array());
+    test::Studio studio;
+    ProjectView* view = open(studio, path);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+
+    // R on frame 0: a box around the disc (the demo's is at 16, 61, 64 × 64).
+    QTest::keyClick(vp, Qt::Key_R);
+    test::dragImage(vp, {{14, 59}, {50, 90}, {82, 127}});
+    json objects = view->project()->root()["objects"];
+    ASSERT_EQ(objects.size(), 1u);
+    EXPECT_EQ(objects[0]["start_frame"], 0);
+    const json rect = objects[0]["rect"];
+    ASSERT_EQ(rect.size(), 4u);
+    EXPECT_NEAR(rect[0].get<double>(), 14, 1.0);
+    EXPECT_NEAR(rect[2].get<double>(), 68, 1.5);
+
+    // Track (Ctrl+T) with the object selected: a job; then its strip covers every frame.
+    view->session()->setSelection({app::editing::ItemRef{"object", 0}});
+    ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
+    QTest::keyClick(vp, Qt::Key_T, Qt::ControlModifier);
+    test::settle(*studio.window, 120000);
+    test::settlePreview(view);
+    const std::vector<Image> page = cachedMasks(path, 0);
+    ASSERT_EQ(page.size(), 32u) << "the masks are in the project's cache";
+    const auto* tracked = strip(view, QString::fromStdString(objects[0]["id"].get<std::string>()));
+    ASSERT_NE(tracked, nullptr);
+    for (int f = 0; f < 32; ++f) EXPECT_EQ(tracked->values[std::size_t(f)], 1.0f) << f;
+    long area = 0;
+    for (int y = 0; y < page[10].height(); ++y)
+        for (int x = 0; x < page[10].width(); ++x) area += page[10].at<std::uint8_t>(x, y) > 127;
+    EXPECT_GT(area, 2000) << "the disc (about 3200 px) is tracked to frame 10";
+
+    // The command line's segmentation of the saved project makes the same masks.
+    SilentProgress quiet;
+    ASSERT_TRUE(retime::segmentCommand({path, "--force", "--quiet"}, quiet).ok());
+    const std::vector<Image> cli = cachedMasks(path, 0);
+    ASSERT_EQ(cli.size(), 32u);
+    for (int f = 0; f < 32; ++f) EXPECT_TRUE(sameMask(page[std::size_t(f)], cli[std::size_t(f)])) << "frame " << f;
+
+    // A correction on frame 10 (B: add a band beside the disc), tracked again.
+    goToFrame(view, 10);
+    view->session()->setSelection({app::editing::ItemRef{"object", 0}});
+    QTest::keyClick(vp, Qt::Key_B);
+    test::dragImage(vp, {{200, 20}, {230, 20}, {260, 20}});
+    objects = view->project()->root()["objects"];
+    ASSERT_EQ(objects[0]["corrections"].size(), 1u);
+    EXPECT_EQ(objects[0]["corrections"][0]["frame"], 10);
+    EXPECT_EQ(objects[0]["corrections"][0]["feed_back"], true);
+    EXPECT_EQ(objects[0]["corrections"][0]["stroke"]["erase"], false);
+    ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
+    view->session()->setSelection({app::editing::ItemRef{"object", 0}});
+    QTest::keyClick(vp, Qt::Key_T, Qt::ControlModifier);
+    test::settle(*studio.window, 120000);
+    const std::vector<Image> corrected = cachedMasks(path, 0);
+    ASSERT_EQ(corrected.size(), 32u);
+    for (int f = 0; f < 10; ++f) EXPECT_TRUE(sameMask(corrected[std::size_t(f)], page[std::size_t(f)])) << "frame " << f << " is before the correction";
+    EXPECT_FALSE(sameMask(corrected[10], page[10])) << "frame 10 has the stroke";
+    EXPECT_GT(corrected[10].at<std::uint8_t>(230, 20), 127);
+}
+
+TEST(RetimeEditor, ATimeMapKeyDraggedUpSixFramesIsAShiftOfSixAndThePageFrameIsTheRender) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}},
+                                                         {"time_map", {{{"t", 0}, {"shift", 0}, {"speed", 1}}}}}}));
+    test::Studio studio;
+    ProjectView* view = open(studio, path);
+    ASSERT_NE(view, nullptr);
+    clickRow(view->outliner(), {"object", 0});
+    auto* plot = view->inspector()->findChild<app::editors::TimeMapPlot*>("timeMapPlot");
+    ASSERT_NE(plot, nullptr);
+    plot->show();
+    const QPointF key = plot->keyPoint(0);
+    const QPointF up = plot->toWidget(0, 6);
+    test::drag(plot, {key, (key + up) / 2, up});
+    json keys = view->project()->root()["objects"][0]["time_map"];
+    ASSERT_EQ(keys.size(), 1u);
+    EXPECT_EQ(keys[0]["shift"], 6);
+    EXPECT_EQ(keys[0]["speed"], 1);
+
+    // The segment's handle dragged to half the slope.
+    QTest::qWait(50);
+    plot = view->inspector()->findChild<app::editors::TimeMapPlot*>("timeMapPlot");
+    ASSERT_NE(plot, nullptr);
+    const QPointF handle = plot->handlePoint(0);
+    const QPointF frames = plot->toFrames(handle);
+    const QPointF half = plot->toWidget(frames.x(), 6 + 0.5 * frames.x());
+    test::drag(plot, {handle, (handle + half) / 2, half});
+    keys = view->project()->root()["objects"][0]["time_map"];
+    EXPECT_NEAR(keys[0]["speed"].get<double>(), 0.5, 0.03);
+    EXPECT_EQ(keys[0]["shift"], 6);
+
+    // The page's frame 10 is the command line's render of the saved file there.
+    ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
+    goToFrame(view, 10);
+    ASSERT_TRUE(view->viewport()->image(Viewport::B));
+    test::renderSaved(path, dir.file("cli.####.exr"), FrameRange{10, 10});
+    const Image cli = test::readLinear(dir.file("cli.0010.exr"));
+    ASSERT_FALSE(cli.empty());
+    EXPECT_LE(meanDifference(view->viewport()->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
+    view->grab().save(QString::fromStdString((test::artifactDir() / "retime-curve.png").string()));
+}
+
+TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObjectLeftItsPlace) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}}}}));
+    test::Studio studio;
+    ProjectView* view = open(studio, path);
+    ASSERT_NE(view, nullptr);
+    auto holes = [&] {
+        // The survey runs on a thread of its own: wait until the strip has settled.
+        std::vector<float> last;
+        for (int waited = 0; waited < 20000; waited += 200) {
+            QTest::qWait(200);
+            view->strips()->refresh();
+            const auto* s = strip(view, "Holes");
+            if (s && s->values == last) return last;
+            if (s) last = s->values;
+        }
+        return last;
+    };
+    std::vector<float> h = holes();
+    ASSERT_EQ(h.size(), 32u);
+    for (int f = 0; f < 32; ++f) EXPECT_EQ(h[std::size_t(f)], 0.0f) << "frame " << f << ": no edit, no hole";
+
+    // Freeze the disc from frame 16: it stays there while its original moves on.
+    clickRow(view->outliner(), {"object", 0});
+    goToFrame(view, 16);
+    auto* freeze = view->inspector()->findChild<QPushButton*>("timemap-freeze");
+    ASSERT_NE(freeze, nullptr);
+    QTest::mouseClick(freeze, Qt::LeftButton);
+    test::settlePreview(view);
+    EXPECT_EQ(view->project()->root()["objects"][0]["time_map"], json({{{"t", 16}, {"shift", 0}, {"speed", 0}}}));
+    h = holes();
+    ASSERT_EQ(h.size(), 32u);
+    for (int f = 0; f <= 16; ++f) EXPECT_EQ(h[std::size_t(f)], 0.0f) << "frame " << f;
+    for (int f = 18; f < 32; ++f) EXPECT_GT(h[std::size_t(f)], 0.0f) << "frame " << f << ": the disc moved on from where it is held";
+
+    // The mismatch overlay of a frozen frame: holes red, the held disc green.
+    auto* overlay = studio.window->findChild<QAction*>("overlay-mismatches");
+    ASSERT_NE(overlay, nullptr);
+    overlay->setChecked(true);
+    goToFrame(view, 28);
+    view->grab().save(QString::fromStdString((test::artifactDir() / "retime-mismatches.png").string()));
+}
+
+}  // namespace tl
