@@ -27,6 +27,8 @@
 #include "core/document/mode_registry.h"
 #include "retime/document.h"
 #include "retime/masks/mask_store.h"
+#include "retime/composite.h"
+#include "retime/reconstruct/fill.h"
 #include "retime/render.h"
 #include "studio_support.h"
 #include "support/test_support.h"
@@ -271,6 +273,91 @@ TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObje
     overlay->setChecked(true);
     goToFrame(view, 28);
     view->grab().save(QString::fromStdString((test::artifactDir() / "retime-mismatches.png").string()));
+}
+
+}  // namespace tl
+
+namespace tl {
+
+TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}},
+                                                         {"time_map", {{{"t", 16}, {"shift", 0}, {"speed", 0}}}}}}));
+    test::Studio studio;
+    ProjectView* view = open(studio, path);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+    goToFrame(view, 28);
+    // Where the frame's hole is, as the engine finds it.
+    auto doc = loadDocument(path);
+    ASSERT_TRUE(doc.ok());
+    auto d = retime::readRetimeDocument(*doc);
+    ASSERT_TRUE(d.ok());
+    auto clip = retime::RetimeClip::open(*doc, *d);
+    ASSERT_TRUE(clip.ok());
+    SilentProgress quiet;
+    auto masks = retime::MaskSet::open(*doc, *d, **clip, true, quiet);
+    ASSERT_TRUE(masks.ok()) << masks.error().message;
+    retime::RetimeScene scene(*d, **clip, *masks);
+    auto c = scene.composite(28, quiet);
+    ASSERT_TRUE(c.ok());
+    QRect hole;
+    for (int y = 0; y < c->mismatch.height(); ++y)
+        for (int x = 0; x < c->mismatch.width(); ++x)
+            if (c->mismatch.at<std::uint8_t>(x, y) > 127) hole |= QRect(x, y, 1, 1);
+    ASSERT_FALSE(hole.isEmpty());
+
+    // C: a lasso around the hole; O: from it to the background above, on frame 2.
+    QTest::keyClick(vp, Qt::Key_C);
+    const QRectF around = QRectF(hole).adjusted(-4, -4, 4, 4);
+    test::dragImage(vp, {around.topLeft(), around.topRight(), around.bottomRight(), around.bottomLeft()});
+    json fills = view->project()->root()["fills"];
+    ASSERT_EQ(fills.size(), 1u);
+    EXPECT_EQ(fills[0]["kind"], "patch");
+    EXPECT_EQ(fills[0]["frame"], 28);
+    ASSERT_EQ(fills[0]["region"].size(), 4u);
+    view->session()->setSelection({app::editing::ItemRef{"fill", 0}});
+    goToFrame(view, 2);
+    QTest::keyClick(vp, Qt::Key_O);
+    ASSERT_EQ(view->tools()->toolNamed(), "patch-source");
+    const QPointF from = around.center(), to = from - QPointF(0, around.top() - 1);
+    test::dragImage(vp, {from, (from + to) / 2, to});
+    fills = view->project()->root()["fills"];
+    ASSERT_EQ(fills.size(), 1u);
+    EXPECT_EQ(fills[0]["src_frame"], 2);
+    const int dx = fills[0]["offset"][0].get<int>(), dy = fills[0]["offset"][1].get<int>();
+    EXPECT_NEAR(dy, -(around.top() - 1), 1.0);
+    EXPECT_NEAR(dx, 0, 1.0);
+
+    // Before the blend, R over the hole is the source patch, pixel for pixel.
+    ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
+    doc = loadDocument(path);
+    d = retime::readRetimeDocument(*doc);
+    ASSERT_TRUE(d.ok());
+    retime::RetimeScene edited(*d, **clip, *masks);
+    auto placed = retime::placeFill(edited, d->fills[0], 28, quiet);
+    ASSERT_TRUE(placed.ok() && placed->has_value());
+    auto r = retime::patchFill(edited, (*placed)->region.view(), 2, {float(dx), float(dy)}, d->fills[0].valid, -1, quiet);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    auto source = (*clip)->frame(2);
+    ASSERT_TRUE(source.ok());
+    int compared = 0;
+    for (int y = hole.top(); y <= hole.bottom(); ++y)
+        for (int x = hole.left(); x <= hole.right(); ++x) {
+            if (c->mismatch.at<std::uint8_t>(x, y) <= 127 || r->filled.at<std::uint8_t>(x, y) <= 127) continue;
+            for (int ch = 0; ch < 3; ++ch)
+                ASSERT_EQ(sampleAsFloat(r->content.view(), x, y, ch), sampleAsFloat((*source)->view(), x + dx, y + dy, ch))
+                    << x << "," << y;
+            ++compared;
+        }
+    EXPECT_GT(compared, 500) << "the hole is filled";
+    // And the page shows the filled frame: no black hole left at frame 28.
+    goToFrame(view, 28);
+    auto* sources = studio.window->findChild<QAction*>("overlay-patch-sources");
+    ASSERT_NE(sources, nullptr);
+    view->session()->setSelection({app::editing::ItemRef{"fill", 0}});
+    view->grab().save(QString::fromStdString((test::artifactDir() / "retime-patch.png").string()));
 }
 
 }  // namespace tl

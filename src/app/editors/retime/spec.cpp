@@ -380,7 +380,59 @@ void registerRetimeEditor() {
         e.select = ItemRef{"object", o, -1};
         return e;
     };
-    spec.tools = {box, add, remove, lasso, move};
+    // Fills: a lasso around the area to rebuild on this frame (the range it propagates over, its
+    // propagation and valid pixels in the inspector). G: from the other frames (temporal); C: a
+    // patch copied from elsewhere; O then drags from the selected patch to where it copies from,
+    // on the frame shown (its src_frame and offset).
+    ItemKind fill;
+    fill.id = "fill";
+    fill.title = "Fills";
+    fill.pointer = "/fills";
+    fill.geometry = [](const json& f, double frame) {
+        Geometry g;
+        g.shape = Shape::Polygon;
+        if (!f.is_object()) return g;
+        const int first = f.value("frame", 0), last = f.value("last", first);
+        if (frame < first || frame > last) return g;
+        g.points = pointsFromJson(f.value("region", json::array()));
+        return g;
+    };
+    fill.setGeometry = [](json& f, const Geometry& g, double) { f["region"] = pointsToJson(g.points); };
+    fill.create = [](const Gesture& g, double frame) {
+        return json{{"frame", int(std::lround(frame))}, {"region", pointsToJson(g.points)}, {"propagate", "as_is"}};
+    };
+    fill.colour = [](const json& f) {
+        return f.is_object() && f.value("kind", "temporal") == "patch" ? QColor(255, 230, 90) : QColor(255, 120, 200);
+    };
+    spec.kinds.push_back(fill);
+    ToolBinding temporalFill{ToolId::Lasso, "fill", {{"kind", "temporal"}}, "Drag around a hole to fill it from the other frames"};
+    temporalFill.name = "temporal-fill";
+    temporalFill.title = "Temporal fill";
+    temporalFill.key = 'G';
+    ToolBinding patchFill{ToolId::Lasso, "fill", {{"kind", "patch"}, {"offset", {0, 0}}}, "Drag around a hole to fill it with a patch (then O: where from)"};
+    patchFill.name = "patch-fill";
+    patchFill.title = "Patch fill";
+    patchFill.key = 'C';
+    ToolBinding patchSource{ToolId::Line, "fill", json::object(), "Drag from the selected patch to where it copies from, on this frame"};
+    patchSource.name = "patch-source";
+    patchSource.title = "Patch source";
+    patchSource.key = 'O';
+    patchSource.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const json fills = doc.root.value("fills", json::array());
+        if (g.parent < 0 || g.parent >= int(fills.size()) || fills[std::size_t(g.parent)].value("kind", "temporal") != "patch")
+            return Error::badInput("Select a patch fill first (C draws one)");
+        // Whole pixels: the patch is a copy, never resampled.
+        const QPointF d = g.points.back() - g.points.front();
+        json f = fills[std::size_t(g.parent)];
+        f["src_frame"] = int(std::lround(g.time));
+        f["offset"] = {std::lround(d.x()), std::lround(d.y())};
+        DocumentEdit e;
+        e.values.push_back({"/fills/" + std::to_string(g.parent), f});
+        e.text = "Patch source";
+        e.select = ItemRef{"fill", g.parent, -1};
+        return e;
+    };
+    spec.tools = {box, add, remove, lasso, move, temporalFill, patchFill, patchSource};
 
     // Track: the object's masks through the clip, as a job with a progress bar and Cancel.
     ItemAction track;
@@ -527,7 +579,31 @@ void registerRetimeEditor() {
         p.drawImage(QPointF(0, 0), cached.picture);
         p.restore();
     };
-    spec.overlays = {masks, mismatches};
+    // Where each patch copies from, on the frames it fills: its region moved by its offset.
+    OverlayLayer sources;
+    sources.id = "patch-sources";
+    sources.label = "Patch sources";
+    sources.tip = "Where each patch fill copies from (its region moved by its offset, on its source frame)";
+    sources.drawAt = [](QPainter& p, const QTransform& t, const LoadedDocument& doc, double time) {
+        const json fills = doc.root.value("fills", json::array());
+        if (!fills.is_array()) return;
+        p.setRenderHint(QPainter::Antialiasing);
+        for (const json& f : fills) {
+            if (!f.is_object() || f.value("kind", "temporal") != "patch") continue;
+            const int first = f.value("frame", 0), last = f.value("last", first);
+            if (time < first || time > last) continue;
+            const json o = f.value("offset", json::array({0, 0}));
+            if (!o.is_array() || o.size() != 2) continue;
+            QPolygonF poly;
+            for (const QPointF& q : pointsFromJson(f.value("region", json::array())))
+                poly << t.map(q + QPointF(o[0].get<double>(), o[1].get<double>()));
+            p.setBrush(Qt::NoBrush);
+            p.setPen(QPen(QColor(255, 230, 90, 200), 1.2, Qt::DashLine));
+            p.drawPolygon(poly);
+            p.drawText(poly.boundingRect().topLeft() + QPointF(2, -3), QString("source · frame %1").arg(f.value("src_frame", 0)));
+        }
+    };
+    spec.overlays = {masks, mismatches, sources};
 
     // The selected object's time map, as a curve.
     ItemPanel timeMap;
