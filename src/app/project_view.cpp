@@ -101,6 +101,20 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
         if (const editing::EditorSpec* spec = m_session->spec()) {
             // The document's values in stops and the mode's overlay layers, at the row's end.
             for (const editing::StopsField& f : spec->stopsFields) addStopsField(row, f);
+            if (!spec->quickPreviewLabel.isEmpty()) {
+                // The quick frame always (else only while playing), e.g. retime's holes unfilled.
+                auto* a = new QAction(spec->quickPreviewLabel, this);
+                a->setObjectName("quick-preview");
+                a->setCheckable(true);
+                a->setToolTip("B shows the quick, incomplete frame; off: the complete frame when the timeline stops");
+                connect(a, &QAction::toggled, this, [this](bool on) {
+                    m_quickPreview = on;
+                    if (canRender()) schedulePreview();
+                });
+                auto* button = new QToolButton;
+                button->setDefaultAction(a);
+                row->addWidget(button);
+            }
             if (spec->outputTimeline) {
                 // The timeline walks the output's frames (each at its input frame), or the input's.
                 auto* a = new QAction("Output frames", this);
@@ -215,6 +229,8 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     });
     connect(m_timeline, &Timeline::playingChanged, this, [this](bool playing) {
         if (playing) m_droppedPreviewFrames = 0;
+        // Stopped: the complete frame replaces the quick one.
+        if (!playing && m_frameRenderer && !m_quickPreview && canRender()) schedulePreview();
     });
     connect(m_tools, &editing::ViewportTools::hintChanged, m_hint, [this](const QString& hint) {
         m_hint->setText(hint);
@@ -752,17 +768,20 @@ bool ProjectView::renderWithFrameRenderer(const editing::EditorSpec& spec, const
     if (!m_frameRenderer) m_frameRenderer = std::shared_ptr<editing::FrameRenderer>(spec.frameRenderer());
     auto result = std::make_shared<Image>();
     // The renderer is used on the worker alone while the job runs; the job holds it.
-    return m_jobs->start("Rendering the frame", [renderer = m_frameRenderer, doc, frame, gpu, result](Progress& p) -> Status {
+    const bool quick = m_quickPreview || m_timeline->isPlaying();
+    m_lastFrameQuick = quick;
+    return m_jobs->start("Rendering the frame", [renderer = m_frameRenderer, doc, frame, gpu, result, quick](Progress& p) -> Status {
         RenderOptions o;
         o.quiet = true;
         o.gpu = gpu;
-        auto img = renderer->render(doc, frame, o, p);
+        auto img = quick ? renderer->renderQuick(doc, frame, o, p) : renderer->render(doc, frame, o, p);
         if (!img) return img.error();
-        *result = std::move(*img);
+        // What an EXR output of the render holds (half floats), as a one-frame render showed it.
+        *result = convert(convert(img->view(), PixelType::Half).view(), PixelType::Float);
         return {};
     }, [self = QPointer<ProjectView>(this), this, result, frame](const Status& s) {
         if (!self || previewFailed(s)) return;
-        m_lastPreview = "frame: " + QString::fromStdString(m_frameRenderer->lastUpdate());
+        m_lastPreview = (m_lastFrameQuick ? "quick frame: " : "frame: ") + QString::fromStdString(m_frameRenderer->lastUpdate());
         const QString at = m_timelineShowsOutput || !outputTimeline() ? QString("frame %1").arg(frame)
                                                                       : QString("at input frame %1").arg(m_session->frame());
         m_viewport->setImage(Viewport::B, std::make_shared<const Image>(std::move(*result)),

@@ -142,6 +142,8 @@ private:
     /// The timeline's frame through the page's FrameRenderer (EditorSpec::frameRenderer).
     bool renderWithFrameRenderer(const editing::EditorSpec& spec, const LoadedDocument& doc, int frame, const std::string& gpu);
     std::shared_ptr<editing::FrameRenderer> m_frameRenderer;
+    bool m_quickPreview = false;    // the tool bar's quick-preview toggle
+    bool m_lastFrameQuick = false;  // the frame B shows (or renders) is the quick one
     /// The mode's incremental preview (ModeInfo::incrementalPreview) updated on the worker.
     bool updateIncrementally(const ModeInfo& mode, const LoadedDocument& doc, const std::string& gpu);
     QString previewPath() const;

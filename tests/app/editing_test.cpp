@@ -924,7 +924,7 @@ TEST(EditingModes, TheRetimePagesBoxMakesAnObjectAndItsBrushScribblesInIt) {
     key(Qt::Key_B);
     drag(v->viewport(), {QPointF(spot(v->viewport(), QPointF(36, 32)).widget), QPointF(spot(v->viewport(), QPointF(48, 32)).widget)});
     const json o = v->project()->root()["objects"][0];
-    EXPECT_EQ(o["id"], "obj");
+    EXPECT_EQ(o["id"], "obj1");
     EXPECT_EQ(o["start_frame"], 0);
     ASSERT_EQ(o["rect"].size(), 4u);
     EXPECT_TRUE(o["rect"][0].is_number_integer()) << "the object's box is stored in whole pixels";
@@ -933,7 +933,7 @@ TEST(EditingModes, TheRetimePagesBoxMakesAnObjectAndItsBrushScribblesInIt) {
     // A second box is a second object, with an id of its own.
     key(Qt::Key_R);
     drag(v->viewport(), {QPointF(spot(v->viewport(), QPointF(2, 2)).widget), QPointF(spot(v->viewport(), QPointF(12, 12)).widget)});
-    EXPECT_EQ(v->project()->root()["objects"][1]["id"], "obj-2");
+    EXPECT_EQ(v->project()->root()["objects"][1]["id"], "obj2");
     v->project()->undoStack()->undo();
     expectPreviewEqualsRenderOfTheSavedFile(page, dir.file("retime.json"), true);
 }

@@ -308,7 +308,7 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
             if (c->mismatch.at<std::uint8_t>(x, y) > 127) hole |= QRect(x, y, 1, 1);
     ASSERT_FALSE(hole.isEmpty());
 
-    // C: a lasso around the hole; O: from it to the background above, on frame 2.
+    // C: a lasso around the hole; U: from it to the background above, on frame 2.
     QTest::keyClick(vp, Qt::Key_C);
     const QRectF around = QRectF(hole).adjusted(-4, -4, 4, 4);
     test::dragImage(vp, {around.topLeft(), around.topRight(), around.bottomRight(), around.bottomLeft()});
@@ -319,7 +319,7 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
     ASSERT_EQ(fills[0]["region"].size(), 4u);
     view->session()->setSelection({app::editing::ItemRef{"fill", 0}});
     goToFrame(view, 2);
-    QTest::keyClick(vp, Qt::Key_O);
+    QTest::keyClick(vp, Qt::Key_U);
     ASSERT_EQ(view->tools()->toolNamed(), "patch-source");
     const QPointF from = around.center(), to = from - QPointF(0, around.top() - 1);
     test::dragImage(vp, {from, (from + to) / 2, to});

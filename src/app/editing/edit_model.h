@@ -318,6 +318,11 @@ public:
     virtual ~FrameRenderer() = default;
     /// Output frame `frame` of the document, linear float.
     virtual Expected<Image> render(const LoadedDocument& doc, int frame, const RenderOptions& options, Progress& progress) = 0;
+    /// A quicker, incomplete frame for playback and scrubbing (retime's early preview: the
+    /// objects over the background, holes black); the page shows render() when idle.
+    virtual Expected<Image> renderQuick(const LoadedDocument& doc, int frame, const RenderOptions& options, Progress& progress) {
+        return render(doc, frame, options, progress);
+    }
     /// What the last frame cost ("weighted sum", "coefficients, weights, ..."), for the label and tests.
     virtual std::string lastUpdate() const = 0;
 };
@@ -355,6 +360,9 @@ struct EditorSpec {
     std::function<std::vector<TimelineStrip>(const LoadedDocument& doc, int frames)> timelineStrips;
     /// Makes the page's FrameRenderer (empty: every timeline frame is a one-frame render).
     std::function<std::unique_ptr<FrameRenderer>()> frameRenderer;
+    /// The renderer has a quick frame (FrameRenderer::renderQuick): the page uses it while
+    /// playing, and its tool bar's toggle (this label) shows it always.
+    QString quickPreviewLabel;
     /// The probe tool's reading at an image point and time (the tool is offered when set; key I
     /// is the timeline's in mark, so the probe answers to the binding's key).
     std::function<std::optional<ProbeReading>(const LoadedDocument& doc, QPointF imagePoint, double time)> probe;

@@ -382,7 +382,7 @@ void registerRetimeEditor() {
     };
     // Fills: a lasso around the area to rebuild on this frame (the range it propagates over, its
     // propagation and valid pixels in the inspector). G: from the other frames (temporal); C: a
-    // patch copied from elsewhere; O then drags from the selected patch to where it copies from,
+    // patch copied from elsewhere; U then drags from the selected patch to where it copies from,
     // on the frame shown (its src_frame and offset).
     ItemKind fill;
     fill.id = "fill";
@@ -409,14 +409,14 @@ void registerRetimeEditor() {
     temporalFill.name = "temporal-fill";
     temporalFill.title = "Temporal fill";
     temporalFill.key = 'G';
-    ToolBinding patchFill{ToolId::Lasso, "fill", {{"kind", "patch"}, {"offset", {0, 0}}}, "Drag around a hole to fill it with a patch (then O: where from)"};
+    ToolBinding patchFill{ToolId::Lasso, "fill", {{"kind", "patch"}, {"offset", {0, 0}}}, "Drag around a hole to fill it with a patch (then U: where from)"};
     patchFill.name = "patch-fill";
     patchFill.title = "Patch fill";
     patchFill.key = 'C';
     ToolBinding patchSource{ToolId::Line, "fill", json::object(), "Drag from the selected patch to where it copies from, on this frame"};
     patchSource.name = "patch-source";
     patchSource.title = "Patch source";
-    patchSource.key = 'O';
+    patchSource.key = 'U';
     patchSource.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
         const json fills = doc.root.value("fills", json::array());
         if (g.parent < 0 || g.parent >= int(fills.size()) || fills[std::size_t(g.parent)].value("kind", "temporal") != "patch")
@@ -604,6 +604,66 @@ void registerRetimeEditor() {
         }
     };
     spec.overlays = {masks, mismatches, sources};
+
+    // The page's frames: one scene kept across frames and edits (its clip, masks and the
+    // background's homographies), the complete frame as the render makes it, or the early
+    // preview (the objects over the incomplete background, holes black) while playing.
+    struct Renderer : FrameRenderer {
+        std::string key;
+        std::optional<retime::RetimeDocument> d;
+        std::unique_ptr<retime::RetimeClip> clip;
+        std::optional<retime::MaskSet> masks;
+        std::unique_ptr<retime::RetimeScene> scene;
+        std::unique_ptr<retime::BackgroundAligner> aligner;
+        std::string last;
+        Status open(const LoadedDocument& doc, const RenderOptions& o, Progress& p) {
+            const std::string k = doc.path + "\n" + doc.root.dump();
+            if (k == key && scene) return {};
+            key.clear();
+            aligner.reset();
+            scene.reset();
+            masks.reset();
+            auto rd = retime::readRetimeDocument(doc);
+            if (!rd) return rd.error();
+            d = std::move(*rd);
+            auto c = retime::RetimeClip::open(doc, *d);
+            if (!c) return c.error();
+            clip = std::move(*c);
+            if (Status s = retime::checkCoordinatesInFrame(*d, clip->info().width, clip->info().height, doc.at()); !s) return s;
+            auto m = retime::MaskSet::open(doc, *d, *clip, o.noPrepare, p);  // propagates what is missing, as the render
+            if (!m) return m.error();
+            masks = std::move(*m);
+            scene = std::make_unique<retime::RetimeScene>(*d, *clip, *masks);
+            aligner = std::make_unique<retime::BackgroundAligner>(*scene, d->staticCamera);
+            if (!d->staticCamera) scene->setAligner(aligner.get());
+            key = k;
+            ++g_generation;  // the masks may be new
+            return {};
+        }
+        Status inRange(int frame) const {
+            const int n = clip->info().frameCount;
+            if (frame < 0 || frame >= n)
+                return Error::usage("output frame " + std::to_string(frame) + " is not in the clip (" + std::to_string(n) + " frames)");
+            return {};
+        }
+        Expected<Image> render(const LoadedDocument& doc, int frame, const RenderOptions& o, Progress& p) override {
+            if (Status s = open(doc, o, p); !s) return s.error();
+            if (Status s = inRange(frame); !s) return s.error();
+            last = "complete";
+            return retime::renderFrame(*scene, *aligner, frame, p);
+        }
+        Expected<Image> renderQuick(const LoadedDocument& doc, int frame, const RenderOptions& o, Progress& p) override {
+            if (Status s = open(doc, o, p); !s) return s.error();
+            if (Status s = inRange(frame); !s) return s.error();
+            auto c = scene->composite(frame, p);
+            if (!c) return c.error();
+            last = "early preview";
+            return std::move(c->preview);
+        }
+        std::string lastUpdate() const override { return last; }
+    };
+    spec.frameRenderer = [] { return std::make_unique<Renderer>(); };
+    spec.quickPreviewLabel = "Early preview";
 
     // The selected object's time map, as a curve.
     ItemPanel timeMap;
