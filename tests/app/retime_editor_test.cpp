@@ -273,6 +273,43 @@ TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObje
     overlay->setChecked(true);
     goToFrame(view, 28);
     view->grab().save(QString::fromStdString((test::artifactDir() / "retime-mismatches.png").string()));
+
+    // The early preview: the holes black; off again, the complete frame fills them.
+    auto* quick = studio.window->findChild<QAction*>("quick-preview");
+    ASSERT_NE(quick, nullptr);
+    quick->setChecked(true);
+    test::settlePreview(view);
+    EXPECT_TRUE(view->lastPreview().startsWith("quick frame: early preview")) << view->lastPreview().toStdString();
+    const LoadedDocument doc = view->project()->loaded();  // the freeze, as the page has it
+    auto d = retime::readRetimeDocument(doc);
+    ASSERT_TRUE(d.ok());
+    auto clip = retime::RetimeClip::open(doc, *d);
+    ASSERT_TRUE(clip.ok());
+    SilentProgress quiet;
+    auto masks = retime::MaskSet::open(doc, *d, **clip, true, quiet);
+    ASSERT_TRUE(masks.ok());
+    retime::RetimeScene scene(*d, **clip, *masks);
+    auto c = scene.composite(28, quiet);
+    ASSERT_TRUE(c.ok());
+    int holePixels = 0, black = 0, filled = 0;
+    FramePtr early = view->viewport()->image(Viewport::B);
+    ASSERT_TRUE(early);
+    for (int y = 0; y < c->mismatch.height(); ++y)
+        for (int x = 0; x < c->mismatch.width(); ++x)
+            if (c->mismatch.at<std::uint8_t>(x, y) > 127) {
+                ++holePixels;
+                black += sampleAsFloat(early->view(), x, y, 0) == 0.0f && sampleAsFloat(early->view(), x, y, 1) == 0.0f;
+            }
+    EXPECT_GT(holePixels, 500);
+    EXPECT_EQ(black, holePixels) << "the early preview leaves every hole black";
+    quick->setChecked(false);
+    test::settlePreview(view);
+    EXPECT_TRUE(view->lastPreview().startsWith("frame: complete")) << view->lastPreview().toStdString();
+    FramePtr complete = view->viewport()->image(Viewport::B);
+    for (int y = 0; y < c->mismatch.height(); ++y)
+        for (int x = 0; x < c->mismatch.width(); ++x)
+            if (c->mismatch.at<std::uint8_t>(x, y) > 127) filled += sampleAsFloat(complete->view(), x, y, 0) > 0.05f;
+    EXPECT_GT(filled, holePixels * 9 / 10) << "the complete frame fills the holes";
 }
 
 }  // namespace tl
