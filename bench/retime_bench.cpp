@@ -2,6 +2,12 @@
 // 960x512 and upscaled 2x to 1920x1024; else the synthetic scene at 960x540 and 1920x1080), the
 // preview composite of 3 objects with masks and frames already cached (960x540, 1920x1080), and
 // one frame's temporal fill + Poisson blend.
+//
+// The studio page's path (BM_Page*, two objects with their masks given, as after tracking): one
+// scene kept across frames as the page keeps it (its Renderer in app/editors/retime/spec.cpp) —
+// playback of the early preview (the composite, holes black, converted to half floats as the
+// page shows it), and a time-map key dragged (the document read again, its scene made again)
+// to the updated early preview and to the complete frame (every fill and the Poisson blend).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -164,6 +170,68 @@ void BM_TemporalFillAndPoisson(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_TemporalFillAndPoisson)->Args({960, 540})->Args({1920, 1080})->Unit(benchmark::kMillisecond);
+
+/// The page's renderer: the scene made again when the document changes.
+struct PageScene {
+    std::string key;
+    std::optional<RetimeDocument> d;
+    std::unique_ptr<RetimeClip> clip;
+    std::optional<MaskSet> masks;
+    std::unique_ptr<RetimeScene> scene;
+    std::unique_ptr<BackgroundAligner> aligner;
+    void open(const LoadedDocument& doc) {
+        const std::string k = doc.root.dump();
+        if (k == key) return;
+        aligner.reset();
+        scene.reset();
+        masks.reset();
+        d = readRetimeDocument(doc).value();
+        clip = RetimeClip::open(doc, *d).value();
+        SilentProgress progress;
+        masks.emplace(MaskSet::open(doc, *d, *clip, true, progress).value());
+        scene = std::make_unique<RetimeScene>(*d, *clip, *masks);
+        aligner = std::make_unique<BackgroundAligner>(*scene, d->staticCamera);
+        key = k;
+    }
+    Image early(int t) {
+        SilentProgress progress;
+        auto c = scene->composite(t, progress);
+        return convert(convert(c.value().preview.view(), PixelType::Half).view(), PixelType::Float);
+    }
+    Image complete(int t) {
+        SilentProgress progress;
+        return convert(convert(renderFrame(*scene, *aligner, t, progress).value().view(), PixelType::Half).view(), PixelType::Float);
+    }
+};
+
+void BM_PagePlaybackEarlyPreview(benchmark::State& state) {
+    auto p = makeProject(int(state.range(0)), int(state.range(1)), false);
+    PageScene page;
+    page.open(p->doc);
+    for (int t = 0; t < 24; ++t) benchmark::DoNotOptimize(page.early(t));  // frames and masks into the cache
+    int t = 0;
+    for (auto _ : state) benchmark::DoNotOptimize(page.early(t++ % 24));
+    state.counters["fps"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PagePlaybackEarlyPreview)->Args({960, 540})->Args({1920, 1080})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PageTimeMapKeyToFrame(benchmark::State& state) {
+    const bool complete = state.range(2) != 0;
+    auto p = makeProject(int(state.range(0)), int(state.range(1)), false);
+    PageScene page;
+    page.open(p->doc);
+    for (int t = 0; t < 24; ++t) benchmark::DoNotOptimize(page.early(t));
+    LoadedDocument doc = p->doc;
+    int i = 0;
+    for (auto _ : state) {
+        // The key dragged to a new shift: the page reads the document again and shows frame 12.
+        doc.root["objects"][0]["time_map"][0]["shift"] = -6 + (i++ % 5) - 2;
+        page.open(doc);
+        benchmark::DoNotOptimize(complete ? page.complete(12) : page.early(12));
+    }
+}
+BENCHMARK(BM_PageTimeMapKeyToFrame)->Args({960, 540, 0})->Args({960, 540, 1})->Args({1920, 1080, 0})->Args({1920, 1080, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
