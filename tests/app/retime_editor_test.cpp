@@ -229,6 +229,15 @@ TEST(RetimeEditor, ATimeMapKeyDraggedUpSixFramesIsAShiftOfSixAndThePageFrameIsTh
     ASSERT_FALSE(cli.empty());
     EXPECT_LE(meanDifference(view->viewport()->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
     view->grab().save(QString::fromStdString((test::artifactDir() / "retime-curve.png").string()));
+
+    // Duplicate: a second disc that shares the first's masks and starts with its timing.
+    view->session()->duplicate({"object", 0});
+    const json copy = view->project()->root()["objects"][1];
+    EXPECT_EQ(copy["id"], "disc-2");
+    EXPECT_EQ(copy["source"], "disc");
+    EXPECT_EQ(copy["time_map"], keys);
+    EXPECT_FALSE(copy.contains("rect"));
+    EXPECT_TRUE(retime::readRetimeDocument(view->project()->loaded()).ok()) << "a valid document";
 }
 
 TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObjectLeftItsPlace) {

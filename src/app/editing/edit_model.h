@@ -150,6 +150,9 @@ struct ItemKind {
     /// Set: V offers scale and rotate handles for it, and moves go through it. Unset: moves
     /// rewrite the points through setGeometry, and no scale or rotate handles.
     std::function<void(nlohmann::json& item, const ShapeTransform& t, double frame)> transform;
+    /// What Duplicate makes of an item (its copy with a free name given): unset, the copy; a
+    /// retime object makes a `source` duplicate that shares the original's masks.
+    std::function<nlohmann::json(const nlohmann::json& original, const nlohmann::json& copy)> duplicate;
 };
 
 /// A creating tool bound to a kind on this mode's page, with the status bar's hint.

@@ -290,6 +290,7 @@ ItemRef EditSession::duplicate(const ItemRef& r) {
         while (taken.count(base + "-" + std::to_string(n))) ++n;
         copy[k->nameKey] = base + "-" + std::to_string(n);
     }
+    if (k->duplicate) copy = k->duplicate(item(r), copy);
     l.insert(l.begin() + r.index + 1, copy);
     remap(r.kind, r.parent, [&](int i) { return i > r.index ? i + 1 : i; });
     m_counts[listKey(r.kind, r.parent)] = int(l.size());

@@ -244,6 +244,15 @@ void registerRetimeEditor() {
         return o;
     };
     object.colourIn = [](const json&, const ItemRef& r) { return objectColour(r.index); };
+    // A duplicate shares the original's masks (`source`) and starts with its timing and place.
+    object.duplicate = [](const json& original, const json& copy) {
+        json d = {{"id", copy.value("id", "")}, {"source", original.value("source", "") != "" ? original["source"] : original.value("id", json(""))}};
+        if (original.contains("name") && original["name"].is_string() && !original["name"].get<std::string>().empty())
+            d["name"] = original["name"].get<std::string>() + " (copy)";
+        for (const char* key : {"time_map", "sampling", "shift", "shutter"})
+            if (original.contains(key)) d[key] = original[key];
+        return d;
+    };
     // The rectangle is where the object was selected: drawn on its start frame only.
     const auto boxGeometry = object.geometry;
     object.geometry = [boxGeometry](const json& o, double frame) {
