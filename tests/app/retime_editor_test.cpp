@@ -56,29 +56,6 @@ std::string project(const test::ScratchDir& dir, const json& objects) {
     return path;
 }
 
-ProjectView* open(test::Studio& studio, const std::string& path) {
-    ProjectView* view = studio.window->openFile(QString::fromStdString(path));
-    EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
-    if (view) {
-        test::settle(*studio.window, 120000);
-        test::settlePreview(view);
-    }
-    return view;
-}
-
-void clickRow(app::editing::Outliner* o, const app::editing::ItemRef& r) {
-    QTreeWidgetItem* row = o->rowOf(r);
-    ASSERT_NE(row, nullptr) << r.kind.toStdString() << " " << r.index;
-    QTest::mouseClick(o->viewport(), Qt::LeftButton, {}, o->visualItemRect(row).center());
-    QTest::qWait(20);
-}
-
-void goToFrame(ProjectView* view, int frame) {
-    view->timeline()->setFrame(frame);
-    QTest::qWait(20);
-    test::settlePreview(view);
-}
-
 /// Every frame's mask of object `o` as the project's cache has it (empty when missing).
 std::vector<Image> cachedMasks(const std::string& path, int o) {
     std::vector<Image> out;
@@ -113,15 +90,6 @@ const app::editing::TimelineStrip* strip(ProjectView* view, const QString& label
     return nullptr;
 }
 
-double meanDifference(ConstImageView a, ConstImageView b) {
-    if (a.width() != b.width() || a.height() != b.height()) return 1e9;
-    double sum = 0;
-    for (int y = 0; y < a.height(); ++y)
-        for (int x = 0; x < a.width(); ++x)
-            for (int c = 0; c < 3; ++c) sum += std::abs(sampleAsFloat(a, x, y, c) - sampleAsFloat(b, x, y, c));
-    return sum / (3.0 * a.width() * a.height());
-}
-
 }  // namespace
 
 TEST(RetimeEditor, ARectangleAndTrackGiveTheMasksOfRetimeSegmentAndACorrectionChangesFramesFromItsOwnOn) {
@@ -129,7 +97,7 @@ TEST(RetimeEditor, ARectangleAndTrackGiveTheMasksOfRetimeSegmentAndACorrectionCh
     test::ScratchDir dir;
     const std::string path = project(dir, json::array());
     test::Studio studio;
-    ProjectView* view = open(studio, path);
+    ProjectView* view = test::openProject(studio, path);
     ASSERT_NE(view, nullptr);
     Viewport* vp = view->viewport();
 
@@ -168,7 +136,7 @@ TEST(RetimeEditor, ARectangleAndTrackGiveTheMasksOfRetimeSegmentAndACorrectionCh
     for (int f = 0; f < 32; ++f) EXPECT_TRUE(sameMask(page[std::size_t(f)], cli[std::size_t(f)])) << "frame " << f;
 
     // A correction on frame 10 (B: add a band beside the disc), tracked again.
-    goToFrame(view, 10);
+    test::goToFrame(view, 10);
     view->session()->setSelection({app::editing::ItemRef{"object", 0}});
     QTest::keyClick(vp, Qt::Key_B);
     test::dragImage(vp, {{200, 20}, {230, 20}, {260, 20}});
@@ -194,9 +162,9 @@ TEST(RetimeEditor, ATimeMapKeyDraggedUpSixFramesIsAShiftOfSixAndThePageFrameIsTh
     const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}},
                                                          {"time_map", {{{"t", 0}, {"shift", 0}, {"speed", 1}}}}}}));
     test::Studio studio;
-    ProjectView* view = open(studio, path);
+    ProjectView* view = test::openProject(studio, path);
     ASSERT_NE(view, nullptr);
-    clickRow(view->outliner(), {"object", 0});
+    test::clickRow(view->outliner(), {"object", 0});
     auto* plot = view->inspector()->findChild<app::editors::TimeMapPlot*>("timeMapPlot");
     ASSERT_NE(plot, nullptr);
     plot->show();
@@ -222,12 +190,12 @@ TEST(RetimeEditor, ATimeMapKeyDraggedUpSixFramesIsAShiftOfSixAndThePageFrameIsTh
 
     // The page's frame 10 is the command line's render of the saved file there.
     ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
-    goToFrame(view, 10);
+    test::goToFrame(view, 10);
     ASSERT_TRUE(view->viewport()->image(Viewport::B));
     test::renderSaved(path, dir.file("cli.####.exr"), FrameRange{10, 10});
     const Image cli = test::readLinear(dir.file("cli.0010.exr"));
     ASSERT_FALSE(cli.empty());
-    EXPECT_LE(meanDifference(view->viewport()->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
+    EXPECT_LE(test::meanDifferenceRgb(view->viewport()->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
     view->grab().save(QString::fromStdString((test::artifactDir() / "retime-curve.png").string()));
 
     // Duplicate: a second disc that shares the first's masks and starts with its timing.
@@ -245,7 +213,7 @@ TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObje
     test::ScratchDir dir;
     const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}}}}));
     test::Studio studio;
-    ProjectView* view = open(studio, path);
+    ProjectView* view = test::openProject(studio, path);
     ASSERT_NE(view, nullptr);
     auto holes = [&] {
         // The survey runs on a thread of its own: wait until the strip has settled.
@@ -264,8 +232,8 @@ TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObje
     for (int f = 0; f < 32; ++f) EXPECT_EQ(h[std::size_t(f)], 0.0f) << "frame " << f << ": no edit, no hole";
 
     // Freeze the disc from frame 16: it stays there while its original moves on.
-    clickRow(view->outliner(), {"object", 0});
-    goToFrame(view, 16);
+    test::clickRow(view->outliner(), {"object", 0});
+    test::goToFrame(view, 16);
     auto* freeze = view->inspector()->findChild<QPushButton*>("timemap-freeze");
     ASSERT_NE(freeze, nullptr);
     QTest::mouseClick(freeze, Qt::LeftButton);
@@ -280,7 +248,7 @@ TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObje
     auto* overlay = studio.window->findChild<QAction*>("overlay-mismatches");
     ASSERT_NE(overlay, nullptr);
     overlay->setChecked(true);
-    goToFrame(view, 28);
+    test::goToFrame(view, 28);
     view->grab().save(QString::fromStdString((test::artifactDir() / "retime-mismatches.png").string()));
 
     // The early preview: the holes black; off again, the complete frame fills them.
@@ -331,10 +299,10 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
     const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}},
                                                          {"time_map", {{{"t", 16}, {"shift", 0}, {"speed", 0}}}}}}));
     test::Studio studio;
-    ProjectView* view = open(studio, path);
+    ProjectView* view = test::openProject(studio, path);
     ASSERT_NE(view, nullptr);
     Viewport* vp = view->viewport();
-    goToFrame(view, 28);
+    test::goToFrame(view, 28);
     // Where the frame's hole is, as the engine finds it.
     auto doc = loadDocument(path);
     ASSERT_TRUE(doc.ok());
@@ -364,7 +332,7 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
     EXPECT_EQ(fills[0]["frame"], 28);
     ASSERT_EQ(fills[0]["region"].size(), 4u);
     view->session()->setSelection({app::editing::ItemRef{"fill", 0}});
-    goToFrame(view, 2);
+    test::goToFrame(view, 2);
     QTest::keyClick(vp, Qt::Key_U);
     ASSERT_EQ(view->tools()->toolNamed(), "patch-source");
     const QPointF from = around.center(), to = from - QPointF(0, around.top() - 1);
@@ -399,7 +367,7 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
         }
     EXPECT_GT(compared, 500) << "the hole is filled";
     // And the page shows the filled frame: no black hole left at frame 28.
-    goToFrame(view, 28);
+    test::goToFrame(view, 28);
     auto* sources = studio.window->findChild<QAction*>("overlay-patch-sources");
     ASSERT_NE(sources, nullptr);
     view->session()->setSelection({app::editing::ItemRef{"fill", 0}});

@@ -54,37 +54,6 @@ std::string project(const test::ScratchDir& dir, const json& shutters) {
     return path;
 }
 
-ProjectView* open(test::Studio& studio, const std::string& path) {
-    ProjectView* view = studio.window->openFile(QString::fromStdString(path));
-    EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
-    if (view) test::settlePreview(view);
-    return view;
-}
-
-void clickRow(app::editing::Outliner* o, const app::editing::ItemRef& r) {
-    QTreeWidgetItem* row = o->rowOf(r);
-    ASSERT_NE(row, nullptr) << r.kind.toStdString() << " " << r.index;
-    o->scrollToItem(row);
-    QTest::mouseClick(o->viewport(), Qt::LeftButton, {}, o->visualItemRect(row).center());
-    QTest::qWait(20);
-}
-
-void goToFrame(ProjectView* view, int frame) {
-    view->timeline()->setFrame(frame);
-    QTest::qWait(20);
-    test::settlePreview(view);
-}
-
-/// Mean absolute difference over RGB.
-double meanDifference(ConstImageView a, ConstImageView b) {
-    if (a.width() != b.width() || a.height() != b.height()) return 1e9;
-    double sum = 0;
-    for (int y = 0; y < a.height(); ++y)
-        for (int x = 0; x < a.width(); ++x)
-            for (int c = 0; c < 3; ++c) sum += std::abs(sampleAsFloat(a, x, y, c) - sampleAsFloat(b, x, y, c));
-    return sum / (3.0 * a.width() * a.height());
-}
-
 QPointF pointOf(const json& j) { return {j[0].get<double>(), j[1].get<double>()}; }
 
 /// The viewport's pixel over an image point of slot A, as the user sees it.
@@ -107,10 +76,10 @@ struct OneScribblePage {
         annotationFields["kind"] = "scribble";
         annotationFields["keys"] = {{{"t", 0}, {"points", points}}};
         const std::string path = project(dir, json::array({{{"name", "long"}, {"weights", kOnes}, {"annotations", {annotationFields}}}}));
-        view = open(studio, path);
+        view = test::openProject(studio, path);
         if (!view) return;
         vp = view->viewport();
-        clickRow(view->outliner(), scribble);
+        test::clickRow(view->outliner(), scribble);
     }
 };
 
@@ -121,7 +90,7 @@ TEST(ShutterEditor, ANewShutterPaintedOnItsBarsAndAScribbleDrawnWithBAreTheDocum
     test::ScratchDir dir;
     const std::string path = project(dir, json::array());
     test::Studio studio;
-    ProjectView* view = open(studio, path);
+    ProjectView* view = test::openProject(studio, path);
     ASSERT_NE(view, nullptr);
     Viewport* vp = view->viewport();
 
@@ -129,7 +98,7 @@ TEST(ShutterEditor, ANewShutterPaintedOnItsBarsAndAScribbleDrawnWithBAreTheDocum
     EXPECT_EQ(view->timeline()->frameCount(), 11);
 
     // The default shutter's row, then "New shutter": a box over the window, selected.
-    clickRow(view->outliner(), {"default", 0});
+    test::clickRow(view->outliner(), {"default", 0});
     auto* add = studio.window->findChild<QPushButton*>("action-new-shutter");
     ASSERT_NE(add, nullptr);
     QTest::mouseClick(add, Qt::LeftButton);
@@ -171,14 +140,14 @@ TEST(ShutterEditor, ANewShutterPaintedOnItsBarsAndAScribbleDrawnWithBAreTheDocum
 
     // The page's frame at output frame 3 is the command line's render of the saved file there.
     ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
-    goToFrame(view, 3);
+    test::goToFrame(view, 3);
     EXPECT_EQ(view->session()->frame(), 24.0) << "output frame 3 sits at input frame M(3) = 24";
     ASSERT_TRUE(test::waitShown(view, 24));
     ASSERT_TRUE(vp->image(Viewport::B));
     test::renderSaved(path, dir.file("cli.####.exr"), FrameRange{3, 3});
     const Image cli = test::readLinear(dir.file("cli.0003.exr"));
     ASSERT_FALSE(cli.empty());
-    EXPECT_LE(meanDifference(vp->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
+    EXPECT_LE(test::meanDifferenceRgb(vp->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
     EXPECT_TRUE(view->lastPreview().startsWith("frame: ")) << view->lastPreview().toStdString();
 
     // The timeline shows the input's frames instead: the same moment, every input frame.
@@ -190,13 +159,13 @@ TEST(ShutterEditor, ANewShutterPaintedOnItsBarsAndAScribbleDrawnWithBAreTheDocum
     EXPECT_EQ(view->timeline()->frame(), 24);
     EXPECT_EQ(view->session()->frame(), 24.0);
     // There B is the output as it would be at that input frame: the same frame 3 here.
-    EXPECT_LE(meanDifference(vp->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
+    EXPECT_LE(test::meanDifferenceRgb(vp->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
     output->trigger();
     EXPECT_EQ(view->timeline()->frameCount(), 11);
     EXPECT_EQ(view->timeline()->frame(), 3);
 
     test::settlePreview(view);
-    clickRow(view->outliner(), {"shutter", 0});
+    test::clickRow(view->outliner(), {"shutter", 0});
     view->grab().save(QString::fromStdString((test::artifactDir() / "shutter-bars.png").string()));
 
     // K on the shutter keys its weights at this frame, on its lane.
@@ -220,7 +189,7 @@ TEST(ShutterEditor, KeysAtTwoFramesInterpolateTheScribbleAndTheOverlayAndProbeFo
     Viewport* vp = page.vp;
     const app::editing::ItemRef scribble = page.scribble;
     // At output frame 8 (input frame 64) the scribble is dragged 80 px right: a key there.
-    goToFrame(view, 8);
+    test::goToFrame(view, 8);
     ASSERT_EQ(view->session()->frame(), 64.0);
     QTest::keyClick(vp, Qt::Key_V);
     test::dragImage(vp, {{70, 90}, {100, 90}, {150, 90}});
@@ -236,14 +205,14 @@ TEST(ShutterEditor, KeysAtTwoFramesInterpolateTheScribbleAndTheOverlayAndProbeFo
     EXPECT_NEAR(keys[1]["position"][0].get<double>(), moved.x(), 1e-3);
     EXPECT_NEAR(keys[1]["position"][1].get<double>(), moved.y(), 1e-3);
     // K at the first key's frame keeps the shape as it is there (no new key).
-    goToFrame(view, 0);
+    test::goToFrame(view, 0);
     QTest::keyClick(vp, Qt::Key_K);
     keys = view->project()->root()["shutters"][0]["annotations"][0]["keys"];
     ASSERT_EQ(keys.size(), 2u);
     EXPECT_EQ(pointOf(keys[0]["points"][0]), QPointF(60, 90));
 
     // The middle frame: output 4, input 32, the scribble half way.
-    goToFrame(view, 4);
+    test::goToFrame(view, 4);
     const app::editing::Geometry g = view->session()->geometry(scribble);
     ASSERT_EQ(g.points.size(), 2u);
     // Off the centre line (drawn over the overlay), inside the scribble's band.
@@ -347,7 +316,7 @@ TEST(ShutterEditor, TheRotateAndScaleHandlesKeyTheTurnAndTheSizeAndTheyInterpola
     ProjectView* view = page.view;
     Viewport* vp = page.vp;
     const app::editing::ItemRef scribble = page.scribble;
-    goToFrame(view, 8);  // input frame 64
+    test::goToFrame(view, 8);  // input frame 64
     QTest::keyClick(vp, Qt::Key_V);
     auto frame = view->tools()->transformFrame();
     ASSERT_TRUE(frame.has_value());
@@ -375,7 +344,7 @@ TEST(ShutterEditor, TheRotateAndScaleHandlesKeyTheTurnAndTheSizeAndTheyInterpola
     EXPECT_NEAR(std::abs(g.points[1].x() - g.points[0].x()), 0.0, 2.5);
     EXPECT_NEAR((g.points[0].x() + g.points[1].x()) / 2, 120.0, 0.5);
     // Half way (output frame 4, input 32) it has turned 45° and grown by half: a turn, not a fold.
-    goToFrame(view, 4);
+    test::goToFrame(view, 4);
     g = view->session()->geometry(scribble);
     ASSERT_EQ(g.points.size(), 2u);
     const QLineF segment(g.points[0], g.points[1]);

@@ -11,9 +11,13 @@
 #include <memory>
 #include <vector>
 
+#include <QTreeWidgetItem>
+
+#include "app/editing/outliner.h"
 #include "app/job.h"
 #include "app/main_window.h"
 #include "app/project_view.h"
+#include "app/timeline.h"
 #include "app/viewport.h"
 #include "core/document/document.h"
 #include "core/document/mode_registry.h"
@@ -148,6 +152,43 @@ inline Image readLinear(const std::string& path) {
 inline Image renderedImage(const std::string& project, const std::string& out) {
     renderSaved(project, out);
     return readLinear(out);
+}
+
+/// Open a project on its page and wait until its jobs and preview are done.
+inline app::ProjectView* openProject(Studio& studio, const std::string& path) {
+    app::ProjectView* view = studio.window->openFile(QString::fromStdString(path));
+    EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
+    if (view) {
+        settle(*studio.window, 120000);
+        settlePreview(view);
+    }
+    return view;
+}
+
+/// A click on an item's row in the outliner, as a user selects it.
+inline void clickRow(app::editing::Outliner* o, const app::editing::ItemRef& r) {
+    QTreeWidgetItem* row = o->rowOf(r);
+    ASSERT_NE(row, nullptr) << r.kind.toStdString() << " " << r.index;
+    o->scrollToItem(row);
+    QTest::mouseClick(o->viewport(), Qt::LeftButton, {}, o->visualItemRect(row).center());
+    QTest::qWait(20);
+}
+
+/// The timeline moved to a frame, and the page's preview of it.
+inline void goToFrame(app::ProjectView* view, int frame) {
+    view->timeline()->setFrame(frame);
+    QTest::qWait(20);
+    settlePreview(view);
+}
+
+/// Mean absolute difference over RGB (a huge value when the sizes differ).
+inline double meanDifferenceRgb(ConstImageView a, ConstImageView b) {
+    if (a.width() != b.width() || a.height() != b.height()) return 1e9;
+    double sum = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x)
+            for (int c = 0; c < 3; ++c) sum += std::abs(sampleAsFloat(a, x, y, c) - sampleAsFloat(b, x, y, c));
+    return sum / (3.0 * a.width() * a.height());
 }
 
 inline std::filesystem::path artifactDir() {
