@@ -101,6 +101,25 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
         if (const editing::EditorSpec* spec = m_session->spec()) {
             // The document's values in stops and the mode's overlay layers, at the row's end.
             for (const editing::StopsField& f : spec->stopsFields) addStopsField(row, f);
+            for (const editing::PageWindow& w : spec->pageWindows) {
+                // A window of the page's own, made the first time it is shown.
+                auto* a = new QAction(w.label, this);
+                a->setObjectName("window-" + w.id);
+                a->setCheckable(true);
+                a->setToolTip(w.tip);
+                connect(a, &QAction::toggled, this, [this, a, make = w.make](bool on) {
+                    QWidget*& win = m_pageWindows[a->objectName()];
+                    if (!win && on) {
+                        win = make(m_session);
+                        win->setParent(this, Qt::Tool);
+                        win->resize(win->sizeHint());
+                    }
+                    if (win) win->setVisible(on);
+                });
+                auto* button = new QToolButton;
+                button->setDefaultAction(a);
+                row->addWidget(button);
+            }
             if (!spec->quickPreviewLabel.isEmpty()) {
                 // The quick frame always (else only while playing), e.g. retime's holes unfilled.
                 auto* a = new QAction(spec->quickPreviewLabel, this);

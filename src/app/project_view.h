@@ -13,6 +13,7 @@
 #include <QTimer>
 #include <QWidget>
 
+#include <map>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -71,6 +72,11 @@ public:
     editing::Outliner* outliner() const { return m_outliner; }
     editing::KeyframeLanes* lanes() const { return m_lanes; }
     editing::TimelineStrips* strips() const { return m_strips; }
+    /// A page window (EditorSpec::pageWindows) by its id, once it has been shown (else null).
+    QWidget* pageWindow(const QString& id) const {
+        auto it = m_pageWindows.find("window-" + id);
+        return it == m_pageWindows.end() ? nullptr : it->second;
+    }
     /// Run a mode's item action that works on the worker (ItemAction::job) for an item.
     void runItemJob(const QString& actionId, const editing::ItemRef& item);
     /// Preview renders cancelled because a newer edit came (a test hook).
@@ -143,6 +149,7 @@ private:
     bool renderWithFrameRenderer(const editing::EditorSpec& spec, const LoadedDocument& doc, int frame, const std::string& gpu);
     std::shared_ptr<editing::FrameRenderer> m_frameRenderer;
     bool m_quickPreview = false;    // the tool bar's quick-preview toggle
+    std::map<QString, QWidget*> m_pageWindows;  // EditorSpec::pageWindows, by action name, once shown
     bool m_lastFrameQuick = false;  // the frame B shows (or renders) is the quick one
     /// The mode's incremental preview (ModeInfo::incrementalPreview) updated on the worker.
     bool updateIncrementally(const ModeInfo& mode, const LoadedDocument& doc, const std::string& gpu);

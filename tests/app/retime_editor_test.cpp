@@ -5,6 +5,7 @@
 // nothing moved and non-zero where a frozen object left its place.
 #include <gtest/gtest.h>
 
+#include <QAction>
 #include <QApplication>
 #include <QPushButton>
 #include <QTest>
@@ -243,6 +244,32 @@ TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObje
     ASSERT_EQ(h.size(), 32u);
     for (int f = 0; f <= 16; ++f) EXPECT_EQ(h[std::size_t(f)], 0.0f) << "frame " << f;
     for (int f = 18; f < 32; ++f) EXPECT_GT(h[std::size_t(f)], 0.0f) << "frame " << f << ": the disc moved on from where it is held";
+
+    // The mismatch volume: the frames in 3D, the holes of the frames after the freeze in red,
+    // the selected (held) disc in green.
+    auto* volumeAction = studio.window->findChild<QAction*>("window-volume");
+    ASSERT_NE(volumeAction, nullptr);
+    volumeAction->setChecked(true);
+    QWidget* volume = view->pageWindow("volume");
+    ASSERT_NE(volume, nullptr);
+    EXPECT_TRUE(volume->isVisible());
+    int red = 0, green = 0;
+    for (int waited = 0; waited < 10000 && (red < 200 || green < 200); waited += 300) {
+        QTest::qWait(300);
+        const QImage shot = volume->grab().toImage();
+        red = green = 0;
+        for (int y = 0; y < shot.height(); ++y)
+            for (int x = 0; x < shot.width(); ++x) {
+                const QColor c = shot.pixelColor(x, y);
+                red += c.red() > 150 && c.green() < 80 && c.blue() < 80;
+                green += c.green() > 130 && c.red() < 100 && c.blue() < 120;
+            }
+    }
+    EXPECT_GT(red, 200) << "holes drawn";
+    EXPECT_GT(green, 200) << "the selected object drawn";
+    volume->grab().save(QString::fromStdString((test::artifactDir() / "retime-volume.png").string()));
+    volumeAction->setChecked(false);
+    EXPECT_FALSE(volume->isVisible());
 
     // The mismatch overlay of a frozen frame: holes red, the held disc green.
     auto* overlay = studio.window->findChild<QAction*>("overlay-mismatches");

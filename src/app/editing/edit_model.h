@@ -305,6 +305,15 @@ struct ItemPanel {
     std::function<QWidget*(EditSession* session, const ItemRef& item, const LoadedDocument& doc)> make;
 };
 
+/// A window of the page's own (retime's mismatch volume), toggled from its tool bar; made the
+/// first time it is shown.
+struct PageWindow {
+    QString id;  // the tool bar's action is "window-<id>"
+    QString label;
+    QString tip;
+    std::function<QWidget*(EditSession* session)> make;
+};
+
 /// A row under the timeline's ruler with a value per timeline frame (0…1: a bar's height), in a
 /// colour: retime's tracked masks per object, the frames' hole areas.
 struct TimelineStrip {
@@ -342,6 +351,7 @@ struct EditorSpec {
     std::vector<ImportAction> imports;
     std::vector<ItemAction> itemActions;
     std::vector<ItemPanel> itemPanels;
+    std::vector<PageWindow> pageWindows;
     /// The outliner's groups of derived rows, after the kinds' (may be empty).
     std::function<std::vector<DerivedGroup>(const LoadedDocument& doc)> derivedRows;
     /// Called once by each page with a function that refreshes what it shows of the mode's

@@ -19,7 +19,10 @@
 #include <thread>
 
 #include "app/editing/edit_model.h"
+#include "app/editing/edit_session.h"
+#include "app/project.h"
 #include "app/editors/editors.h"
+#include "app/editors/retime/mismatch_volume.h"
 #include "app/editors/retime/time_map_editor.h"
 #include "core/cache/disk_cache.h"
 #include "retime/composite.h"
@@ -152,6 +155,7 @@ public:
             }
             m_key = key;
             m_areas.assign(std::size_t(std::max(0, frames)), std::nanf(""));
+            m_volume = VolumeSlices{};
             m_stop = false;
             m_thread = std::thread([this, doc, frames] { run(doc, frames); });
         }
@@ -174,9 +178,27 @@ private:
         retime::RetimeScene scene(*d, **clip, *masks);
         retime::BackgroundAligner aligner(scene, d->staticCamera);
         if (!d->staticCamera) scene.setAligner(&aligner);
-        const double pixels = double((*clip)->info().width) * (*clip)->info().height;
+        const int w = (*clip)->info().width, h = (*clip)->info().height;
+        const double pixels = double(w) * h;
+        // The volume's slices: every frame at most 96 pixels wide.
+        const int step = std::max(1, (w + 95) / 96);
+        const int vw = (w + step - 1) / step, vh = (h + step - 1) / step;
+        auto reduced = [&](const Image& m, auto&& on) {
+            std::vector<std::uint8_t> out(std::size_t(vw) * std::size_t(vh), 0);
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x)
+                    if (on(m, x, y)) out[std::size_t(y / step) * std::size_t(vw) + std::size_t(x / step)] = 255;
+            return out;
+        };
+        {
+            std::lock_guard lock(m_mutex);
+            m_volume = VolumeSlices{vw, vh, frames, std::vector<std::vector<std::uint8_t>>(std::size_t(frames)),
+                                    std::vector<std::vector<std::vector<std::uint8_t>>>(d->objects.size(),
+                                                                                        std::vector<std::vector<std::uint8_t>>(std::size_t(frames))),
+                                    std::vector<bool>(std::size_t(frames), false)};
+        }
         for (int t = 0; t < frames && !m_stop; ++t) {
-            auto c = scene.composite(t, quiet);
+            auto c = scene.mismatchSlice(t, -1, quiet);
             if (!c) return;
             long holes = 0;
             const Image& m = c->mismatch;
@@ -184,17 +206,39 @@ private:
                 const std::uint8_t* row = m.row<std::uint8_t>(y);
                 for (int x = 0; x < m.width(); ++x) holes += row[x] > 127;
             }
+            auto u8 = [](const Image& im, int x, int y) { return im.at<std::uint8_t>(x, y) > 127; };
+            std::vector<std::uint8_t> holeSlice = reduced(m, u8);
+            std::vector<std::vector<std::uint8_t>> objectSlices;
+            for (int o = 0; o < int(d->objects.size()); ++o) {
+                auto layer = scene.layer(o, t, quiet);
+                if (!layer) return;
+                const Image a = layer->alphaImage();
+                objectSlices.push_back(reduced(a, [](const Image& im, int x, int y) { return im.at<float>(x, y) >= 0.5f; }));
+            }
             {
                 std::lock_guard lock(m_mutex);
                 if (m_stop) return;
                 m_areas[std::size_t(t)] = float(double(holes) / pixels);
+                m_volume.holes[std::size_t(t)] = std::move(holeSlice);
+                for (std::size_t o = 0; o < objectSlices.size(); ++o) m_volume.objects[o][std::size_t(t)] = std::move(objectSlices[o]);
+                m_volume.ready[std::size_t(t)] = true;
             }
             if (t % 4 == 3 || t == frames - 1) notifyPages();
         }
     }
+
+public:
+    /// The volume's slices surveyed so far (a copy).
+    std::shared_ptr<const VolumeSlices> volume() {
+        std::lock_guard lock(m_mutex);
+        return m_volume.frames > 0 ? std::make_shared<const VolumeSlices>(m_volume) : nullptr;
+    }
+
+private:
     std::mutex m_mutex;
     std::string m_key;
     std::vector<float> m_areas;
+    VolumeSlices m_volume;
     std::atomic<bool> m_stop{false};
     std::thread m_thread;
 };
@@ -683,6 +727,28 @@ void registerRetimeEditor() {
         return new TimeMapEditor(session, r, frames);
     };
     spec.itemPanels = {timeMap};
+
+    // The mismatch volume, in a window of its own.
+    PageWindow volume;
+    volume.id = "volume";
+    volume.label = "Volume";
+    volume.tip = "The mismatch volume: the clip's frames stacked in 3D, holes red, objects grey, the selected one green";
+    volume.make = [](EditSession* session) -> QWidget* {
+        return new MismatchVolume(
+            [session]() -> std::shared_ptr<const VolumeSlices> {
+                const LoadedDocument doc = session->project()->loaded();
+                Engine& e = engineFor(doc);
+                if (!e.masks || !e.clip) return nullptr;
+                holeSurvey().areas(doc, e.clip->info().frameCount);  // surveys this document
+                return holeSurvey().volume();
+            },
+            [session] {
+                for (const ItemRef& r : session->selection())
+                    if (r.kind == "object") return r.index;
+                return -1;
+            });
+    };
+    spec.pageWindows = {volume};
     registerEditorSpec("retime", spec);
 }
 
