@@ -170,6 +170,9 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
             }
         }
     }
+    m_session->setMarks([this] {
+        return std::pair<double, double>{m_session->itemTimeOf(m_timeline->inMark()), m_session->itemTimeOf(m_timeline->outMark())};
+    });
     m_lanes = new editing::KeyframeLanes(m_session, m_timeline);
     m_timeline->addRow(m_lanes);
     m_strips = new editing::TimelineStrips(m_session, m_timeline);

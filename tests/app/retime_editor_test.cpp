@@ -31,6 +31,7 @@
 #include "retime/composite.h"
 #include "retime/reconstruct/fill.h"
 #include "retime/render.h"
+#include "retime/timemap.h"
 #include "studio_support.h"
 #include "support/test_support.h"
 
@@ -199,12 +200,31 @@ TEST(RetimeEditor, ATimeMapKeyDraggedUpSixFramesIsAShiftOfSixAndThePageFrameIsTh
     EXPECT_LE(test::meanDifferenceRgb(view->viewport()->image(Viewport::B)->view(), cli.view()), 1.0 / 1024);
     view->grab().save(QString::fromStdString((test::artifactDir() / "retime-curve.png").string()));
 
+    // Loop: from frame 20 on, the in–out range 4 … 9 again and again.
+    test::goToFrame(view, 4);
+    view->timeline()->setInMark();
+    test::goToFrame(view, 9);
+    view->timeline()->setOutMark();
+    test::goToFrame(view, 20);
+    auto* loop = view->inspector()->findChild<QPushButton*>("timemap-loop");
+    ASSERT_NE(loop, nullptr);
+    QTest::mouseClick(loop, Qt::LeftButton);
+    const json looped = view->project()->root()["objects"][0]["time_map"];
+    ASSERT_EQ(looped.size(), 3u) << looped.dump();
+    auto d = retime::readRetimeDocument(view->project()->loaded());
+    ASSERT_TRUE(d.ok());
+    for (int t : {20, 22, 25, 26, 31})
+        EXPECT_DOUBLE_EQ(retime::evaluateTimeMap(d->objects[0].timeMap, t), 4 + (t - 20) % 6) << "output frame " << t;
+    EXPECT_DOUBLE_EQ(retime::evaluateTimeMap(d->objects[0].timeMap, 10), 6 + keys[0]["speed"].get<double>() * 10)
+        << "before the loop: as it was";
+    QTest::qWait(50);
+
     // Duplicate: a second disc that shares the first's masks and starts with its timing.
     view->session()->duplicate({"object", 0});
     const json copy = view->project()->root()["objects"][1];
     EXPECT_EQ(copy["id"], "disc-2");
     EXPECT_EQ(copy["source"], "disc");
-    EXPECT_EQ(copy["time_map"], keys);
+    EXPECT_EQ(copy["time_map"], looped);
     EXPECT_FALSE(copy.contains("rect"));
     EXPECT_TRUE(retime::readRetimeDocument(view->project()->loaded()).ok()) << "a valid document";
 }

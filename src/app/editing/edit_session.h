@@ -58,6 +58,9 @@ public:
     /// Between the timeline's frames and the items' time (where keys sit): the identity, unless
     /// the page's timeline shows output frames of the document's own (EditorSpec::outputTimeline).
     void setTimeMap(std::function<double(double timelineFrame)> itemTime, std::function<double(double itemTime)> timelineFrame);
+    /// The timeline's in and out marks (as items' times), for panels that act on a range (a loop).
+    void setMarks(std::function<std::pair<double, double>()> marks) { m_marks = std::move(marks); }
+    std::pair<double, double> marks() const { return m_marks ? m_marks() : std::pair<double, double>{0.0, 0.0}; }
     double itemTimeOf(double timelineFrame) const { return m_itemTime ? m_itemTime(timelineFrame) : timelineFrame; }
     double timelineFrameOf(double itemTime) const { return m_timelineFrame ? m_timelineFrame(itemTime) : itemTime; }
 
@@ -113,6 +116,7 @@ private:
     std::map<QString, int> m_lastParent;  // the parent last selected, per parent list
     double m_frame = 0.0;
     std::function<double(double)> m_itemTime, m_timelineFrame;
+    std::function<std::pair<double, double>()> m_marks;
 };
 
 }  // namespace tl::app::editing

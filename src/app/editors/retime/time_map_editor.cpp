@@ -78,6 +78,15 @@ TimeMapEditor::TimeMapEditor(editing::EditSession* session, editing::ItemRef obj
         for (const retime::TimeKey& f : retime::freezeKeys(t, tau)) k.push_back(f);
         setKeys(keysJson(k), "Freeze");
     });
+    button("timemap-loop", "Loop", "From the page's frame on, play the timeline's in–out range again and again", [this, current, frames] {
+        std::vector<retime::TimeKey> k = current();
+        const double t = std::round(m_session->frame());
+        const auto [in, out] = m_session->marks();
+        if (out <= in) return;
+        std::erase_if(k, [t](const retime::TimeKey& key) { return key.t >= t; });
+        for (const retime::TimeKey& l : retime::loopKeys(t, in, out + 1, frames)) k.push_back(l);
+        setKeys(keysJson(k), "Loop");
+    });
     button("timemap-reset", "Reset", "The object's own timing (no keys)", [this] { setKeys(json::array(), "Reset the time map"); });
     column->addLayout(row);
 }
