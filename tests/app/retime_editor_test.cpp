@@ -415,10 +415,33 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
     EXPECT_GT(compared, 500) << "the hole is filled";
     // And the page shows the filled frame: no black hole left at frame 28.
     test::goToFrame(view, 28);
-    auto* sources = studio.window->findChild<QAction*>("overlay-patch-sources");
+    auto* sources = studio.window->findChild<QAction*>("overlay-fill-sources");
     ASSERT_NE(sources, nullptr);
     view->session()->setSelection({app::editing::ItemRef{"fill", 0}});
     view->grab().save(QString::fromStdString((test::artifactDir() / "retime-patch.png").string()));
+
+    // N: an anchor pair from the hole's centre to the background above, a new anchor fill; a
+    // second pair goes into it while it is selected.
+    QTest::keyClick(vp, Qt::Key_N);
+    ASSERT_EQ(view->tools()->toolNamed(), "anchor");
+    view->session()->setSelection({});
+    const QPointF dst = around.center(), src = dst - QPointF(0, 50);
+    test::dragImage(vp, {dst, (dst + src) / 2, src});
+    fills = view->project()->root()["fills"];
+    ASSERT_EQ(fills.size(), 2u);
+    EXPECT_EQ(fills[1]["kind"], "anchors");
+    EXPECT_EQ(fills[1]["frame"], 28);
+    ASSERT_EQ(fills[1]["anchors"].size(), 1u);
+    EXPECT_NEAR(fills[1]["anchors"][0]["dst"][1].get<double>(), test::spot(vp, dst).image.y(), 1e-3);
+    EXPECT_NEAR(fills[1]["anchors"][0]["src"][1].get<double>(), test::spot(vp, src).image.y(), 1e-3);
+    EXPECT_EQ(fills[1]["anchors"][0]["src_frame"], 28);
+    test::dragImage(vp, {dst + QPointF(10, 0), src + QPointF(10, 0)});
+    fills = view->project()->root()["fills"];
+    ASSERT_EQ(fills.size(), 2u);
+    EXPECT_EQ(fills[1]["anchors"].size(), 2u);
+    EXPECT_TRUE(retime::readRetimeDocument(view->project()->loaded()).ok());
+    test::settlePreview(view);
+    EXPECT_TRUE(view->lastPreview().startsWith("frame: complete")) << view->lastPreview().toStdString();
 }
 
 }  // namespace tl

@@ -485,7 +485,32 @@ void registerRetimeEditor() {
         e.select = ItemRef{"fill", g.parent, -1};
         return e;
     };
-    spec.tools = {box, add, remove, lasso, move, temporalFill, patchFill, patchSource};
+    // N: an anchor pair, dragged from a point in a hole to the point it copies from on the frame
+    // shown; into the selected anchor fill, else a new one over every hole of this frame.
+    ToolBinding anchor{ToolId::Line, "fill", json::object(), "Drag from a point in a hole to where it copies from (an anchor pair)"};
+    anchor.name = "anchor";
+    anchor.title = "Anchor fill";
+    anchor.key = 'N';
+    anchor.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        json fills = doc.root.value("fills", json::array());
+        const int frame = int(std::lround(g.time));
+        auto point = [](QPointF q) { return json{std::round(q.x() * 1000) / 1000, std::round(q.y() * 1000) / 1000}; };
+        const json pair = {{"dst", point(g.points.front())}, {"src", point(g.points.back())}, {"src_frame", frame}};
+        DocumentEdit e;
+        if (g.parent >= 0 && g.parent < int(fills.size()) && fills[std::size_t(g.parent)].value("kind", "temporal") == "anchors") {
+            json f = fills[std::size_t(g.parent)];
+            f["anchors"].push_back(pair);
+            e.values.push_back({"/fills/" + std::to_string(g.parent), f});
+            e.select = ItemRef{"fill", g.parent, -1};
+        } else {
+            fills.push_back({{"kind", "anchors"}, {"frame", frame}, {"anchors", json::array({pair})}, {"propagate", "as_is"}});
+            e.values.push_back({"/fills", fills});
+            e.select = ItemRef{"fill", int(fills.size()) - 1, -1};
+        }
+        e.text = "Anchor pair";
+        return e;
+    };
+    spec.tools = {box, add, remove, lasso, move, temporalFill, patchFill, patchSource, anchor};
 
     // Track: the object's masks through the clip, as a job with a progress bar and Cancel.
     ItemAction track;
@@ -634,9 +659,9 @@ void registerRetimeEditor() {
     };
     // Where each patch copies from, on the frames it fills: its region moved by its offset.
     OverlayLayer sources;
-    sources.id = "patch-sources";
-    sources.label = "Patch sources";
-    sources.tip = "Where each patch fill copies from (its region moved by its offset, on its source frame)";
+    sources.id = "fill-sources";
+    sources.label = "Fill sources";
+    sources.tip = "Where each patch fill copies from (its region moved by its offset) and each anchor pair (destination red, source blue)";
     sources.drawAt = [](QPainter& p, const QTransform& t, const LoadedDocument& doc, double time) {
         const json fills = doc.root.value("fills", json::array());
         if (!fills.is_array()) return;
@@ -654,6 +679,24 @@ void registerRetimeEditor() {
             p.setPen(QPen(QColor(255, 230, 90, 200), 1.2, Qt::DashLine));
             p.drawPolygon(poly);
             p.drawText(poly.boundingRect().topLeft() + QPointF(2, -3), QString("source · frame %1").arg(f.value("src_frame", 0)));
+        }
+        // Anchor pairs: a line from each destination to its source.
+        for (const json& f : fills) {
+            if (!f.is_object() || f.value("kind", "temporal") != "anchors") continue;
+            const int first = f.value("frame", 0), last = f.value("last", first);
+            if (time < first || time > last) continue;
+            for (const json& a : f.value("anchors", json::array())) {
+                if (!a.is_object() || !a.contains("dst") || !a.contains("src")) continue;
+                const QPointF dst = t.map(QPointF(a["dst"][0].get<double>(), a["dst"][1].get<double>()));
+                const QPointF src = t.map(QPointF(a["src"][0].get<double>(), a["src"][1].get<double>()));
+                p.setPen(QPen(QColor(120, 220, 255, 220), 1.2, Qt::DashLine));
+                p.drawLine(dst, src);
+                p.setPen(Qt::NoPen);
+                p.setBrush(QColor(255, 90, 90));
+                p.drawEllipse(dst, 3, 3);
+                p.setBrush(QColor(120, 220, 255));
+                p.drawEllipse(src, 3, 3);
+            }
         }
     };
     spec.overlays = {masks, mismatches, sources};
