@@ -29,6 +29,7 @@
 #include "retime/document.h"
 #include "retime/masks/mask_store.h"
 #include "retime/composite.h"
+#include "retime/drag.h"
 #include "retime/reconstruct/fill.h"
 #include "retime/render.h"
 #include "retime/timemap.h"
@@ -442,6 +443,56 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
     EXPECT_TRUE(retime::readRetimeDocument(view->project()->loaded()).ok());
     test::settlePreview(view);
     EXPECT_TRUE(view->lastPreview().startsWith("frame: complete")) << view->lastPreview().toStdString();
+}
+
+}  // namespace tl
+
+namespace tl {
+
+TEST(RetimeEditor, DraggingAnObjectAlongItsMotionMovesItInTime) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}}}}));
+    test::Studio studio;
+    ProjectView* view = test::openProject(studio, path);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+    test::goToFrame(view, 10);
+    // The disc's place and motion at frame 10, as the engine measures them.
+    const LoadedDocument doc = view->project()->loaded();
+    auto d = retime::readRetimeDocument(doc);
+    ASSERT_TRUE(d.ok());
+    auto clip = retime::RetimeClip::open(doc, *d);
+    ASSERT_TRUE(clip.ok());
+    SilentProgress quiet;
+    auto masks = retime::MaskSet::open(doc, *d, **clip, true, quiet);
+    ASSERT_TRUE(masks.ok()) << masks.error().message;
+    retime::RetimeScene scene(*d, **clip, *masks);
+    auto v = retime::objectMotion(scene, 0, 10, quiet);
+    ASSERT_TRUE(v.ok());
+    ASSERT_GT(std::hypot(v->x, v->y), 1.0) << "the disc moves";
+    auto m = masks->mask(0, 10);
+    ASSERT_TRUE(m.ok());
+    double cx = 0, cy = 0, n = 0;
+    for (int y = 0; y < (*m)->height(); ++y)
+        for (int x = 0; x < (*m)->width(); ++x)
+            if ((*m)->at<std::uint8_t>(x, y) > 127) cx += x, cy += y, ++n;
+    ASSERT_GT(n, 0);
+    const QPointF centre(cx / n, cy / n), along(5 * v->x, 5 * v->y);
+
+    // D: five frames' worth of its own motion forward.
+    QTest::keyClick(vp, Qt::Key_D);
+    ASSERT_EQ(view->tools()->toolNamed(), "retime-drag");
+    test::dragImage(vp, {centre, centre + along / 2, centre + along});
+    const json keys = view->project()->root()["objects"][0]["time_map"];
+    ASSERT_EQ(keys.size(), 1u) << keys.dump();
+    EXPECT_EQ(keys[0]["t"], 10);
+    EXPECT_NEAR(keys[0]["shift"].get<double>(), 5.0, 0.3);
+    EXPECT_NEAR(keys[0]["speed"].get<double>(), 1.0, 1e-9);
+    // A drag across its motion is refused and changes nothing.
+    const QPointF across(-v->y * 5, v->x * 5);
+    test::dragImage(vp, {centre, centre + across});
+    EXPECT_EQ(view->project()->root()["objects"][0]["time_map"], keys);
 }
 
 }  // namespace tl

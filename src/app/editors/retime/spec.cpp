@@ -27,6 +27,7 @@
 #include "core/cache/disk_cache.h"
 #include "retime/composite.h"
 #include "retime/document.h"
+#include "retime/drag.h"
 #include "retime/masks/mask_store.h"
 #include "retime/reconstruct/fill.h"
 
@@ -510,7 +511,49 @@ void registerRetimeEditor() {
         e.text = "Anchor pair";
         return e;
     };
-    spec.tools = {box, add, remove, lasso, move, temporalFill, patchFill, patchSource, anchor};
+    // D: drag the object along its own motion to retime it (the engine compares the drag with the
+    // object's motion there: δ from how far along, ρ kept), keyed at this frame.
+    ToolBinding retimeDrag{ToolId::Line, "object", json::object(), "Drag the object along its motion to move it in time"};
+    retimeDrag.name = "retime-drag";
+    retimeDrag.title = "Drag in time";
+    retimeDrag.key = 'D';
+    retimeDrag.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        Engine& e = engineFor(doc);
+        if (!e.d || !e.masks) return Error::badInput("Track the objects first (Ctrl+T)");
+        const int n = int(e.d->objects.size());
+        const int t = int(std::lround(g.time));
+        retime::RetimeScene scene(*e.d, *e.clip, *e.masks);
+        SilentProgress quiet;
+        int o = g.parent >= 0 && g.parent < n ? g.parent : -1;
+        for (int i = 0; i < n && o < 0; ++i)
+            if (auto layer = scene.layer(i, t, quiet)) {
+                const Image a = layer->alphaImage();
+                const int x = int(g.points.front().x()), y = int(g.points.front().y());
+                if (x >= 0 && y >= 0 && x < a.width() && y < a.height() && a.at<float>(x, y) >= 0.5f) o = i;
+            }
+        if (o < 0) return Error::badInput("Start the drag on an object (or select it)");
+        const QPointF d = g.points.back() - g.points.front();
+        const retime::DragSample sample{double(t), glm::vec2(float(d.x()), float(d.y()))};
+        auto r = retime::retimeFromDrag(scene, o, std::span<const retime::DragSample>(&sample, 1), quiet);
+        if (!r) return r.error();
+        json keys = doc.root["objects"][std::size_t(o)].value("time_map", json::array());
+        json out = json::array();
+        bool placed = false;
+        const json key = {{"t", t}, {"shift", std::round(r->key.shift * 1000) / 1000}, {"speed", std::round(r->key.speed * 1000) / 1000}};
+        for (const json& k : keys) {
+            const double kt = k.value("t", 0.0);
+            if (kt == t) continue;
+            if (!placed && kt > t) out.push_back(key), placed = true;
+            out.push_back(k);
+        }
+        if (!placed) out.push_back(key);
+        DocumentEdit edit;
+        edit.values.push_back({"/objects/" + std::to_string(o) + "/time_map", out});
+        edit.text = "Drag in time";
+        edit.select = ItemRef{"object", o, -1};
+        return edit;
+    };
+    spec.tools = {box, add, remove, lasso, move, temporalFill, patchFill, patchSource, anchor, retimeDrag};
 
     // Track: the object's masks through the clip, as a job with a progress bar and Cancel.
     ItemAction track;
