@@ -90,20 +90,38 @@ Expected<temporal::CoefficientMap> computeCoefficients(const ShapeSet& shapes, i
     if (!any) return temporal::CoefficientMap::uniform(w, h, n, 0);
     Constraints c = rasterizeConstraints(shapes, w, h, aggregate ? 0.5f : 1.f);
     temporal::CoefficientMap m{w, h, n, std::vector<float>(static_cast<std::size_t>(w) * h * n, 0.f)};
-    for (std::size_t g = 0; g < c.values.size(); ++g) {
-        auto field = solvers::diffuse(c.mask, c.values[g], params, progress);
-        if (!field) return field.error();
-        const int ch = field->channels();
+    // Every constraint is one-hot, so the constraints of the n shutters sum to 1 and (the
+    // equation being linear) so do their solutions: only shutters 1 … n − 1 are solved, in groups
+    // of four, and the default's coefficient is 1 minus their sum (a third less work for three
+    // shutters, one solve instead of two for five). Exact on the constraints; elsewhere within
+    // the solve's own accuracy.
+    const int solved = n - 1;
+    for (int g = 0; 4 * g < solved; ++g) {
+        const int first = 1 + 4 * g, ch = std::min(4, solved - 4 * g);
+        Image values(w, h, ch, PixelType::Float);
         parallelFor(h, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y)
                 for (int x = 0; x < w; ++x)
-                    for (int k = 0; k < ch; ++k) m.at(x, y)[g * 4 + k] = field->at<float>(x, y, k);
+                    for (int k = 0; k < ch; ++k) {
+                        const int i = first + k;
+                        values.at<float>(x, y, k) = c.values[static_cast<std::size_t>(i / 4)].at<float>(x, y, i % 4);
+                    }
+        });
+        auto field = solvers::diffuse(c.mask, values, params, progress);
+        if (!field) return field.error();
+        parallelFor(h, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = 0; x < w; ++x)
+                    for (int k = 0; k < ch; ++k) m.at(x, y)[first + k] = field->at<float>(x, y, k);
         });
     }
     parallelFor(h, [&](int y0, int y1) {
         for (int y = y0; y < y1; ++y)
             for (int x = 0; x < w; ++x) {
                 float* p = m.at(x, y);
+                float rest = 1.f;
+                for (int i = 1; i < n; ++i) rest -= p[i];
+                p[0] = rest;
                 float s = 0.f;
                 for (int i = 0; i < n; ++i) s += (p[i] = std::max(p[i], 0.f));
                 if (s > 0.f) for (int i = 0; i < n; ++i) p[i] /= s;

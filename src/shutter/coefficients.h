@@ -8,9 +8,11 @@
 //  - Each annotation reaches `radius` pixels beyond its own outline (default 15 % of the frame
 //    diagonal, "infinite" for the text's pure diffusion). A pixel out of every annotation's reach
 //    is a constraint of the default shutter (index 0), so far regions keep the default exactly.
-//  - The diffusion spreads the one-hot constraints (1–4 channels per solve, more shutters in
-//    groups of four sharing the mask); with no active annotation the default applies everywhere
-//    and nothing is solved.
+//  - The diffusion spreads the one-hot constraints of shutters 1 … n − 1 (1–4 channels per solve,
+//    more shutters in groups of four sharing the mask); the default's coefficient is 1 minus
+//    their sum (the constraints sum to 1 and the equation is linear). The document's default
+//    solve is converged (shutterDiffusionDefaults). With no active annotation the default applies
+//    everywhere and nothing is solved.
 // With aggregation the maps are made at half resolution (⌈w/2⌉ × ⌈h/2⌉, shapes scaled by ½), one
 // coefficient vector per 2 × 2 block (Tables 4.1/4.2).
 //

@@ -173,6 +173,18 @@ void visitFields(V& v, Self& f) {
     v.field("interpolate", f.interpolate, "Frame interpolation settings");
 }
 
+/// The shutter document's diffusion: the text's pass, then conjugate gradients preconditioned by
+/// V-cycles to a relative residual of 1e-4 (about three iterations). The pass alone lags a ramp
+/// between two constraints (two deltas 15 frames apart: the middle rows 2.1 frames late, 27 dB
+/// against the true rolling shutter); converged, the coefficients are within about 1e-3 (≥ 60 dB;
+/// docs/shutter.md). `"converged": false` in a document asks for the pass alone.
+inline solvers::DiffusionParams shutterDiffusionDefaults() {
+    solvers::DiffusionParams p;
+    p.converged = true;
+    p.tolerance = 1e-4;
+    return p;
+}
+
 struct ShutterDocument {
     MediaRef input;
     FullExposure source;
@@ -183,7 +195,7 @@ struct ShutterDocument {
     Shutter defaultShutter;            // weights default: a box over the window
     std::vector<Shutter> shutters;
     InterpolationSettings interpolation;
-    solvers::DiffusionParams diffusion;
+    solvers::DiffusionParams diffusion = shutterDiffusionDefaults();
     bool operator==(const ShutterDocument&) const = default;
 };
 

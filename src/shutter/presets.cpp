@@ -119,6 +119,9 @@ Expected<temporal::ShutterFunction> generateShutter(const Preset& p, int W) {
                     p.generator == "echo" ? static_cast<float>(std::pow(std::clamp(decay, 0.0, 1.0), k / period)) : 1.f;
             }
         }
+    } else if (p.generator == "setup") {
+        return Error::badInput(bad + "is a set-up (a default shutter and shutters with their scribbles), not one shutter's "
+                                     "weights: apply it to a whole document (`timelight shutter setup " + p.name + " CLIP -o PROJECT.json`).");
     } else {
         return Error::badInput(bad + "unknown generator \"" + p.generator + "\".");
     }
@@ -126,30 +129,88 @@ Expected<temporal::ShutterFunction> generateShutter(const Preset& p, int W) {
 }
 
 Expected<nlohmann::json> presetSetup(const Preset& p, int width, int height, int window) {
-    if (p.generator != "setup" || !p.setup.is_object())
-        return Error::badInput("shutter preset \"" + p.name + "\" is not a setup.");
-    // Shutter weights come from nested presets by name; coordinates are fractions of the frame.
+    const std::string name = "shutter preset \"" + p.name + "\"";
+    if (p.generator != "setup")
+        return Error::badInput(name + " is one shutter's weights (generator \"" + p.generator +
+                               "\"), not a set-up: name it in a shutter's \"preset\".");
+    if (width < 1 || height < 1) return Error::badInput(name + ": a set-up needs a frame of at least 1 × 1 pixels.");
+    if (window < 1) return Error::badInput(name + ": a shutter window must hold at least one frame.");
+    if (!p.setup.is_object()) return Error::badInput(name + ": \"setup\" must be an object with \"default_shutter\" and \"shutters\".");
+    for (const auto& [key, value] : p.setup.items())
+        if (key != "default_shutter" && key != "shutters")
+            return Error::badInput(name + ": setup." + key + " is not a set-up field (\"default_shutter\", \"shutters\").");
+    if (!p.setup.contains("default_shutter") || !p.setup["default_shutter"].is_object())
+        return Error::badInput(name + ": setup.default_shutter must be a shutter (an object).");
+    if (p.setup.contains("shutters") && !p.setup["shutters"].is_array())
+        return Error::badInput(name + ": setup.shutters must be a list of shutters.");
     nlohmann::json out = p.setup;
-    std::function<Status(nlohmann::json&)> fill = [&](nlohmann::json& shutter) -> Status {
+    const double W = width, H = height;
+    // A point [u, v] in fractions of the frame → pixels [u·w, v·h]; so is a key's position offset.
+    auto toPixels = [&](nlohmann::json& pt, const std::string& at) -> Status {
+        if (!pt.is_array() || pt.size() != 2 || !pt[0].is_number() || !pt[1].is_number())
+            return Error::badInput(name + ": " + at + " must be a pair [u, v] of fractions of the frame.");
+        const double u = pt[0].get<double>(), v = pt[1].get<double>();
+        if (!std::isfinite(u) || !std::isfinite(v) || std::abs(u) > 4 || std::abs(v) > 4)
+            return Error::badInput(name + ": " + at + " is " + pt.dump() + "; fractions of the frame lie within ±4.");
+        pt = {u * W, v * H};
+        return {};
+    };
+    auto fill = [&](nlohmann::json& shutter, const std::string& at, bool isDefault) -> Status {
+        if (!shutter.is_object()) return Error::badInput(name + ": " + at + " must be a shutter (an object).");
         if (shutter.contains("preset") && !shutter.contains("weights")) {
+            if (!shutter["preset"].is_string()) return Error::badInput(name + ": " + at + ".preset must be a preset's name.");
             auto pre = findPreset(shutter["preset"].get<std::string>());
-            if (!pre) return pre.error();
+            if (!pre) return Error::badInput(name + ": " + at + ".preset: " + pre.error().message);
+            if (pre->generator == "setup")
+                return Error::badInput(name + ": " + at + ".preset names the set-up \"" + pre->name + "\", not a shutter.");
             auto s = generateShutter(*pre, window);
             if (!s) return s.error();
             shutter["weights"] = s->weights;
         }
-        if (shutter.contains("annotations"))
-            for (auto& a : shutter["annotations"])
-                for (auto& k : a["keys"])
-                    for (auto& pt : k["points"]) pt = {pt[0].get<double>() * width, pt[1].get<double>() * height};
+        if (!shutter.contains("annotations")) return {};
+        if (isDefault) return Error::badInput(name + ": " + at + " has annotations; the default shutter applies away from them.");
+        auto& an = shutter["annotations"];
+        if (!an.is_array()) return Error::badInput(name + ": " + at + ".annotations must be a list.");
+        for (std::size_t a = 0; a < an.size(); ++a) {
+            const std::string aat = at + ".annotations[" + std::to_string(a) + "]";
+            if (!an[a].is_object() || !an[a].contains("keys") || !an[a]["keys"].is_array())
+                return Error::badInput(name + ": " + aat + " must be an annotation with \"keys\".");
+            auto& keys = an[a]["keys"];
+            for (std::size_t k = 0; k < keys.size(); ++k) {
+                const std::string kat = aat + ".keys[" + std::to_string(k) + "]";
+                if (!keys[k].is_object()) return Error::badInput(name + ": " + kat + " must be a key (an object).");
+                if (keys[k].contains("points")) {
+                    auto& pts = keys[k]["points"];
+                    if (!pts.is_array()) return Error::badInput(name + ": " + kat + ".points must be a list of points.");
+                    for (std::size_t i = 0; i < pts.size(); ++i)
+                        if (Status st = toPixels(pts[i], kat + ".points[" + std::to_string(i) + "]"); !st) return st;
+                }
+                if (keys[k].contains("position"))
+                    if (Status st = toPixels(keys[k]["position"], kat + ".position"); !st) return st;
+            }
+        }
         return {};
     };
-    if (out.contains("default_shutter"))
-        if (Status s = fill(out["default_shutter"]); !s) return s.error();
+    if (Status s = fill(out["default_shutter"], "setup.default_shutter", true); !s) return s.error();
     if (out.contains("shutters"))
-        for (auto& s : out["shutters"])
-            if (Status st = fill(s); !st) return st.error();
+        for (std::size_t i = 0; i < out["shutters"].size(); ++i)
+            if (Status st = fill(out["shutters"][i], "setup.shutters[" + std::to_string(i) + "]", false); !st) return st.error();
     return out;
+}
+
+Status applySetup(nlohmann::json& fields, const Preset& p, int width, int height) {
+    if (!fields.is_object()) return Error::badInput("a set-up applies to a shutter document's fields (an object).");
+    int window = 16;  // the document's default
+    if (fields.contains("window")) {
+        if (!fields["window"].is_number_integer() || fields["window"].get<int>() < 1)
+            return Error::badInput("the document's \"window\" must be a whole number of frames ≥ 1 to apply a set-up.");
+        window = fields["window"].get<int>();
+    }
+    auto setup = presetSetup(p, width, height, window);
+    if (!setup) return setup.error();
+    fields["default_shutter"] = (*setup)["default_shutter"];
+    fields["shutters"] = setup->contains("shutters") ? (*setup)["shutters"] : nlohmann::json::array();
+    return {};
 }
 
 }  // namespace tl::shutter

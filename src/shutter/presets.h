@@ -14,9 +14,13 @@
 //   stutter {"period": P}                                  a delta every P frames
 //   echo    {"period": P, "decay": d}                      deltas every P frames, weights 1, d, d², …
 //   strobe  {"period": P, "open": O}                       O open frames out of every P
-// A setup preset ("generator": "setup") instead holds a whole shutter configuration with
-// coordinates in fractions of the frame: the two-shutter rolling shutter (top row first frame,
-// bottom row last frame).
+// A set-up preset ("generator": "setup") instead holds a whole shutter configuration — the
+// document's "default_shutter" and "shutters", with their annotations — whose points and position
+// offsets are fractions [u, v] of the frame (x = u·w, y = v·h; widths stay in pixels): the
+// two-shutter rolling shutter (the top row sees the first frame of the window, the bottom row the
+// last). It is not one shutter's weights: a shutter whose "preset" names it is refused. Applying
+// it replaces a document's default and shutters for a frame size (applySetup; the command line's
+// `timelight shutter setup`).
 #include <string>
 #include <vector>
 
@@ -43,8 +47,14 @@ Expected<Preset> findPreset(const std::string& name, const std::string& folder =
 /// The weights a generator gives for a window (errors: unknown generator, bad parameters).
 Expected<temporal::ShutterFunction> generateShutter(const Preset& p, int window);
 
-/// The rolling-shutter setup (or any "setup" preset) as document fields "default_shutter" and
-/// "shutters" for a width × height frame and window.
+/// A set-up preset as the document fields "default_shutter" and "shutters" for a width × height
+/// frame and window: points and offsets in pixels, each shutter's "preset" resolved into its
+/// weights for the window. Errors name the preset and the bad field (a preset that is not a
+/// set-up, a point that is not [u, v], annotations on the default shutter, a nested set-up).
 Expected<nlohmann::json> presetSetup(const Preset& p, int width, int height, int window);
+
+/// Replace fields' "default_shutter" and "shutters" by the set-up's for a width × height frame
+/// and the fields' "window" (16 when absent); the other fields stay as they are.
+Status applySetup(nlohmann::json& fields, const Preset& p, int width, int height);
 
 }  // namespace tl::shutter

@@ -16,6 +16,7 @@
 #include "shutter/coefficients.h"
 #include "shutter/frame_renderer.h"
 #include "shutter/full_exposure.h"
+#include "shutter/presets.h"
 #include "shutter/sample_clip.h"
 #include "temporal/gpu_temporal_sum.h"
 #include "temporal/lut.h"
@@ -27,9 +28,80 @@ namespace fs = std::filesystem;
 
 namespace {
 
+const char* kSetupHelp =
+    "usage: timelight shutter setup PRESET CLIP -o PROJECT.json [--window N] [--color-space CS]\n\n"
+    "Writes a shutter project for CLIP with a set-up preset of resources/shutters applied at the clip's\n"
+    "frame size: its default shutter and its shutters with their scribbles (the preset's coordinates are\n"
+    "fractions of the frame). rolling-shutter: the top row sees the first frame of the window, the bottom\n"
+    "row the last, the rows between in proportion (a rolling sensor reading out over the window; N = 16\n"
+    "by default delays the last row by 15 frames). The clip is taken as fully exposed, in the colour space\n"
+    "given (default linear); edit the project's \"source\" otherwise. An existing PROJECT.json is refused.";
+
+Status setupCommand(const std::vector<std::string>& args, Progress&) {
+    std::vector<std::string> positional;
+    std::string out, colorSpace = "linear";
+    int window = 16;
+    for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string& a = args[i];
+        if (a == "-o" || a == "--output") {
+            if (i + 1 >= args.size()) return Error::usage("-o needs a project file.");
+            out = args[++i];
+        } else if (a == "--window") {
+            if (i + 1 >= args.size()) return Error::usage("--window needs a number of frames.");
+            try {
+                std::size_t used = 0;
+                window = std::stoi(args[++i], &used);
+                if (used != args[i].size() || window < 1 || window > 1024) throw std::invalid_argument("");
+            } catch (...) {
+                return Error::usage("--window needs a whole number of frames from 1 to 1024, not '" + args[i] + "'.");
+            }
+        } else if (a == "--color-space") {
+            if (i + 1 >= args.size()) return Error::usage("--color-space needs a name.");
+            colorSpace = args[++i];
+            if (!parseColorSpace(colorSpace)) return Error::usage("unknown colour space '" + colorSpace + "'.");
+        } else if (!a.empty() && a[0] == '-') {
+            return Error::usage("unknown option '" + a + "'.");
+        } else {
+            positional.push_back(a);
+        }
+    }
+    if (positional.size() != 2) return Error::usage("give a set-up preset and a clip (e.g. rolling-shutter shot.mp4).");
+    if (out.empty()) return Error::usage("-o PROJECT.json is required.");
+    std::error_code ec;
+    if (fs::exists(out, ec)) return Error::badInput(quoted(out) + " exists; choose another project file.");
+    auto preset = findPreset(positional[0]);
+    if (!preset) return preset.error();
+    if (preset->generator != "setup")
+        return Error::badInput("shutter preset \"" + preset->name + "\" is one shutter's weights, not a set-up (set-ups: " +
+                               [] {
+                                   std::string names;
+                                   if (auto all = listPresets())
+                                       for (const auto& p : *all)
+                                           if (p.generator == "setup") names += (names.empty() ? "" : ", ") + p.name;
+                                   return names;
+                               }() + ").");
+    auto source = openFrameSource(positional[1]);
+    if (!source) return source.error();
+    const SourceInfo& info = (*source)->info();
+    if (info.frameCount < window)
+        return Error::badInput(quoted(positional[1]) + " has " + std::to_string(info.frameCount) + " frames, fewer than the window of " +
+                               std::to_string(window) + ".");
+    // The clip as the project's folder sees it.
+    const fs::path folder = fs::absolute(fs::path(out)).parent_path();
+    fs::path clip = fs::absolute(fs::path(positional[1]));
+    if (fs::path rel = clip.lexically_relative(folder); !rel.empty()) clip = rel;
+    nlohmann::json fields = {{"input", {{"path", clip.generic_string()}, {"color_space", colorSpace}}}, {"window", window}};
+    if (Status s = applySetup(fields, *preset, info.width, info.height); !s) return s;
+    // The document must read back: the set-up's fields are checked as any project's are.
+    if (auto d = parseShutterDocument(fields, JsonLocation{out}); !d) return d.error();
+    return saveDocument(out, "shutter", fields);
+}
+
 const ModeRegistrar kRegistrar(ModeInfo{"shutter",
                                         "per-pixel virtual shutters from scribbles, displacement-interpolated (chapter 4)",
-                                        renderShutter, makeShutterDemo, {}, "/input",
+                                        renderShutter, makeShutterDemo,
+                                        {ModeCommand{"setup", "PRESET CLIP -o PROJECT.json [--window N] [--color-space CS]", kSetupHelp, setupCommand}},
+                                        "/input",
                                         [] { return fieldSchema(ShutterDocument{}); }});
 
 

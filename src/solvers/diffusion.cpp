@@ -131,14 +131,14 @@ Status finishDiffusion(ImageView values, const std::vector<std::uint8_t>& fixed,
         mg::CycleSettings cs;
         cs.tolerance = params.tolerance;
         cs.maxCycles = params.maxCycles;
-        const mg::CycleResult r = mg::vcycles(f, cs, progress);
+        const mg::CycleResult r = mg::pcg(f, cs, progress);
         if (r.cancelled) return Error::cancelled();
         st.cycles = r.cycles;
-        st.relativeResidual = r.relativeResidual;
-    } else if (stats) {
-        st.relativeResidual = mg::relativeResidual(f, 0.0f);
     }
-    if (stats) *stats = st;
+    if (stats) {
+        st.relativeResidual = mg::relativeResidual(f, 0.0f);
+        *stats = st;
+    }
     return {};
 }
 

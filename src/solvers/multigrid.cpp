@@ -357,12 +357,12 @@ inline void neighbourSum(const Grid& g, int x, int y, float* acc, int& n) {
 }
 
 /// Red-black Gauss–Seidel: u_p = (rhs_p + Σ u_q) / (n_p + ε) on free cells, red (x + y even)
-/// then black.
+/// then black; `reverse` sweeps black then red (the adjoint order, for a symmetric V-cycle).
 template <int C>
-void smooth(const Grid& g, int sweeps) {
+void smooth(const Grid& g, int sweeps, bool reverse = false) {
     for (int s = 0; s < sweeps; ++s)
-        for (int color = 0; color < 2; ++color)
-            forRows(g.h, g.w, [&](int y0, int y1) {
+        for (int pass = 0; pass < 2; ++pass)
+            forRows(g.h, g.w, [&, color = reverse ? 1 - pass : pass](int y0, int y1) {
                 for (int y = y0; y < y1; ++y) {
                     const std::uint8_t* fr = g.fixed + std::size_t(y) * g.w;
                     const float* rr = g.rhs ? g.rhs + y * g.rs : nullptr;
@@ -528,21 +528,46 @@ public:
     }
     bool hasCoarse() const { return !m_levels.empty(); }
 
+    /// One V-cycle from zero for A z = r on the finest grid's free cells (z 0 on fixed cells),
+    /// with the smoothing of each level's way up in the adjoint order of its way down: the
+    /// preconditioner of pcg(). z and r are width × height × C, rows width·C floats apart.
+    void precondition(float* z, const float* r, const CycleSettings& s) {
+        Grid g = finest();
+        g.v = z;
+        g.vs = std::ptrdiff_t(g.w) * C;
+        g.rhs = r;
+        g.rs = g.vs;
+        std::fill_n(z, std::size_t(g.w) * g.h * C, 0.0f);
+        smooth<C>(g, s.preSmooth);
+        if (!m_levels.empty()) {
+            CoarseGrid& c = m_levels[0];
+            residualRestrict<C>(g, c.rhs.data(), std::ptrdiff_t(c.w) * C, c.fixed.data(), c.w, c.h, nullptr);
+            solveCoarse(0, s, true);
+            prolongAdd<C>(c.e.data(), std::ptrdiff_t(c.w) * C, c.w, c.h, g);
+        }
+        smooth<C>(g, s.postSmooth, true);
+    }
+
 private:
-    void solveCoarse(std::size_t l, const CycleSettings& s) {
+    void solveCoarse(std::size_t l, const CycleSettings& s, bool symmetric = false) {
         CoarseGrid& c = m_levels[l];
         std::fill(c.e.begin(), c.e.end(), 0.0f);
         const Grid g = coarse(l);
         if (l + 1 == m_levels.size()) {
-            smooth<C>(g, 32);
+            if (symmetric) {
+                smooth<C>(g, 16);
+                smooth<C>(g, 16, true);
+            } else {
+                smooth<C>(g, 32);
+            }
             return;
         }
         smooth<C>(g, s.preSmooth);
         CoarseGrid& n = m_levels[l + 1];
         residualRestrict<C>(g, n.rhs.data(), std::ptrdiff_t(n.w) * C, n.fixed.data(), n.w, n.h, nullptr);
-        solveCoarse(l + 1, s);
+        solveCoarse(l + 1, s, symmetric);
         prolongAdd<C>(n.e.data(), std::ptrdiff_t(n.w) * C, n.w, n.h, g);
-        smooth<C>(g, s.postSmooth);
+        smooth<C>(g, s.postSmooth, symmetric);
     }
 
     Field m_f;
@@ -632,6 +657,183 @@ CycleResult cycles(const Field& f, const CycleSettings& s, Progress& progress) {
     return result;
 }
 
+
+/// Per-row partial sums of a row function, added up in row order (so the result does not depend
+/// on the threads' split): body(y, sums) adds into sums[0 .. K·C).
+template <int C, int K, class Body>
+void rowSums(int h, int w, double* out, Body&& body) {
+    std::vector<double> rows(std::size_t(h) * K * C, 0.0);
+    forRows(h, w, [&](int y0, int y1) {
+        for (int y = y0; y < y1; ++y) body(y, rows.data() + std::size_t(y) * K * C);
+    });
+    for (int i = 0; i < K * C; ++i) out[i] = 0.0;
+    for (int y = 0; y < h; ++y)
+        for (int i = 0; i < K * C; ++i) out[i] += rows[std::size_t(y) * K * C + i];
+}
+
+/// r = rhs − A u on free cells (the fixed neighbours' values are the right-hand side), 0 on
+/// fixed cells; returns Σ r² per channel in sq.
+template <int C>
+void residualOf(const Field& f, float eps, float* r, double* sq) {
+    const int w = f.width;
+    rowSums<C, 1>(f.height, w, sq, [&](int y, double* acc) {
+        const std::uint8_t* fr = f.fixed + std::size_t(y) * w;
+        const float* row = f.data + y * f.stride;
+        float* out = r + std::size_t(y) * w * C;
+        for (int x = 0; x < w; ++x) {
+            if (fr[x]) {
+                for (int c = 0; c < C; ++c) out[x * C + c] = 0.0f;
+                continue;
+            }
+            float sum[C] = {};
+            int n = 0;
+            auto add = [&](const float* q) {
+                ++n;
+                for (int c = 0; c < C; ++c) sum[c] += q[c];
+            };
+            if (x > 0) add(row + (x - 1) * C);
+            if (x < w - 1) add(row + (x + 1) * C);
+            if (y > 0) add(row + x * C - f.stride);
+            if (y < f.height - 1) add(row + x * C + f.stride);
+            const float diag = float(n) + eps;
+            for (int c = 0; c < C; ++c) {
+                out[x * C + c] = sum[c] - diag * row[x * C + c];
+                acc[c] += double(out[x * C + c]) * out[x * C + c];
+            }
+        }
+    });
+}
+
+/// q = A p on free cells, p being 0 on fixed cells (so only free neighbours count); returns
+/// p·q per channel.
+template <int C>
+void applyOperator(const float* p, float* q, const std::uint8_t* fixed, int w, int h, float eps, double* pq) {
+    const std::ptrdiff_t s = std::ptrdiff_t(w) * C;
+    rowSums<C, 1>(h, w, pq, [&](int y, double* acc) {
+        const std::uint8_t* fr = fixed + std::size_t(y) * w;
+        const float* row = p + y * s;
+        float* out = q + y * s;
+        for (int x = 0; x < w; ++x) {
+            if (fr[x]) {
+                for (int c = 0; c < C; ++c) out[x * C + c] = 0.0f;
+                continue;
+            }
+            float sum[C] = {};
+            int n = 0;
+            auto add = [&](const float* v) {
+                ++n;
+                for (int c = 0; c < C; ++c) sum[c] += v[c];
+            };
+            if (x > 0) add(row + (x - 1) * C);
+            if (x < w - 1) add(row + (x + 1) * C);
+            if (y > 0) add(row + x * C - s);
+            if (y < h - 1) add(row + x * C + s);
+            const float diag = float(n) + eps;
+            for (int c = 0; c < C; ++c) {
+                out[x * C + c] = diag * row[x * C + c] - sum[c];
+                acc[c] += double(out[x * C + c]) * row[x * C + c];
+            }
+        }
+    });
+}
+
+template <int C>
+CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
+    CycleResult result;
+    const int w = f.width, h = f.height;
+    double den[C];
+    residualNorms<C>(f, s.epsilon, true, den);
+    bool anything = false;
+    for (int c = 0; c < C; ++c) anything = anything || den[c] > 0.0;
+    if (!anything) {
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                if (!f.fixed[std::size_t(y) * w + x])
+                    for (int c = 0; c < C; ++c) f.data[y * f.stride + x * C + c] = 0.0f;
+        return result;
+    }
+    const std::size_t n = std::size_t(w) * h * C;
+    // The four vectors come from the calling thread's workspace: fresh pages cost more than the
+    // arithmetic here (page faults are most of a first call's time at 960 × 540), and the studio
+    // solves again on every frame while a scribble moves. Kept up to kKeptWorkspace bytes.
+    constexpr std::size_t kKeptWorkspace = std::size_t(64) << 20;
+    thread_local std::vector<float> workspace;
+    struct Release {
+        std::vector<float>& ws;
+        ~Release() {
+            if (ws.size() * sizeof(float) > kKeptWorkspace) std::vector<float>().swap(ws);
+        }
+    } release{workspace};
+    if (workspace.size() < 4 * n) workspace.resize(4 * n);
+    float* const r = workspace.data();
+    float* const z = r + n;
+    float* const p = z + n;
+    float* const q = p + n;
+    std::fill_n(q, n, 0.0f);
+    double rr[C];
+    residualOf<C>(f, s.epsilon, r, rr);
+    VCycle<C> vc(f, s.epsilon);
+    double rzOld[C] = {}, alpha[C] = {};
+    auto worst = [&](const double* num) {
+        double m = 0.0;
+        for (int c = 0; c < C; ++c)
+            if (den[c] > 0.0) m = std::max(m, std::sqrt(num[c] / den[c]));
+        return m;
+    };
+    result.relativeResidual = worst(rr);
+    while (result.relativeResidual >= s.tolerance && result.cycles < s.maxCycles) {
+        vc.precondition(z, r, s);
+        // r·z, and z·q of the previous step's q = A p: the flexible (Polak–Ribière) β =
+        // z·(r − r_old) / (r_old·z_old) = −α z·q / (r_old·z_old), robust to the V-cycle's
+        // restriction not being its prolongation's transpose.
+        double sums[2 * C];
+        rowSums<C, 2>(h, w, sums, [&](int y, double* acc) {
+            const std::size_t o = std::size_t(y) * w * C;
+            for (int x = 0; x < w * C; x += C)
+                for (int c = 0; c < C; ++c) {
+                    acc[c] += double(r[o + x + c]) * z[o + x + c];
+                    acc[C + c] += double(z[o + x + c]) * q[o + x + c];
+                }
+        });
+        float beta[C];
+        for (int c = 0; c < C; ++c)
+            beta[c] = result.cycles == 0 || rzOld[c] == 0.0 ? 0.0f : float(std::max(0.0, -alpha[c] * sums[C + c] / rzOld[c]));
+        const bool first = result.cycles == 0;  // p is not yet set (the workspace holds anything)
+        forRows(h, std::size_t(w), [&](int y0, int y1) {
+            for (std::size_t i = std::size_t(y0) * w * C; i < std::size_t(y1) * w * C; i += C)
+                for (int c = 0; c < C; ++c) p[i + c] = first ? z[i + c] : z[i + c] + beta[c] * p[i + c];
+        });
+        double pq[C];
+        applyOperator<C>(p, q, f.fixed, w, h, s.epsilon, pq);
+        float a[C];
+        for (int c = 0; c < C; ++c) {
+            alpha[c] = pq[c] > 0.0 ? sums[c] / pq[c] : 0.0;
+            a[c] = float(alpha[c]);
+            rzOld[c] = sums[c];
+        }
+        rowSums<C, 1>(h, w, rr, [&](int y, double* acc) {
+            float* u = f.data + y * f.stride;
+            const std::size_t o = std::size_t(y) * w * C;
+            for (int x = 0; x < w; ++x)
+                for (int c = 0; c < C; ++c) {
+                    u[x * C + c] += a[c] * p[o + x * C + c];  // p is 0 on fixed cells
+                    float& ri = r[o + x * C + c];
+                    ri -= a[c] * q[o + x * C + c];
+                    acc[c] += double(ri) * ri;
+                }
+        });
+        ++result.cycles;
+        result.relativeResidual = worst(rr);
+        if (!progress.step("multigrid", result.cycles, s.maxCycles)) {
+            result.cancelled = true;
+            return result;
+        }
+    }
+    // result.relativeResidual is the recurrence's: in float it drifts below the true residual
+    // once that stalls near 1e-6 (relativeResidual() computes the true one, for whoever asks).
+    return result;
+}
+
 template <class Fn>
 decltype(auto) byChannels(int channels, Fn&& fn) {
     switch (channels) {
@@ -652,6 +854,11 @@ bool shutterDiffusionPass(const Field& f, const PassSettings& s, Progress& progr
 CycleResult vcycles(const Field& f, const CycleSettings& s, Progress& progress) {
     if (f.width <= 0 || f.height <= 0) return {};
     return byChannels(f.channels, [&](auto c) { return cycles<decltype(c)::value>(f, s, progress); });
+}
+
+CycleResult pcg(const Field& f, const CycleSettings& s, Progress& progress) {
+    if (f.width <= 0 || f.height <= 0) return {};
+    return byChannels(f.channels, [&](auto c) { return pcgOf<decltype(c)::value>(f, s, progress); });
 }
 
 double relativeResidual(const Field& f, float epsilon) {
