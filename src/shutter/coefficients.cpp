@@ -65,8 +65,10 @@ Constraints rasterizeConstraints(const ShapeSet& shapes, int w, int h, float sca
             else drawShape(reach, a, scale, static_cast<float>(a.radiusPx) * scale);
         }
     }
-    const int groups = (n + 3) / 4;
-    for (int g = 0; g < groups; ++g) out.values.emplace_back(w, h, std::min(4, n - 4 * g), PixelType::Float);
+    // Shutters 1 … n − 1 in groups of four; the default's constraints are the mask's pixels
+    // where none of them is 1.
+    const int groups = (n - 1 + 3) / 4;
+    for (int g = 0; g < groups; ++g) out.values.emplace_back(w, h, std::min(4, n - 1 - 4 * g), PixelType::Float);
     parallelFor(h, [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y)
         for (int x = 0; x < w; ++x) {
@@ -75,7 +77,7 @@ Constraints rasterizeConstraints(const ShapeSet& shapes, int w, int h, float sca
             if (!constrained && !infinite && reach.at<float>(x, y) < 0.5f) constrained = true;  // default, o = 0
             if (!constrained) continue;
             out.mask.at<std::uint8_t>(x, y) = 255;
-            out.values[static_cast<std::size_t>(o / 4)].at<float>(x, y, o % 4) = 1.f;
+            if (o > 0) out.values[static_cast<std::size_t>((o - 1) / 4)].at<float>(x, y, (o - 1) % 4) = 1.f;
         }
     });
     return out;
@@ -95,18 +97,10 @@ Expected<temporal::CoefficientMap> computeCoefficients(const ShapeSet& shapes, i
     // of four, and the default's coefficient is 1 minus their sum (a third less work for three
     // shutters, one solve instead of two for five). Exact on the constraints; elsewhere within
     // the solve's own accuracy.
-    const int solved = n - 1;
-    for (int g = 0; 4 * g < solved; ++g) {
-        const int first = 1 + 4 * g, ch = std::min(4, solved - 4 * g);
-        Image values(w, h, ch, PixelType::Float);
-        parallelFor(h, [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = 0; x < w; ++x)
-                    for (int k = 0; k < ch; ++k) {
-                        const int i = first + k;
-                        values.at<float>(x, y, k) = c.values[static_cast<std::size_t>(i / 4)].at<float>(x, y, i % 4);
-                    }
-        });
+    for (std::size_t g = 0; g < c.values.size(); ++g) {
+        const int first = 1 + 4 * static_cast<int>(g);
+        const Image& values = c.values[g];
+        const int ch = values.channels();
         auto field = solvers::diffuse(c.mask, values, params, progress);
         if (!field) return field.error();
         parallelFor(h, [&](int y0, int y1) {

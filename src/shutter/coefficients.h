@@ -35,11 +35,14 @@ using ShapeSet = std::vector<std::vector<AnnotationShape>>;
 /// The shapes active at input frame t of a width × height clip.
 ShapeSet activeShapes(const ShutterDocument& d, double t, int width, int height);
 
-/// The constraint mask (1 where constrained, U8) and values (count channels, Float, one-hot) at
-/// the map's resolution: for tests and the editor's overlay.
+/// The constraint mask (1 where constrained, U8) and values (Float, one-hot) at the map's
+/// resolution: for tests and the editor's overlay.
 struct Constraints {
     Image mask;
-    std::vector<Image> values;  // one Float image of up to 4 channels per group of four shutters
+    /// Shutters 1 … n − 1 (not the default), one Float image of up to 4 channels per group of
+    /// four: values[g] channel k is shutter 1 + 4g + k. A constrained pixel with none of them 1
+    /// is the default's.
+    std::vector<Image> values;
     bool any = false;           // any annotation active
 };
 Constraints rasterizeConstraints(const ShapeSet& shapes, int width, int height, float shapeScale);

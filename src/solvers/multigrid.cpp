@@ -444,11 +444,28 @@ void prolongAdd(const float* ec, std::ptrdiff_t ecs, int wc, int hc, const Grid&
     });
 }
 
+/// Floats of a coarse grid, in the calling thread's level workspace.
+struct Floats {
+    float* p = nullptr;
+    std::size_t n = 0;
+    float* data() const { return p; }
+    float* begin() const { return p; }
+    float* end() const { return p + n; }
+};
+
 struct CoarseGrid {
     int w = 0, h = 0;
     std::vector<std::uint8_t> fixed;
-    std::vector<float> e, rhs;
+    Floats e, rhs;  // e is zeroed before each use and rhs written whole by the restriction
 };
+
+/// The coarse levels' floats are taken from a per-thread workspace: a solve allocating them fresh
+/// spent more time in page faults than in the cycles (the studio solves on every frame while a
+/// scribble moves). Kept up to 64 MB; a VCycle in use holds it (solves do not nest on a thread).
+std::vector<float>& levelWorkspace() {
+    thread_local std::vector<float> ws;
+    return ws;
+}
 
 template <int C>
 class VCycle {
@@ -466,8 +483,7 @@ public:
             for (int y = 0; y < h; ++y)
                 for (int x = 0; x < w; ++x)
                     if (fine[std::size_t(y) * fw + x]) g.fixed[std::size_t(y / 2) * cw + x / 2] = 1;
-            g.e.assign(std::size_t(cw) * ch * C, 0.0f);
-            g.rhs.assign(std::size_t(cw) * ch * C, 0.0f);
+            g.e.n = g.rhs.n = std::size_t(cw) * ch * C;
             m_levels.push_back(std::move(g));
             fine = m_levels.back().fixed.data();
             fw = cw;
@@ -475,7 +491,23 @@ public:
             h = ch;
         }
         if (!m_levels.empty()) m_norms.assign(std::size_t(m_levels[0].h) * C, 0.0);
+        std::size_t total = 0;
+        for (const CoarseGrid& g : m_levels) total += g.e.n + g.rhs.n;
+        std::vector<float>& ws = levelWorkspace();
+        if (ws.size() < total) ws.resize(total);
+        float* next = ws.data();
+        for (CoarseGrid& g : m_levels) {
+            g.e.p = next;
+            g.rhs.p = next + g.e.n;
+            next += g.e.n + g.rhs.n;
+        }
     }
+    ~VCycle() {
+        std::vector<float>& ws = levelWorkspace();
+        if (ws.size() * sizeof(float) > (std::size_t(64) << 20)) std::vector<float>().swap(ws);
+    }
+    VCycle(const VCycle&) = delete;
+    VCycle& operator=(const VCycle&) = delete;
 
     Grid finest() const {
         Grid g;
@@ -672,11 +704,12 @@ void rowSums(int h, int w, double* out, Body&& body) {
 }
 
 /// r = rhs − A u on free cells (the fixed neighbours' values are the right-hand side), 0 on
-/// fixed cells; returns Σ r² per channel in sq.
+/// fixed cells; returns Σ r² per channel in sq[0 .. C) and Σ r(u_free = 0)² (the right-hand
+/// side's) in sq[C .. 2C).
 template <int C>
 void residualOf(const Field& f, float eps, float* r, double* sq) {
     const int w = f.width;
-    rowSums<C, 1>(f.height, w, sq, [&](int y, double* acc) {
+    rowSums<C, 2>(f.height, w, sq, [&](int y, double* acc) {
         const std::uint8_t* fr = f.fixed + std::size_t(y) * w;
         const float* row = f.data + y * f.stride;
         float* out = r + std::size_t(y) * w * C;
@@ -685,20 +718,23 @@ void residualOf(const Field& f, float eps, float* r, double* sq) {
                 for (int c = 0; c < C; ++c) out[x * C + c] = 0.0f;
                 continue;
             }
-            float sum[C] = {};
+            float sum[C] = {}, rhs[C] = {};
             int n = 0;
-            auto add = [&](const float* q) {
+            auto add = [&](const float* q, bool qFixed) {
                 ++n;
                 for (int c = 0; c < C; ++c) sum[c] += q[c];
+                if (qFixed)
+                    for (int c = 0; c < C; ++c) rhs[c] += q[c];
             };
-            if (x > 0) add(row + (x - 1) * C);
-            if (x < w - 1) add(row + (x + 1) * C);
-            if (y > 0) add(row + x * C - f.stride);
-            if (y < f.height - 1) add(row + x * C + f.stride);
+            if (x > 0) add(row + (x - 1) * C, fr[x - 1] != 0);
+            if (x < w - 1) add(row + (x + 1) * C, fr[x + 1] != 0);
+            if (y > 0) add(row + x * C - f.stride, fr[x - std::ptrdiff_t(w)] != 0);
+            if (y < f.height - 1) add(row + x * C + f.stride, fr[x + w] != 0);
             const float diag = float(n) + eps;
             for (int c = 0; c < C; ++c) {
                 out[x * C + c] = sum[c] - diag * row[x * C + c];
                 acc[c] += double(out[x * C + c]) * out[x * C + c];
+                acc[C + c] += double(rhs[c]) * rhs[c];
             }
         }
     });
@@ -741,17 +777,6 @@ template <int C>
 CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
     CycleResult result;
     const int w = f.width, h = f.height;
-    double den[C];
-    residualNorms<C>(f, s.epsilon, true, den);
-    bool anything = false;
-    for (int c = 0; c < C; ++c) anything = anything || den[c] > 0.0;
-    if (!anything) {
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x)
-                if (!f.fixed[std::size_t(y) * w + x])
-                    for (int c = 0; c < C; ++c) f.data[y * f.stride + x * C + c] = 0.0f;
-        return result;
-    }
     const std::size_t n = std::size_t(w) * h * C;
     // The four vectors come from the calling thread's workspace: fresh pages cost more than the
     // arithmetic here (page faults are most of a first call's time at 960 × 540), and the studio
@@ -770,8 +795,22 @@ CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
     float* const p = z + n;
     float* const q = p + n;
     std::fill_n(q, n, 0.0f);
-    double rr[C];
-    residualOf<C>(f, s.epsilon, r, rr);
+    double norms[2 * C], rr[C], den[C];
+    residualOf<C>(f, s.epsilon, r, norms);
+    bool anything = false;
+    for (int c = 0; c < C; ++c) {
+        rr[c] = norms[c];
+        den[c] = norms[C + c];
+        anything = anything || den[c] > 0.0;
+    }
+    if (!anything) {
+        // Every constraint is 0 (or there is none): the solution is 0 on the free cells.
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                if (!f.fixed[std::size_t(y) * w + x])
+                    for (int c = 0; c < C; ++c) f.data[y * f.stride + x * C + c] = 0.0f;
+        return result;
+    }
     VCycle<C> vc(f, s.epsilon);
     double rzOld[C] = {}, alpha[C] = {};
     auto worst = [&](const double* num) {
