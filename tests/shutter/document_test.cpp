@@ -142,6 +142,65 @@ TEST(Presets, EveryPresetLoadsAndFitsAnyWindow) {
     EXPECT_FLOAT_EQ(d->shutters[1].annotations[0].keys[0].points[0][1], 32.f);
 }
 
+TEST(Presets, ASetUpAppliesToADocumentAndIsNotAShuttersWeights) {
+    auto rolling = findPreset("rolling-shutter");
+    ASSERT_TRUE(rolling) << rolling.error().message;
+    // Applied: the default and two shutters, points in pixels of the frame, weights for the window.
+    nlohmann::json fields = minimal();
+    fields["window"] = 16;
+    fields["shutters"] = {{{"preset", "box"}}};  // replaced
+    ASSERT_TRUE(applySetup(fields, *rolling, 480, 270));
+    auto d = parse(fields);
+    ASSERT_TRUE(d) << d.error().message;
+    ASSERT_EQ(d->shutters.size(), 2u);
+    EXPECT_EQ(d->shutters[0].weights, temporal::deltaShutter(0, 16).weights);
+    EXPECT_EQ(d->shutters[1].weights, temporal::deltaShutter(15, 16).weights);
+    EXPECT_EQ(d->shutters[1].annotations[0].keys[0].points, (std::vector<std::vector<float>>{{0.f, 270.f}, {480.f, 270.f}}));
+    EXPECT_TRUE(d->shutters[0].annotations[0].infinite());
+    EXPECT_TRUE(d->diffusion.converged);  // the document's default: what the rolling shutter needs
+    // Named as one shutter's preset it is refused, saying what it is and what to do.
+    nlohmann::json wrong = minimal();
+    wrong["default_shutter"] = {{"preset", "rolling-shutter"}};
+    const std::string e = errorOf(wrong);
+    EXPECT_NE(e.find("/default_shutter/preset"), std::string::npos) << e;
+    EXPECT_NE(e.find("is a set-up"), std::string::npos) << e;
+    EXPECT_NE(e.find("timelight shutter setup rolling-shutter"), std::string::npos) << e;
+    EXPECT_FALSE(generateShutter(*rolling, 8));
+    // A weights preset is not a set-up.
+    auto box = presetSetup(*findPreset("box"), 64, 32, 8);
+    ASSERT_FALSE(box);
+    EXPECT_NE(box.error().message.find("not a set-up"), std::string::npos) << box.error().message;
+    // Malformed set-ups name the field.
+    auto bad = [&](nlohmann::json setup) {
+        Preset p = *rolling;
+        p.setup = std::move(setup);
+        auto r = presetSetup(p, 64, 32, 8);
+        return r ? std::string("(no error)") : r.error().message;
+    };
+    nlohmann::json s = rolling->setup;
+    s["shutters"][1]["annotations"][0]["keys"][0]["points"][1] = {1.0};
+    EXPECT_NE(bad(s).find("setup.shutters[1].annotations[0].keys[0].points[1] must be a pair [u, v]"), std::string::npos) << bad(s);
+    s = rolling->setup;
+    s["shutters"][0]["annotations"][0]["keys"][0]["points"][0] = {0.5, 1e9};
+    EXPECT_NE(bad(s).find("fractions of the frame lie within"), std::string::npos) << bad(s);
+    s = rolling->setup;
+    s["shutters"][0]["preset"] = "no-such-preset";
+    EXPECT_NE(bad(s).find("setup.shutters[0].preset"), std::string::npos) << bad(s);
+    s = rolling->setup;
+    s["shutters"][0]["preset"] = "rolling-shutter";
+    EXPECT_NE(bad(s).find("names the set-up"), std::string::npos) << bad(s);
+    s = rolling->setup;
+    s["default_shutter"]["annotations"] = s["shutters"][0]["annotations"];
+    EXPECT_NE(bad(s).find("the default shutter applies away from them"), std::string::npos) << bad(s);
+    s = rolling->setup;
+    s["window"] = 3;
+    EXPECT_NE(bad(s).find("setup.window is not a set-up field"), std::string::npos) << bad(s);
+    EXPECT_NE(bad(nlohmann::json::array()).find("must be an object"), std::string::npos);
+    EXPECT_FALSE(presetSetup(*rolling, 0, 32, 8));
+    nlohmann::json noWindow = {{"window", "sixteen"}};
+    EXPECT_FALSE(applySetup(noWindow, *rolling, 64, 32));
+}
+
 TEST(Annotations, KeyframesInterpolateShapesOfDifferentCounts) {
     Annotation a;
     a.kind = AnnotationKind::Scribble;

@@ -260,6 +260,57 @@ TEST(ShutterRender, RollingShutterFromTwoShutters) {
     EXPECT_GT(rowError(h / 2, 2), 0.1);
 }
 
+TEST(ShutterSetupCommand, WritesARollingShutterProjectForTheClip) {
+    tl::test::ScratchDir dir;
+    const int w = 48, h = 33;
+    auto clip = writeExrClip(dir, w, h, 20);
+    const ModeInfo* mode = findMode("shutter");
+    ASSERT_NE(mode, nullptr);
+    const ModeCommand* setup = nullptr;
+    for (const auto& c : mode->commands)
+        if (c.name == "setup") setup = &c;
+    ASSERT_NE(setup, nullptr);
+    SilentProgress progress;
+    const std::string project = dir.file("roll.shutter.json");
+    Status st = setup->run({"rolling-shutter", dir.file(clip), "-o", project, "--window", "9"}, progress);
+    ASSERT_TRUE(st) << st.error().message;
+    auto loaded = loadDocument(project);
+    ASSERT_TRUE(loaded) << loaded.error().message;
+    EXPECT_EQ(loaded->root["input"]["path"], clip);  // relative to the project
+    auto d = readShutterDocument(*loaded);
+    ASSERT_TRUE(d) << d.error().message;
+    ASSERT_EQ(d->shutters.size(), 2u);
+    EXPECT_EQ(d->window, 9);
+    EXPECT_FLOAT_EQ(d->shutters[1].annotations[0].keys[0].points[1][0], float(w));
+    EXPECT_FLOAT_EQ(d->shutters[1].annotations[0].keys[0].points[1][1], float(h));
+    // It renders: row 0 sees output frame 2's first frame, the last row its last, with defaults.
+    ASSERT_TRUE(render(project, dir.file("roll_%03d.exr")));
+    Image out = readOut(dir.file("roll_002.exr"));
+    auto rowError = [&](int y, int frame) {
+        Image f = halfRounded(patternFrame(w, h, frame));
+        double e = 0;
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c) e = std::max(e, double(std::abs(out.at<float>(x, y, c) - f.at<float>(x, y, c))));
+        return e;
+    };
+    EXPECT_LT(rowError(0, 2), 1e-6);
+    EXPECT_LT(rowError(h - 1, 10), 1e-6);
+    EXPECT_LT(rowError(h / 2, 6), 0.02);  // row 16 of 0…32: exactly half way, frame 2 + 4
+    // Refusals: an existing project, a preset that is not a set-up, a window longer than the
+    // clip, no output, a bad window.
+    EXPECT_FALSE(setup->run({"rolling-shutter", dir.file(clip), "-o", project}, progress));
+    Status notSetup = setup->run({"box", dir.file(clip), "-o", dir.file("b.json")}, progress);
+    ASSERT_FALSE(notSetup);
+    EXPECT_NE(notSetup.error().message.find("not a set-up (set-ups: rolling-shutter)"), std::string::npos) << notSetup.error().message;
+    Status tooLong = setup->run({"rolling-shutter", dir.file(clip), "-o", dir.file("c.json"), "--window", "64"}, progress);
+    ASSERT_FALSE(tooLong);
+    EXPECT_NE(tooLong.error().message.find("fewer than the window of 64"), std::string::npos) << tooLong.error().message;
+    EXPECT_EQ(setup->run({"rolling-shutter", dir.file(clip)}, progress).error().kind, ErrorKind::Usage);
+    EXPECT_EQ(setup->run({"rolling-shutter", dir.file(clip), "-o", dir.file("d.json"), "--window", "0"}, progress).error().kind,
+              ErrorKind::Usage);
+    EXPECT_FALSE(fs::exists(dir.file("b.json")) || fs::exists(dir.file("c.json")) || fs::exists(dir.file("d.json")));
+}
+
 TEST(ShutterRender, MalformedOrMissingInputWritesNothing) {
     tl::test::ScratchDir dir;
     std::ofstream(dir.file("bad.json")) << R"({"timelight": 1, "mode": "shutter", "input": {"path": "clip.####.exr"},

@@ -211,6 +211,43 @@ TEST(Diffusion, ConvergedMeetsItsTolerance) {
     EXPECT_LE(stats.cycles, 20);
 }
 
+// Two constraint lines, 0 on the top row and 1 on the bottom one: the solution is the ramp
+// y / (h − 1) exactly (the 5-point equation holds for a linear function). The text's pass lags it
+// by up to 0.14 in the middle; the V-cycles alone, whose coarse grids turn each line into a wall of
+// fixed cells, were still 9e-3 off after 3 cycles; CG preconditioned by them is within 1e-3 in
+// three iterations (docs/solvers.md).
+TEST(Diffusion, ConvergedIsAccurateOnARampBetweenTwoLinesInAFewIterations) {
+    const int w = 480, h = 270;
+    Image mask(w, h, 1, PixelType::U8), values(w, h, 2, PixelType::Float);
+    for (int x = 0; x < w; ++x) {
+        mask.at<std::uint8_t>(x, 0) = mask.at<std::uint8_t>(x, h - 1) = 255;
+        values.at<float>(x, 0, 0) = 1.f;  // channel 0 falls, channel 1 rises
+        values.at<float>(x, h - 1, 1) = 1.f;
+    }
+    auto worst = [&](const Image& u) {
+        double e = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; x += 3) {
+                const double ramp = double(y) / (h - 1);
+                e = std::max({e, std::abs(u.at<float>(x, y, 1) - ramp), std::abs(u.at<float>(x, y, 0) - (1 - ramp))});
+            }
+        return e;
+    };
+    const double pass = worst(solve(mask, values));
+    EXPECT_GT(pass, 0.1);  // 0.142 measured
+    DiffusionParams p;
+    p.converged = true;
+    p.tolerance = 1e-4;
+    DiffusionStats stats;
+    const Image u = solve(mask, values, p, &stats);
+    EXPECT_LT(worst(u), 1.5e-3);  // 6e-4 measured
+    EXPECT_LE(stats.cycles, 4);   // 3 measured
+    EXPECT_LT(stats.relativeResidual, 2e-4);
+    p.tolerance = 1e-6;
+    EXPECT_LT(worst(solve(mask, values, p, &stats)), 2e-4);  // 6e-5 measured
+    EXPECT_LE(stats.cycles, 12);
+}
+
 TEST(Diffusion, ChannelsAreIndependent) {
     const DiffusionProblem p = paperTestPattern(131, 77, 4);
     const Image all = solve(p.mask, p.constraints);
