@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kSetupHelp =
-    "usage: timelight shutter setup PRESET CLIP -o PROJECT.json [--window N] [--color-space CS]\n\n"
+    "usage: timelight shutter setup PRESET CLIP -o PROJECT.json [--window N] [--color-space CS] [--quiet]\n\n"
     "Writes a shutter project for CLIP with a set-up preset of resources/shutters applied at the clip's\n"
     "frame size: its default shutter and its shutters with their scribbles (the preset's coordinates are\n"
     "fractions of the frame). rolling-shutter: the top row sees the first frame of the window, the bottom\n"
@@ -59,6 +59,8 @@ Status setupCommand(const std::vector<std::string>& args, Progress&) {
             if (i + 1 >= args.size()) return Error::usage("--color-space needs a name.");
             colorSpace = args[++i];
             if (!parseColorSpace(colorSpace)) return Error::usage("unknown colour space '" + colorSpace + "'.");
+        } else if (a == "--quiet" || a == "-q") {
+            // Nothing to report: the command line chose the progress output.
         } else if (!a.empty() && a[0] == '-') {
             return Error::usage("unknown option '" + a + "'.");
         } else {
@@ -100,7 +102,7 @@ Status setupCommand(const std::vector<std::string>& args, Progress&) {
 const ModeRegistrar kRegistrar(ModeInfo{"shutter",
                                         "per-pixel virtual shutters from scribbles, displacement-interpolated (chapter 4)",
                                         renderShutter, makeShutterDemo,
-                                        {ModeCommand{"setup", "PRESET CLIP -o PROJECT.json [--window N] [--color-space CS]", kSetupHelp, setupCommand}},
+                                        {ModeCommand{"setup", "PRESET CLIP -o PROJECT.json [--window N] [--color-space CS] [--quiet]", kSetupHelp, setupCommand}},
                                         "/input",
                                         [] { return fieldSchema(ShutterDocument{}); }});
 

@@ -134,11 +134,11 @@ Status finishDiffusion(ImageView values, const std::vector<std::uint8_t>& fixed,
         const mg::CycleResult r = mg::pcg(f, cs, progress);
         if (r.cancelled) return Error::cancelled();
         st.cycles = r.cycles;
-    }
-    if (stats) {
+        st.relativeResidual = r.relativeResidual;
+    } else if (stats) {
         st.relativeResidual = mg::relativeResidual(f, 0.0f);
-        *stats = st;
     }
+    if (stats) *stats = st;
     return {};
 }
 

@@ -690,6 +690,12 @@ CycleResult cycles(const Field& f, const CycleSettings& s, Progress& progress) {
 }
 
 
+/// The conjugate gradients' vectors, one workspace per thread for every channel count.
+std::vector<float>& cgWorkspace() {
+    thread_local std::vector<float> ws;
+    return ws;
+}
+
 /// Per-row partial sums of a row function, added up in row order (so the result does not depend
 /// on the threads' split): body(y, sums) adds into sums[0 .. K·C).
 template <int C, int K, class Body>
@@ -782,7 +788,7 @@ CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
     // arithmetic here (page faults are most of a first call's time at 960 × 540), and the studio
     // solves again on every frame while a scribble moves. Kept up to kKeptWorkspace bytes.
     constexpr std::size_t kKeptWorkspace = std::size_t(64) << 20;
-    thread_local std::vector<float> workspace;
+    std::vector<float>& workspace = cgWorkspace();
     struct Release {
         std::vector<float>& ws;
         ~Release() {
@@ -820,7 +826,24 @@ CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
         return m;
     };
     result.relativeResidual = worst(rr);
-    while (result.relativeResidual >= s.tolerance && result.cycles < s.maxCycles) {
+    bool restart = true;  // the first step starts the directions (p = z)
+    while (result.cycles < s.maxCycles) {
+        if (result.relativeResidual < s.tolerance) {
+            // The recurrence's residual drifts below the true one in float: check the true one.
+            // Still above the tolerance (near 1e-6, where CG's float updates stall), the V-cycles,
+            // which smooth u itself, finish: the slow smooth modes are gone by now.
+            residualOf<C>(f, s.epsilon, r, norms);
+            for (int c = 0; c < C; ++c) rr[c] = norms[c];
+            result.relativeResidual = worst(rr);
+            if (result.relativeResidual < s.tolerance) return result;
+            CycleSettings rest = s;
+            rest.maxCycles = s.maxCycles - result.cycles;
+            const CycleResult v = cycles<C>(f, rest, progress);
+            result.cycles += v.cycles;
+            result.relativeResidual = v.relativeResidual;
+            result.cancelled = v.cancelled;
+            return result;
+        }
         vc.precondition(z, r, s);
         // r·z, and z·q of the previous step's q = A p: the flexible (Polak–Ribière) β =
         // z·(r − r_old) / (r_old·z_old) = −α z·q / (r_old·z_old), robust to the V-cycle's
@@ -836,8 +859,9 @@ CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
         });
         float beta[C];
         for (int c = 0; c < C; ++c)
-            beta[c] = result.cycles == 0 || rzOld[c] == 0.0 ? 0.0f : float(std::max(0.0, -alpha[c] * sums[C + c] / rzOld[c]));
-        const bool first = result.cycles == 0;  // p is not yet set (the workspace holds anything)
+            beta[c] = restart || rzOld[c] == 0.0 ? 0.0f : float(std::max(0.0, -alpha[c] * sums[C + c] / rzOld[c]));
+        const bool first = restart;  // p is not set yet (the workspace holds anything) or is dropped
+        restart = false;
         forRows(h, std::size_t(w), [&](int y0, int y1) {
             for (std::size_t i = std::size_t(y0) * w * C; i < std::size_t(y1) * w * C; i += C)
                 for (int c = 0; c < C; ++c) p[i + c] = first ? z[i + c] : z[i + c] + beta[c] * p[i + c];
@@ -868,8 +892,10 @@ CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
             return result;
         }
     }
-    // result.relativeResidual is the recurrence's: in float it drifts below the true residual
-    // once that stalls near 1e-6 (relativeResidual() computes the true one, for whoever asks).
+    // Out of iterations: report the true residual.
+    residualOf<C>(f, s.epsilon, r, norms);
+    for (int c = 0; c < C; ++c) rr[c] = norms[c];
+    result.relativeResidual = worst(rr);
     return result;
 }
 

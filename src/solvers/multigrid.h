@@ -71,8 +71,10 @@ CycleResult vcycles(const Field& f, const CycleSettings& s, Progress& progress);
 /// Conjugate gradients preconditioned by one V-cycle (the hierarchy of vcycles(), smoothing on
 /// the way up in the adjoint order), from the field's current values, until every channel's
 /// relative residual is below the tolerance or after maxCycles iterations (CycleResult::cycles
-/// counts them; relativeResidual is the CG recurrence's, which in float falls below the true
-/// one once that stalls near 1e-6). Each channel has its own step lengths. Where a thin constraint makes the V-cycle's
+/// counts them, with the V-cycles below; relativeResidual is the true one at the end). When the
+/// recurrence's residual (which drifts below the true one in float) passes the tolerance, the true
+/// residual is checked; still above it (CG's float updates stall near 1e-6), V-cycles finish, from
+/// a field whose slow modes CG has removed. Each channel has its own step lengths. Where a thin constraint makes the V-cycle's
 /// coarse grids walls of fixed cells (its coarse correction is then poor near them and the
 /// V-cycles alone converge slowly), the Krylov iteration removes those few slow modes in a few steps.
 CycleResult pcg(const Field& f, const CycleSettings& s, Progress& progress);

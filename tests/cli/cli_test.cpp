@@ -43,6 +43,10 @@ TEST(Cli, ModeCommandsDispatchByModeName) {
     EXPECT_NE(unknown.err.find("prepare"), std::string::npos) << unknown.err;
     CliRun missing = timelight("retime segment " + q("/nonexistent/shot.retime.json") + " --quiet");
     EXPECT_EQ(missing.status, 1) << missing.err;
+    EXPECT_EQ(timelight("shutter setup --help").status, 0);
+    CliRun noClip = timelight("shutter setup rolling-shutter " + q("/nonexistent/clip.####.exr") + " -o " + q("/nonexistent/p.json"));
+    EXPECT_EQ(noClip.status, 1) << noClip.err;
+    EXPECT_EQ(timelight("shutter setup rolling-shutter clip.mp4").status, 2);  // no -o
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
