@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -817,7 +818,7 @@ CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
                     for (int c = 0; c < C; ++c) f.data[y * f.stride + x * C + c] = 0.0f;
         return result;
     }
-    VCycle<C> vc(f, s.epsilon);
+    std::optional<VCycle<C>> vc(std::in_place, f, s.epsilon);
     double rzOld[C] = {}, alpha[C] = {};
     auto worst = [&](const double* num) {
         double m = 0.0;
@@ -836,6 +837,7 @@ CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
             for (int c = 0; c < C; ++c) rr[c] = norms[c];
             result.relativeResidual = worst(rr);
             if (result.relativeResidual < s.tolerance) return result;
+            vc.reset();  // its levels' workspace goes to the V-cycles' own hierarchy
             CycleSettings rest = s;
             rest.maxCycles = s.maxCycles - result.cycles;
             const CycleResult v = cycles<C>(f, rest, progress);
@@ -844,7 +846,7 @@ CycleResult pcgOf(const Field& f, const CycleSettings& s, Progress& progress) {
             result.cancelled = v.cancelled;
             return result;
         }
-        vc.precondition(z, r, s);
+        vc->precondition(z, r, s);
         // r·z, and z·q of the previous step's q = A p: the flexible (Polak–Ribière) β =
         // z·(r − r_old) / (r_old·z_old) = −α z·q / (r_old·z_old), robust to the V-cycle's
         // restriction not being its prolongation's transpose.
