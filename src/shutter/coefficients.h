@@ -8,9 +8,11 @@
 //  - Each annotation reaches `radius` pixels beyond its own outline (default 15 % of the frame
 //    diagonal, "infinite" for the text's pure diffusion). A pixel out of every annotation's reach
 //    is a constraint of the default shutter (index 0), so far regions keep the default exactly.
-//  - The diffusion spreads the one-hot constraints (1–4 channels per solve, more shutters in
-//    groups of four sharing the mask); with no active annotation the default applies everywhere
-//    and nothing is solved.
+//  - The diffusion spreads the one-hot constraints of shutters 1 … n − 1 (1–4 channels per solve,
+//    more shutters in groups of four sharing the mask); the default's coefficient is 1 minus
+//    their sum (the constraints sum to 1 and the equation is linear). The document's default
+//    solve is converged (shutterDiffusionDefaults). With no active annotation the default applies
+//    everywhere and nothing is solved.
 // With aggregation the maps are made at half resolution (⌈w/2⌉ × ⌈h/2⌉, shapes scaled by ½), one
 // coefficient vector per 2 × 2 block (Tables 4.1/4.2).
 //
@@ -33,11 +35,14 @@ using ShapeSet = std::vector<std::vector<AnnotationShape>>;
 /// The shapes active at input frame t of a width × height clip.
 ShapeSet activeShapes(const ShutterDocument& d, double t, int width, int height);
 
-/// The constraint mask (1 where constrained, U8) and values (count channels, Float, one-hot) at
-/// the map's resolution: for tests and the editor's overlay.
+/// The constraint mask (1 where constrained, U8) and values (Float, one-hot) at the map's
+/// resolution: for tests and the editor's overlay.
 struct Constraints {
     Image mask;
-    std::vector<Image> values;  // one Float image of up to 4 channels per group of four shutters
+    /// Shutters 1 … n − 1 (not the default), one Float image of up to 4 channels per group of
+    /// four: values[g] channel k is shutter 1 + 4g + k. A constrained pixel with none of them 1
+    /// is the default's.
+    std::vector<Image> values;
     bool any = false;           // any annotation active
 };
 Constraints rasterizeConstraints(const ShapeSet& shapes, int width, int height, float shapeScale);
