@@ -496,3 +496,55 @@ TEST(RetimeEditor, DraggingAnObjectAlongItsMotionMovesItInTime) {
 }
 
 }  // namespace tl
+
+namespace tl {
+
+TEST(RetimeEditor, AClickOnAHoleWithTheTemporalFillOutlinesThatHole) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}},
+                                                         {"time_map", {{{"t", 16}, {"shift", 0}, {"speed", 0}}}}}}));
+    test::Studio studio;
+    ProjectView* view = test::openProject(studio, path);
+    ASSERT_NE(view, nullptr);
+    Viewport* vp = view->viewport();
+    test::goToFrame(view, 28);
+    const LoadedDocument doc = view->project()->loaded();
+    auto d = retime::readRetimeDocument(doc);
+    ASSERT_TRUE(d.ok());
+    auto clip = retime::RetimeClip::open(doc, *d);
+    ASSERT_TRUE(clip.ok());
+    SilentProgress quiet;
+    auto masks = retime::MaskSet::open(doc, *d, **clip, true, quiet);
+    ASSERT_TRUE(masks.ok());
+    retime::RetimeScene scene(*d, **clip, *masks);
+    auto c = scene.composite(28, quiet);
+    ASSERT_TRUE(c.ok());
+    QRect hole;
+    QPoint inside;
+    for (int y = 0; y < c->mismatch.height(); ++y)
+        for (int x = 0; x < c->mismatch.width(); ++x)
+            if (c->mismatch.at<std::uint8_t>(x, y) > 127) hole |= QRect(x, y, 1, 1);
+    ASSERT_FALSE(hole.isEmpty());
+    inside = hole.center();
+    while (c->mismatch.at<std::uint8_t>(inside.x(), inside.y()) <= 127 && inside.x() < hole.right()) inside.rx()++;
+
+    // G, then a click on the hole: a temporal fill whose region outlines it.
+    QTest::keyClick(vp, Qt::Key_G);
+    QTest::mouseClick(vp, Qt::LeftButton, {}, test::spot(vp, QPointF(inside) + QPointF(0.5, 0.5)).widget);
+    const json fills = view->project()->root()["fills"];
+    ASSERT_EQ(fills.size(), 1u);
+    EXPECT_EQ(fills[0]["kind"], "temporal");
+    EXPECT_EQ(fills[0]["frame"], 28);
+    QRectF outline;
+    for (const json& q : fills[0]["region"]) outline |= QRectF(q[0].get<double>(), q[1].get<double>(), 0.001, 0.001);
+    EXPECT_NEAR(outline.left(), hole.left() - 2, 1.5);
+    EXPECT_NEAR(outline.right(), hole.right() + 2, 1.5);
+    EXPECT_NEAR(outline.top(), hole.top() - 2, 1.5);
+    EXPECT_NEAR(outline.bottom(), hole.bottom() + 2, 1.5);
+    // A click where there is no hole changes nothing.
+    QTest::mouseClick(vp, Qt::LeftButton, {}, test::spot(vp, QPointF(5, 5)).widget);
+    EXPECT_EQ(view->project()->root()["fills"].size(), 1u);
+}
+
+}  // namespace tl

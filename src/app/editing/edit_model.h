@@ -181,6 +181,8 @@ struct ToolBinding {
     /// drawn from an object sets that object's motion): the edit, or an error for the status
     /// line (nothing changes then).
     std::function<Expected<DocumentEdit>(const Gesture& g, const LoadedDocument& doc)> edit;
+    /// A lasso binding with an `edit` that also takes a click: `edit` gets one point.
+    bool clicks = false;
 
     QChar shortcut() const;
     QString toolName() const;

@@ -450,6 +450,20 @@ void ViewportTools::release(QMouseEvent* e) {
             m_points[1] = ip;
             if (!m_dragged) return cancelGesture();  // a click draws no rectangle or line
         } else if (m_tool == ToolId::Lasso) {
+            const ToolBinding* b = activeBinding();
+            if (!m_dragged && b && b->edit && b->clicks) {
+                // A click, for a binding that takes one (a hole picked by clicking on it).
+                m_points = {m_pressImage};
+                const Gesture g = gesture();
+                m_mode = Mode::Idle;
+                m_points.clear();
+                m_times.clear();
+                auto edit = b->edit(g, m_session->project()->loaded());
+                if (!edit) emit hintChanged(QString::fromStdString(edit.error().message) + " · Esc cancels");
+                else m_session->apply(*edit);
+                changed();
+                return;
+            }
             if (m_points.size() < 3) return cancelGesture();
         } else if (m_points.size() == 1) {
             m_points.push_back(m_points.front());  // a click paints a dot: a stroke of two equal points

@@ -10,6 +10,8 @@
 // spatial shift keyed at the current frame.
 #include <QPainter>
 
+#include <opencv2/imgproc.hpp>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -459,7 +461,46 @@ void registerRetimeEditor() {
         return f.is_object() && f.value("kind", "temporal") == "patch" ? QColor(255, 230, 90) : QColor(255, 120, 200);
     };
     spec.kinds.push_back(fill);
-    ToolBinding temporalFill{ToolId::Lasso, "fill", {{"kind", "temporal"}}, "Drag around a hole to fill it from the other frames"};
+    ToolBinding temporalFill{ToolId::Lasso, "fill", {{"kind", "temporal"}}, "Click a hole, or drag around one, to fill it from the other frames"};
+    // A lasso is the region; a click takes the hole under it (its outline, from the frame's
+    // mismatches as the render finds them).
+    temporalFill.clicks = true;
+    temporalFill.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const int frame = int(std::lround(g.time));
+        json region = pointsToJson(g.points);
+        if (g.points.size() == 1) {
+            Engine& e = engineFor(doc);
+            if (!e.masks) return Error::badInput("Track the objects first (Ctrl+T)");
+            retime::RetimeScene scene(*e.d, *e.clip, *e.masks);
+            retime::BackgroundAligner aligner(scene, e.d->staticCamera);
+            if (!e.d->staticCamera) scene.setAligner(&aligner);
+            SilentProgress quiet;
+            auto c = scene.composite(frame, quiet);
+            if (!c) return c.error();
+            const cv::Mat holes = toMat(c->mismatch.view()) > 127;
+            const int x = int(g.points[0].x()), y = int(g.points[0].y());
+            if (x < 0 || y < 0 || x >= holes.cols || y >= holes.rows || !holes.at<std::uint8_t>(y, x))
+                return Error::badInput("No hole there on this frame (Mismatches shows them)");
+            cv::Mat labels;
+            cv::connectedComponents(holes, labels, 8);
+            const cv::Mat hole = labels == labels.at<int>(y, x);
+            cv::Mat grown;
+            cv::dilate(hole, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));  // its edge too
+            std::vector<std::vector<cv::Point>> contours;
+            cv::findContours(grown, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+            if (contours.empty()) return Error::internal("the hole has no outline");
+            std::vector<QPointF> outline;
+            for (const cv::Point& q : contours.front()) outline.emplace_back(q.x, q.y);
+            region = pointsToJson(outline);
+        }
+        json fills = doc.root.value("fills", json::array());
+        fills.push_back({{"kind", "temporal"}, {"frame", frame}, {"region", region}, {"propagate", "as_is"}});
+        DocumentEdit e;
+        e.values.push_back({"/fills", fills});
+        e.text = "Temporal fill";
+        e.select = ItemRef{"fill", int(fills.size()) - 1, -1};
+        return e;
+    };
     temporalFill.name = "temporal-fill";
     temporalFill.title = "Temporal fill";
     temporalFill.key = 'G';
