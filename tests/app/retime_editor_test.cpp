@@ -384,7 +384,22 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
     QTest::keyClick(vp, Qt::Key_U);
     ASSERT_EQ(view->tools()->toolNamed(), "patch-source");
     const QPointF from = around.center(), to = from - QPointF(0, around.top() - 1);
-    test::dragImage(vp, {from, (from + to) / 2, to});
+    // While the mouse moves, the patch's outline follows it (yellow, over the source).
+    const QPoint pressAt = test::spot(vp, from).widget, moveTo = test::spot(vp, to).widget;
+    QTest::mousePress(vp, Qt::LeftButton, {}, pressAt);
+    QMouseEvent move(QEvent::MouseMove, QPointF(moveTo), vp->mapToGlobal(QPointF(moveTo)), Qt::NoButton, Qt::LeftButton, {});
+    QApplication::sendEvent(vp, &move);
+    QTest::qWait(30);
+    const QImage dragging = vp->grab().toImage();
+    int yellow = 0;
+    const QRect movedOutline = vp->imageToWidget(Viewport::A).mapRect(around.translated(to - from)).toAlignedRect().adjusted(-3, -3, 3, 3);
+    for (int y = movedOutline.top(); y <= movedOutline.bottom(); ++y)
+        for (int x = movedOutline.left(); x <= movedOutline.right(); ++x) {
+            const QColor c = dragging.pixelColor(x, y);
+            yellow += c.red() > 200 && c.green() > 180 && c.blue() < 140;
+        }
+    EXPECT_GT(yellow, 40) << "the patch's outline is drawn where it will copy from";
+    QTest::mouseRelease(vp, Qt::LeftButton, {}, moveTo);
     fills = view->project()->root()["fills"];
     ASSERT_EQ(fills.size(), 1u);
     EXPECT_EQ(fills[0]["src_frame"], 2);

@@ -183,6 +183,9 @@ struct ToolBinding {
     std::function<Expected<DocumentEdit>(const Gesture& g, const LoadedDocument& doc)> edit;
     /// A lasso binding with an `edit` that also takes a click: `edit` gets one point.
     bool clicks = false;
+    /// Drawn over the gesture in progress, in widget coordinates through imageToWidget (a patch's
+    /// region following the cursor while its source is dragged).
+    std::function<void(QPainter& painter, const QTransform& imageToWidget, const LoadedDocument& doc, const Gesture& g)> drawGesture;
 
     QChar shortcut() const;
     QString toolName() const;

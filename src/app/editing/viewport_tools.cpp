@@ -979,6 +979,9 @@ void ViewportTools::paintOver(QPainter& p, const QTransform& t, bool record) {
     if (const ToolBinding* b = activeBinding(); b && spec)
         if (const ItemKind* k = spec->kind(b->kind); k && k->colourIn)
             live = k->colourIn(m_session->project()->root(), ItemRef{k->id, -1, isNested(*k) ? m_session->activeParent(*k) : -1});
+    // What the mode draws of the gesture in progress (a patch's outline following the cursor).
+    if (const ToolBinding* b = activeBinding(); b && b->drawGesture && m_mode == Mode::Drawing && m_dragged)
+        b->drawGesture(p, t, m_session->project()->loaded(), gesture());
     if (m_mode == Mode::Drawing || m_mode == Mode::Pen) {
         Geometry g;
         // The pen's path as it will be made: curved at its curved points.

@@ -512,6 +512,18 @@ void registerRetimeEditor() {
     patchSource.name = "patch-source";
     patchSource.title = "Patch source";
     patchSource.key = 'U';
+    // While dragging, the patch's region follows the cursor: what it will copy, on this frame.
+    patchSource.drawGesture = [](QPainter& p, const QTransform& t, const LoadedDocument& doc, const Gesture& g) {
+        const json fills = doc.root.value("fills", json::array());
+        if (g.parent < 0 || g.parent >= int(fills.size()) || g.points.size() < 2) return;
+        const QPointF d(std::lround(g.points.back().x() - g.points.front().x()), std::lround(g.points.back().y() - g.points.front().y()));
+        QPolygonF poly;
+        for (const QPointF& q : pointsFromJson(fills[std::size_t(g.parent)].value("region", json::array()))) poly << t.map(q + d);
+        p.setRenderHint(QPainter::Antialiasing);
+        p.setBrush(QColor(255, 230, 90, 40));
+        p.setPen(QPen(QColor(255, 230, 90), 1.5));
+        p.drawPolygon(poly);
+    };
     patchSource.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
         const json fills = doc.root.value("fills", json::array());
         if (g.parent < 0 || g.parent >= int(fills.size()) || fills[std::size_t(g.parent)].value("kind", "temporal") != "patch")
