@@ -86,6 +86,53 @@ bool sameMask(const Image& a, const Image& b) {
     return true;
 }
 
+/// The engine's scene of a document as it is (its masks from the project's cache, never made
+/// here); `scene` is null when it cannot be opened (`error` says why).
+struct EngineScene {
+    std::optional<retime::RetimeDocument> d;
+    std::unique_ptr<retime::RetimeClip> clip;
+    std::optional<retime::MaskSet> masks;
+    std::unique_ptr<retime::RetimeScene> scene;
+    std::string error = "not opened";
+    explicit EngineScene(const LoadedDocument& doc) {
+        auto rd = retime::readRetimeDocument(doc);
+        if (!rd) {
+            error = rd.error().message;
+            return;
+        }
+        d = std::move(*rd);
+        auto c = retime::RetimeClip::open(doc, *d);
+        if (!c) {
+            error = c.error().message;
+            return;
+        }
+        clip = std::move(*c);
+        SilentProgress quiet;
+        auto m = retime::MaskSet::open(doc, *d, *clip, true, quiet);
+        if (!m) {
+            error = m.error().message;
+            return;
+        }
+        masks = std::move(*m);
+        scene = std::make_unique<retime::RetimeScene>(*d, *clip, *masks);
+        error.clear();
+    }
+};
+
+/// The demo clip's disc frozen from frame 16, open on its page at frame 28 (its holes: where the
+/// disc has moved on to).
+struct FrozenDiscPage {
+    test::ScratchDir dir;
+    std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}},
+                                                  {"time_map", {{{"t", 16}, {"shift", 0}, {"speed", 0}}}}}}));
+    test::Studio studio;
+    ProjectView* view = nullptr;
+    FrozenDiscPage() {
+        view = test::openProject(studio, path);
+        if (view) test::goToFrame(view, 28);
+    }
+};
+
 /// The strip named `label` (null if none).
 const app::editing::TimelineStrip* strip(ProjectView* view, const QString& label) {
     for (const auto& s : view->strips()->strips())
@@ -305,15 +352,10 @@ TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObje
     quick->setChecked(true);
     test::settlePreview(view);
     EXPECT_TRUE(view->lastPreview().startsWith("quick frame: early preview")) << view->lastPreview().toStdString();
-    const LoadedDocument doc = view->project()->loaded();  // the freeze, as the page has it
-    auto d = retime::readRetimeDocument(doc);
-    ASSERT_TRUE(d.ok());
-    auto clip = retime::RetimeClip::open(doc, *d);
-    ASSERT_TRUE(clip.ok());
+    EngineScene engine(view->project()->loaded());  // the document as the page has it
+    ASSERT_TRUE(engine.scene) << engine.error;
+    retime::RetimeScene& scene = *engine.scene;
     SilentProgress quiet;
-    auto masks = retime::MaskSet::open(doc, *d, **clip, true, quiet);
-    ASSERT_TRUE(masks.ok());
-    retime::RetimeScene scene(*d, **clip, *masks);
     auto c = scene.composite(28, quiet);
     ASSERT_TRUE(c.ok());
     int holePixels = 0, black = 0, filled = 0;
@@ -343,26 +385,17 @@ namespace tl {
 
 TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
     SKIP_WITHOUT_DISPLAY();
-    test::ScratchDir dir;
-    const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}},
-                                                         {"time_map", {{{"t", 16}, {"shift", 0}, {"speed", 0}}}}}}));
-    test::Studio studio;
-    ProjectView* view = test::openProject(studio, path);
-    ASSERT_NE(view, nullptr);
+    FrozenDiscPage page;
+    ASSERT_NE(page.view, nullptr);
+    test::Studio& studio = page.studio;
+    ProjectView* view = page.view;
     Viewport* vp = view->viewport();
-    test::goToFrame(view, 28);
+    const std::string& path = page.path;
     // Where the frame's hole is, as the engine finds it.
-    auto doc = loadDocument(path);
-    ASSERT_TRUE(doc.ok());
-    auto d = retime::readRetimeDocument(*doc);
-    ASSERT_TRUE(d.ok());
-    auto clip = retime::RetimeClip::open(*doc, *d);
-    ASSERT_TRUE(clip.ok());
+    EngineScene engine(view->project()->loaded());
+    ASSERT_TRUE(engine.scene) << engine.error;
     SilentProgress quiet;
-    auto masks = retime::MaskSet::open(*doc, *d, **clip, true, quiet);
-    ASSERT_TRUE(masks.ok()) << masks.error().message;
-    retime::RetimeScene scene(*d, **clip, *masks);
-    auto c = scene.composite(28, quiet);
+    auto c = engine.scene->composite(28, quiet);
     ASSERT_TRUE(c.ok());
     QRect hole;
     for (int y = 0; y < c->mismatch.height(); ++y)
@@ -409,15 +442,13 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
 
     // Before the blend, R over the hole is the source patch, pixel for pixel.
     ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
-    doc = loadDocument(path);
-    d = retime::readRetimeDocument(*doc);
-    ASSERT_TRUE(d.ok());
-    retime::RetimeScene edited(*d, **clip, *masks);
-    auto placed = retime::placeFill(edited, d->fills[0], 28, quiet);
+    EngineScene edited(view->project()->loaded());
+    ASSERT_TRUE(edited.scene) << edited.error;
+    auto placed = retime::placeFill(*edited.scene, edited.d->fills[0], 28, quiet);
     ASSERT_TRUE(placed.ok() && placed->has_value());
-    auto r = retime::patchFill(edited, (*placed)->region.view(), 2, {float(dx), float(dy)}, d->fills[0].valid, -1, quiet);
+    auto r = retime::patchFill(*edited.scene, (*placed)->region.view(), 2, {float(dx), float(dy)}, edited.d->fills[0].valid, -1, quiet);
     ASSERT_TRUE(r.ok()) << r.error().message;
-    auto source = (*clip)->frame(2);
+    auto source = edited.clip->frame(2);
     ASSERT_TRUE(source.ok());
     int compared = 0;
     for (int y = hole.top(); y <= hole.bottom(); ++y)
@@ -474,19 +505,14 @@ TEST(RetimeEditor, DraggingAnObjectAlongItsMotionMovesItInTime) {
     Viewport* vp = view->viewport();
     test::goToFrame(view, 10);
     // The disc's place and motion at frame 10, as the engine measures them.
-    const LoadedDocument doc = view->project()->loaded();
-    auto d = retime::readRetimeDocument(doc);
-    ASSERT_TRUE(d.ok());
-    auto clip = retime::RetimeClip::open(doc, *d);
-    ASSERT_TRUE(clip.ok());
+    EngineScene engine(view->project()->loaded());  // the document as the page has it
+    ASSERT_TRUE(engine.scene) << engine.error;
+    retime::RetimeScene& scene = *engine.scene;
     SilentProgress quiet;
-    auto masks = retime::MaskSet::open(doc, *d, **clip, true, quiet);
-    ASSERT_TRUE(masks.ok()) << masks.error().message;
-    retime::RetimeScene scene(*d, **clip, *masks);
     auto v = retime::objectMotion(scene, 0, 10, quiet);
     ASSERT_TRUE(v.ok());
     ASSERT_GT(std::hypot(v->x, v->y), 1.0) << "the disc moves";
-    auto m = masks->mask(0, 10);
+    auto m = engine.masks->mask(0, 10);
     ASSERT_TRUE(m.ok());
     double cx = 0, cy = 0, n = 0;
     for (int y = 0; y < (*m)->height(); ++y)
@@ -516,23 +542,14 @@ namespace tl {
 
 TEST(RetimeEditor, AClickOnAHoleWithTheTemporalFillOutlinesThatHole) {
     SKIP_WITHOUT_DISPLAY();
-    test::ScratchDir dir;
-    const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}},
-                                                         {"time_map", {{{"t", 16}, {"shift", 0}, {"speed", 0}}}}}}));
-    test::Studio studio;
-    ProjectView* view = test::openProject(studio, path);
-    ASSERT_NE(view, nullptr);
+    FrozenDiscPage page;
+    ASSERT_NE(page.view, nullptr);
+    ProjectView* view = page.view;
     Viewport* vp = view->viewport();
-    test::goToFrame(view, 28);
-    const LoadedDocument doc = view->project()->loaded();
-    auto d = retime::readRetimeDocument(doc);
-    ASSERT_TRUE(d.ok());
-    auto clip = retime::RetimeClip::open(doc, *d);
-    ASSERT_TRUE(clip.ok());
+    EngineScene engine(view->project()->loaded());  // the document as the page has it
+    ASSERT_TRUE(engine.scene) << engine.error;
+    retime::RetimeScene& scene = *engine.scene;
     SilentProgress quiet;
-    auto masks = retime::MaskSet::open(doc, *d, **clip, true, quiet);
-    ASSERT_TRUE(masks.ok());
-    retime::RetimeScene scene(*d, **clip, *masks);
     auto c = scene.composite(28, quiet);
     ASSERT_TRUE(c.ok());
     QRect hole;

@@ -272,6 +272,36 @@ private:
     int m_first, m_frames;
 };
 
+/// `keys` (objects with a time "t", in time order) with `key` put at its time, replacing a key
+/// there: a shift or a time-map key set at a frame.
+json withKeyAt(const json& keys, const json& key) {
+    const double t = key.value("t", 0.0);
+    json out = json::array();
+    bool placed = false;
+    for (const json& k : keys.is_array() ? keys : json::array()) {
+        const double kt = k.value("t", 0.0);
+        if (kt == t) continue;
+        if (!placed && kt > t) out.push_back(key), placed = true;
+        out.push_back(k);
+    }
+    if (!placed) out.push_back(key);
+    return out;
+}
+
+/// The object shown at an image point on output frame t (its alpha there ≥ ½), or −1.
+int objectAt(Engine& e, QPointF at, int t) {
+    if (!e.d || !e.masks) return -1;
+    retime::RetimeScene scene(*e.d, *e.clip, *e.masks);
+    SilentProgress quiet;
+    const int x = int(at.x()), y = int(at.y());
+    for (int i = 0; i < int(e.d->objects.size()); ++i)
+        if (auto layer = scene.layer(i, t, quiet)) {
+            const Image a = layer->alphaImage();
+            if (x >= 0 && y >= 0 && x < a.width() && y < a.height() && a.at<float>(x, y) >= 0.5f) return i;
+        }
+    return -1;
+}
+
 /// A brush stroke as the document stores it.
 json strokeOf(const Gesture& g, bool erase) {
     return {{"points", pointsToJson(g.points)}, {"width", std::round(g.width * 1000) / 1000}, {"erase", erase}};
@@ -399,37 +429,15 @@ void registerRetimeEditor() {
         const json objects = doc.root.value("objects", json::array());
         const int n = objects.is_array() ? int(objects.size()) : 0;
         int o = g.parent >= 0 && g.parent < n ? g.parent : n == 1 ? 0 : -1;
-        if (o < 0 && n > 0) {
-            // The object under the drag's start, as the frame shows it.
-            Engine& e = engineFor(doc);
-            if (e.masks && e.d) {
-                retime::RetimeScene scene(*e.d, *e.clip, *e.masks);
-                SilentProgress quiet;
-                for (int i = 0; i < n && o < 0; ++i)
-                    if (auto layer = scene.layer(i, int(std::lround(g.time)), quiet)) {
-                        const Image a = layer->alphaImage();
-                        const int x = int(g.points.front().x()), y = int(g.points.front().y());
-                        if (x >= 0 && y >= 0 && x < a.width() && y < a.height() && a.at<float>(x, y) >= 0.5f) o = i;
-                    }
-            }
-        }
+        if (o < 0 && n > 0) o = objectAt(engineFor(doc), g.points.front(), int(std::lround(g.time)));  // the one under the drag
         if (o < 0) return Error::badInput("Select the object to move (or start the drag on it)");
         auto d = retime::readRetimeDocument(doc);
         if (!d) return d.error();
         const double t = std::round(g.time);
         const glm::vec2 now = retime::evaluateShift(d->objects[std::size_t(o)].shift, t);
         const QPointF delta = g.points.back() - g.points.front();
-        json keys = objects[std::size_t(o)].value("shift", json::array());
-        json out = json::array();
-        bool placed = false;
         const json key = {{"t", std::llround(t)}, {"x", std::round((now.x + delta.x()) * 1000) / 1000}, {"y", std::round((now.y + delta.y()) * 1000) / 1000}};
-        for (const json& k : keys) {
-            const double kt = k.value("t", 0.0);
-            if (kt == t) continue;
-            if (!placed && kt > t) out.push_back(key), placed = true;
-            out.push_back(k);
-        }
-        if (!placed) out.push_back(key);
+        const json out = withKeyAt(objects[std::size_t(o)].value("shift", json::array()), key);
         DocumentEdit e;
         e.values.push_back({"/objects/" + std::to_string(o) + "/shift", out});
         e.text = "Shift";
@@ -577,29 +585,14 @@ void registerRetimeEditor() {
         const int t = int(std::lround(g.time));
         retime::RetimeScene scene(*e.d, *e.clip, *e.masks);
         SilentProgress quiet;
-        int o = g.parent >= 0 && g.parent < n ? g.parent : -1;
-        for (int i = 0; i < n && o < 0; ++i)
-            if (auto layer = scene.layer(i, t, quiet)) {
-                const Image a = layer->alphaImage();
-                const int x = int(g.points.front().x()), y = int(g.points.front().y());
-                if (x >= 0 && y >= 0 && x < a.width() && y < a.height() && a.at<float>(x, y) >= 0.5f) o = i;
-            }
+        const int o = g.parent >= 0 && g.parent < n ? g.parent : objectAt(e, g.points.front(), t);
         if (o < 0) return Error::badInput("Start the drag on an object (or select it)");
         const QPointF d = g.points.back() - g.points.front();
         const retime::DragSample sample{double(t), glm::vec2(float(d.x()), float(d.y()))};
         auto r = retime::retimeFromDrag(scene, o, std::span<const retime::DragSample>(&sample, 1), quiet);
         if (!r) return r.error();
-        json keys = doc.root["objects"][std::size_t(o)].value("time_map", json::array());
-        json out = json::array();
-        bool placed = false;
         const json key = {{"t", t}, {"shift", std::round(r->key.shift * 1000) / 1000}, {"speed", std::round(r->key.speed * 1000) / 1000}};
-        for (const json& k : keys) {
-            const double kt = k.value("t", 0.0);
-            if (kt == t) continue;
-            if (!placed && kt > t) out.push_back(key), placed = true;
-            out.push_back(k);
-        }
-        if (!placed) out.push_back(key);
+        const json out = withKeyAt(doc.root["objects"][std::size_t(o)].value("time_map", json::array()), key);
         DocumentEdit edit;
         edit.values.push_back({"/objects/" + std::to_string(o) + "/time_map", out});
         edit.text = "Drag in time";
