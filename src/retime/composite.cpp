@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "core/parallel.h"
 #include "retime/reconstruct/fill.h"
@@ -388,6 +389,31 @@ Expected<MismatchSlice> RetimeScene::mismatchSlice(int t, int selected, Progress
                 }
     }
     return s;
+}
+
+Expected<int> objectAt(RetimeScene& scene, int t, int x, int y, Progress& progress) {
+    for (int i = 0; i < int(scene.document().objects.size()); ++i) {
+        auto layer = scene.layer(i, t, progress);
+        if (!layer) return layer.error();
+        const Image a = layer->alphaImage();
+        if (x >= 0 && y >= 0 && x < a.width() && y < a.height() && a.at<float>(x, y) >= 0.5f) return i;
+    }
+    return -1;
+}
+
+std::vector<glm::vec2> holeOutline(ConstImageView mismatch, int x, int y, int growPx) {
+    const cv::Mat holes = toMat(mismatch) > 127;
+    if (x < 0 || y < 0 || x >= holes.cols || y >= holes.rows || !holes.at<std::uint8_t>(y, x)) return {};
+    cv::Mat labels;
+    cv::connectedComponents(holes, labels, 8);
+    cv::Mat hole = labels == labels.at<int>(y, x);
+    if (growPx > 0) cv::dilate(hole, hole, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * growPx + 1, 2 * growPx + 1)));
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(hole, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    std::vector<glm::vec2> out;
+    if (!contours.empty())
+        for (const cv::Point& q : contours.front()) out.emplace_back(float(q.x), float(q.y));
+    return out;
 }
 
 }  // namespace tl::retime

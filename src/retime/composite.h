@@ -91,6 +91,15 @@ private:
 /// own sample type for a whole-pixel shift (rows copied).
 Image shiftImage(ConstImageView image, glm::vec2 shift);
 
+/// The first object of the document's list shown at pixel (x, y) of output frame t (its alpha
+/// there ≥ ½), or −1: what a click on the frame picks.
+Expected<int> objectAt(RetimeScene& scene, int t, int x, int y, Progress& progress);
+
+/// The outline (a closed polygon, pixels) of the hole of a U8 mismatch mask that holds pixel
+/// (x, y), grown by `growPx` over its edge so the fill covers the hole's mixed border; empty when
+/// (x, y) is not in a hole.
+std::vector<glm::vec2> holeOutline(ConstImageView mismatch, int x, int y, int growPx = 2);
+
 /// The object's speed ρ at output time t (the slope of its time map).
 double objectSpeed(const RetimeObject& o, double t);
 

@@ -10,8 +10,6 @@
 // spatial shift keyed at the current frame.
 #include <QPainter>
 
-#include <opencv2/imgproc.hpp>
-
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -288,18 +286,13 @@ json withKeyAt(const json& keys, const json& key) {
     return out;
 }
 
-/// The object shown at an image point on output frame t (its alpha there ≥ ½), or −1.
+/// The object shown at an image point on output frame t, or −1.
 int objectAt(Engine& e, QPointF at, int t) {
     if (!e.d || !e.masks) return -1;
     retime::RetimeScene scene(*e.d, *e.clip, *e.masks);
     SilentProgress quiet;
-    const int x = int(at.x()), y = int(at.y());
-    for (int i = 0; i < int(e.d->objects.size()); ++i)
-        if (auto layer = scene.layer(i, t, quiet)) {
-            const Image a = layer->alphaImage();
-            if (x >= 0 && y >= 0 && x < a.width() && y < a.height() && a.at<float>(x, y) >= 0.5f) return i;
-        }
-    return -1;
+    auto o = retime::objectAt(scene, t, int(at.x()), int(at.y()), quiet);
+    return o ? *o : -1;
 }
 
 /// A brush stroke as the document stores it.
@@ -485,20 +478,10 @@ void registerRetimeEditor() {
             SilentProgress quiet;
             auto c = scene.composite(frame, quiet);
             if (!c) return c.error();
-            const cv::Mat holes = toMat(c->mismatch.view()) > 127;
-            const int x = int(g.points[0].x()), y = int(g.points[0].y());
-            if (x < 0 || y < 0 || x >= holes.cols || y >= holes.rows || !holes.at<std::uint8_t>(y, x))
-                return Error::badInput("No hole there on this frame (Mismatches shows them)");
-            cv::Mat labels;
-            cv::connectedComponents(holes, labels, 8);
-            const cv::Mat hole = labels == labels.at<int>(y, x);
-            cv::Mat grown;
-            cv::dilate(hole, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(5, 5)));  // its edge too
-            std::vector<std::vector<cv::Point>> contours;
-            cv::findContours(grown, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-            if (contours.empty()) return Error::internal("the hole has no outline");
+            const auto hole = retime::holeOutline(c->mismatch.view(), int(g.points[0].x()), int(g.points[0].y()));
+            if (hole.empty()) return Error::badInput("No hole there on this frame (Mismatches shows them)");
             std::vector<QPointF> outline;
-            for (const cv::Point& q : contours.front()) outline.emplace_back(q.x, q.y);
+            for (const glm::vec2& q : hole) outline.emplace_back(q.x, q.y);
             region = pointsToJson(outline);
         }
         json fills = doc.root.value("fills", json::array());
