@@ -68,13 +68,6 @@ std::string streetProject(const test::ScratchDir& dir) {
     return demos.empty() ? std::string() : demos.front().project;
 }
 
-ProjectView* open(test::Studio& studio, const std::string& project) {
-    ProjectView* view = studio.window->openFile(QString::fromStdString(project));
-    EXPECT_NE(view, nullptr) << studio.errors.join("; ").toStdString();
-    if (view) test::settlePreview(view);
-    return view;
-}
-
 void undo(test::Studio& studio) {
     for (QAction* a : studio.window->findChildren<QAction*>())
         if (a->shortcut() == QKeySequence(QKeySequence::Undo)) return a->trigger();
@@ -132,7 +125,7 @@ TEST(MotionBlurEditor, ABoxAndTwoScribblesSelectAsTheCommandLineDoesIncrementall
     const std::string project = dir.file("select.json");
     ASSERT_TRUE(saveDocument(project, "motionblur", {{"photo", {{"path", photo}}}}).ok());
     test::Studio studio;
-    ProjectView* view = open(studio, project);
+    ProjectView* view = test::openProject(studio, project);
     ASSERT_NE(view, nullptr);
     Viewport* vp = view->viewport();
     const motionblur::SessionCounts before = motionblur::sessionCounts();
@@ -247,7 +240,7 @@ TEST(MotionBlurEditor, AVectorDraggedFromTheCarIsItsMotionAndThePreviewIsTheRend
     const std::string project = streetProject(dir);
     ASSERT_FALSE(project.empty());
     test::Studio studio;
-    ProjectView* view = open(studio, project);
+    ProjectView* view = test::openProject(studio, project);
     ASSERT_NE(view, nullptr);
     Viewport* vp = view->viewport();
     const json motionBefore = view->project()->root()["objects"][0]["motion"];
@@ -314,7 +307,7 @@ TEST(MotionBlurEditor, ReorderingTwoObjectsInTheOutlinerSwapsWhoCoversWhom) {
     const std::string project = streetProject(dir);
     ASSERT_FALSE(project.empty());
     test::Studio studio;
-    ProjectView* view = open(studio, project);
+    ProjectView* view = test::openProject(studio, project);
     ASSERT_NE(view, nullptr);
     FramePtr ballInFront = view->viewport()->image(Viewport::B);
     ASSERT_TRUE(ballInFront);
@@ -374,7 +367,7 @@ TEST(MotionBlurEditor, APathAndDirectionSegmentsAreDrawnFromTheirObjects) {
     const std::string project = streetProject(dir);
     ASSERT_FALSE(project.empty());
     test::Studio studio;
-    ProjectView* view = open(studio, project);
+    ProjectView* view = test::openProject(studio, project);
     ASSERT_NE(view, nullptr);
     Viewport* vp = view->viewport();
 
@@ -443,9 +436,6 @@ TEST(MotionBlurEditor, APathAndDirectionSegmentsAreDrawnFromTheirObjects) {
     test::settlePreview(view);
 }
 
-}  // namespace tl
-
-namespace tl {
 
 TEST(MotionBlurEditor, AnImportedMaskTakesOverItsLayerAndAWrongSizeIsRefused) {
     SKIP_WITHOUT_DISPLAY();
@@ -453,7 +443,7 @@ TEST(MotionBlurEditor, AnImportedMaskTakesOverItsLayerAndAWrongSizeIsRefused) {
     const std::string project = streetProject(dir);
     ASSERT_FALSE(project.empty());
     test::Studio studio;
-    ProjectView* view = open(studio, project);
+    ProjectView* view = test::openProject(studio, project);
     ASSERT_NE(view, nullptr);
     // A disc where the ball is, as layer 2; and a mask of the wrong size.
     Image disc(640, 360, 1, PixelType::U8);
@@ -502,9 +492,6 @@ TEST(MotionBlurEditor, AnImportedMaskTakesOverItsLayerAndAWrongSizeIsRefused) {
     EXPECT_EQ(view->project()->root(), before);
 }
 
-}  // namespace tl
-
-namespace tl {
 
 TEST(MotionBlurEditor, TheHdrAndMirrorAxisToolsDrawWhatTheEngineReads) {
     SKIP_WITHOUT_DISPLAY();
@@ -512,7 +499,7 @@ TEST(MotionBlurEditor, TheHdrAndMirrorAxisToolsDrawWhatTheEngineReads) {
     const std::string project = streetProject(dir);
     ASSERT_FALSE(project.empty());
     test::Studio studio;
-    ProjectView* view = open(studio, project);
+    ProjectView* view = test::openProject(studio, project);
     ASSERT_NE(view, nullptr);
     Viewport* vp = view->viewport();
     const std::size_t regions = view->project()->root()["hdr"].size();

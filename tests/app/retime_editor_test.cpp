@@ -119,18 +119,24 @@ struct EngineScene {
     }
 };
 
-/// The demo clip's disc frozen from frame 16, open on its page at frame 28 (its holes: where the
-/// disc has moved on to).
-struct FrozenDiscPage {
+/// The demo clip's disc as an object with a time map, open on its page at `frame`.
+struct DiscPage {
     test::ScratchDir dir;
-    std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}},
-                                                  {"time_map", {{{"t", 16}, {"shift", 0}, {"speed", 0}}}}}}));
+    std::string path;
     test::Studio studio;
     ProjectView* view = nullptr;
-    FrozenDiscPage() {
+    DiscPage(const json& timeMap, int frame) {
+        json disc = {{"id", "disc"}, {"rect", {16, 61, 64, 64}}};
+        if (!timeMap.empty()) disc["time_map"] = timeMap;
+        path = project(dir, json::array({disc}));
         view = test::openProject(studio, path);
-        if (view) test::goToFrame(view, 28);
+        if (view && frame != 0) test::goToFrame(view, frame);
     }
+};
+
+/// The disc frozen from frame 16, at frame 28 (its holes: where the disc has moved on to).
+struct FrozenDiscPage : DiscPage {
+    FrozenDiscPage() : DiscPage(json::array({{{"t", 16}, {"shift", 0}, {"speed", 0}}}), 28) {}
 };
 
 /// The strip named `label` (null if none).
@@ -279,10 +285,9 @@ TEST(RetimeEditor, ATimeMapKeyDraggedUpSixFramesIsAShiftOfSixAndThePageFrameIsTh
 
 TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObjectLeftItsPlace) {
     SKIP_WITHOUT_DISPLAY();
-    test::ScratchDir dir;
-    const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}}}}));
-    test::Studio studio;
-    ProjectView* view = test::openProject(studio, path);
+    DiscPage page(json::array(), 0);
+    test::Studio& studio = page.studio;
+    ProjectView* view = page.view;
     ASSERT_NE(view, nullptr);
     auto holes = [&] {
         // The survey runs on a thread of its own: wait until the strip has settled.
@@ -379,9 +384,6 @@ TEST(RetimeEditor, TheHoleStripIsZeroWhereNothingMovedAndNonZeroWhereAFrozenObje
     EXPECT_GT(filled, holePixels * 9 / 10) << "the complete frame fills the holes";
 }
 
-}  // namespace tl
-
-namespace tl {
 
 TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
     SKIP_WITHOUT_DISPLAY();
@@ -491,19 +493,13 @@ TEST(RetimeEditor, APatchFillDrawnOnAHoleCopiesTheSourcePatchIntoIt) {
     EXPECT_TRUE(view->lastPreview().startsWith("frame: complete")) << view->lastPreview().toStdString();
 }
 
-}  // namespace tl
-
-namespace tl {
 
 TEST(RetimeEditor, DraggingAnObjectAlongItsMotionMovesItInTime) {
     SKIP_WITHOUT_DISPLAY();
-    test::ScratchDir dir;
-    const std::string path = project(dir, json::array({{{"id", "disc"}, {"rect", {16, 61, 64, 64}}}}));
-    test::Studio studio;
-    ProjectView* view = test::openProject(studio, path);
+    DiscPage page(json::array(), 10);
+    ProjectView* view = page.view;
     ASSERT_NE(view, nullptr);
     Viewport* vp = view->viewport();
-    test::goToFrame(view, 10);
     // The disc's place and motion at frame 10, as the engine measures them.
     EngineScene engine(view->project()->loaded());  // the document as the page has it
     ASSERT_TRUE(engine.scene) << engine.error;
@@ -536,9 +532,6 @@ TEST(RetimeEditor, DraggingAnObjectAlongItsMotionMovesItInTime) {
     EXPECT_EQ(view->project()->root()["objects"][0]["time_map"], keys);
 }
 
-}  // namespace tl
-
-namespace tl {
 
 TEST(RetimeEditor, AClickOnAHoleWithTheTemporalFillOutlinesThatHole) {
     SKIP_WITHOUT_DISPLAY();

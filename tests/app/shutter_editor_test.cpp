@@ -260,9 +260,6 @@ TEST(ShutterEditor, KeysAtTwoFramesInterpolateTheScribbleAndTheOverlayAndProbeFo
     EXPECT_EQ(view->project()->root(), root);
 }
 
-}  // namespace tl
-
-namespace tl {
 
 TEST(ShutterEditor, ANewProjectOnAClipAsksHowItWasShot) {
     SKIP_WITHOUT_DISPLAY();
@@ -305,9 +302,6 @@ TEST(ShutterEditor, ANewProjectOnAClipAsksHowItWasShot) {
     test::settle(*studio.window);
 }
 
-}  // namespace tl
-
-namespace tl {
 
 TEST(ShutterEditor, TheRotateAndScaleHandlesKeyTheTurnAndTheSizeAndTheyInterpolate) {
     SKIP_WITHOUT_DISPLAY();

@@ -40,6 +40,15 @@ Image readOut(const std::string& path) {
 
 Image halfRounded(const Image& f) { return convert(convert(f.view(), PixelType::Half).view(), PixelType::Float); }
 
+/// The largest difference over row y between a render and the pattern clip's frame (as half).
+double rowErrorAgainstFrame(const Image& out, int w, int h, int y, int frame) {
+    Image f = halfRounded(patternFrame(w, h, frame));
+    double e = 0;
+    for (int x = 0; x < w; ++x)
+        for (int c = 0; c < 3; ++c) e = std::max(e, double(std::abs(out.at<float>(x, y, c) - f.at<float>(x, y, c))));
+    return e;
+}
+
 TEST(ShutterRender, DeltaAtZeroReproducesTheInputExactly) {
     tl::test::ScratchDir dir;
     auto clip = writeExrClip(dir, 48, 32, 24);
@@ -247,13 +256,7 @@ TEST(ShutterRender, RollingShutterFromTwoShutters) {
     ASSERT_TRUE(render(p, dir.file("roll_%03d.exr")));
     Image out = readOut(dir.file("roll_002.exr"));
     // Row 0 is input frame 2, the last row frame 2 + 8, rows between move through time.
-    auto rowError = [&](int y, int frame) {
-        Image f = halfRounded(patternFrame(w, h, frame));
-        double e = 0;
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < 3; ++c) e = std::max(e, double(std::abs(out.at<float>(x, y, c) - f.at<float>(x, y, c))));
-        return e;
-    };
+    auto rowError = [&](int y, int frame) { return rowErrorAgainstFrame(out, w, h, y, frame); };
     EXPECT_LT(rowError(0, 2), 1e-6);
     EXPECT_LT(rowError(h - 1, 10), 1e-6);
     EXPECT_LT(rowError(h / 2, 6), 0.06);  // the middle row sees the middle of the window
@@ -286,13 +289,7 @@ TEST(ShutterSetupCommand, WritesARollingShutterProjectForTheClip) {
     // It renders: row 0 sees output frame 2's first frame, the last row its last, with defaults.
     ASSERT_TRUE(render(project, dir.file("roll_%03d.exr")));
     Image out = readOut(dir.file("roll_002.exr"));
-    auto rowError = [&](int y, int frame) {
-        Image f = halfRounded(patternFrame(w, h, frame));
-        double e = 0;
-        for (int x = 0; x < w; ++x)
-            for (int c = 0; c < 3; ++c) e = std::max(e, double(std::abs(out.at<float>(x, y, c) - f.at<float>(x, y, c))));
-        return e;
-    };
+    auto rowError = [&](int y, int frame) { return rowErrorAgainstFrame(out, w, h, y, frame); };
     EXPECT_LT(rowError(0, 2), 1e-6);
     EXPECT_LT(rowError(h - 1, 10), 1e-6);
     EXPECT_LT(rowError(h / 2, 6), 0.02);  // row 16 of 0…32: exactly half way, frame 2 + 4
