@@ -21,6 +21,7 @@
 #include "shutter/coefficients.h"
 #include "shutter/document.h"
 #include "shutter/frame_renderer.h"
+#include "shutter/full_exposure.h"
 #include "shutter/presets.h"
 #include "temporal/interpolation.h"
 #include "temporal/temporal_sum.h"
@@ -77,11 +78,7 @@ std::optional<ClipSize> clipSize(const LoadedDocument& doc) {
 }
 
 /// k + 1: prepared (fully exposed) frames per input frame.
-int timeFactor(const shutter::ShutterDocument& d) {
-    if (d.source.fullyExposed) return 1;
-    const int k = d.source.inBetween ? *d.source.inBetween : int(std::ceil(360.0 / d.source.shutterAngle - 1e-9)) - 1;
-    return std::max(0, k) + 1;
-}
+int timeFactor(const shutter::ShutterDocument& d) { return shutter::inBetweenFrames(d.source) + 1; }
 
 /// One annotation as the engine reads it ("infinite" radii included).
 std::optional<shutter::Annotation> annotationOf(const json& item) {
