@@ -8,8 +8,14 @@
 // playback of the early preview (the composite, holes black, converted to half floats as the
 // page shows it), and a time-map key dragged (the document read again, its scene made again)
 // to the updated early preview and to the complete frame (every fill and the Poisson blend).
+//
+// BM_PageCorrection: an object tracked over 24 frames of the synthetic scene, then a correction
+// stroke on frame 12, fed back as the page's Track job does it (retime::propagateObject resuming
+// from the older entry): the time to the corrected frame's mask on disk (what the page then
+// shows), and to the whole re-track; beside them the re-track from the object's start frame.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include <opencv2/imgproc.hpp>
@@ -232,6 +238,71 @@ void BM_PageTimeMapKeyToFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_PageTimeMapKeyToFrame)->Args({960, 540, 0})->Args({960, 540, 1})->Args({1920, 1080, 0})->Args({1920, 1080, 1})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Arg 2: 0 = a correction on frame 12 → that frame's mask; 1 = → the whole re-track (frames
+// 12–23); 2 = the same correction propagated from the start frame (no older masks: baseline).
+void BM_PageCorrection(benchmark::State& state) {
+    const int w = int(state.range(0)), h = int(state.range(1)), what = int(state.range(2));
+    const fs::path dir = fs::temp_directory_path() / ("tl_retime_bench_correction_" + std::to_string(w));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    SampleSceneParams sp;
+    sp.width = w;
+    sp.height = h;
+    sp.frames = 24;
+    for (int f = 0; f < sp.frames; ++f) {
+        char b[64];
+        std::snprintf(b, sizeof b, "clip.%04d.exr", 1001 + f);
+        (void)writeImage((dir / b).string(), convert(renderSampleScene(sp, f, f, f).colour.view(), PixelType::Half));
+    }
+    const glm::vec2 a = sampleObjectA(sp, 0);
+    const int r = int(kSampleDiscRadius) + 8;
+    nlohmann::json fields = {{"input", {{"path", "clip.####.exr"}, {"color_space", "linear"}}},
+                             {"static_camera", true},
+                             {"objects", {{{"id", "a"}, {"rect", {int(a.x) - r, int(a.y) - r, 2 * r, 2 * r}}}}}};
+    const std::string path = (dir / "bench.json").string();
+    (void)saveDocument(path, "retime", fields);
+    SilentProgress quiet;
+    {
+        LoadedDocument doc = *loadDocument(path);
+        RetimeDocument d = *readRetimeDocument(doc);
+        auto clip = RetimeClip::open(doc, d).value();
+        if (Status s = propagateObject(*clip, d, d.objects[0], documentCacheFolder(doc), quiet); !s) {
+            state.SkipWithError(s.error().message.c_str());
+            return;
+        }
+    }
+    int i = 0;
+    for (auto _ : state) {
+        LoadedDocument doc = *loadDocument(path);
+        doc.root["objects"][0]["corrections"] = {
+            {{"frame", 12}, {"stroke", {{"points", {{20, 12 + i % 8}, {w / 2, 12 + i % 8}}}, {"width", 6}}}}};
+        ++i;
+        const auto start = std::chrono::steady_clock::now();
+        RetimeDocument d = *readRetimeDocument(doc);
+        auto clip = RetimeClip::open(doc, d).value();
+        SilentProgress progress;
+        // Arg 0 stops the job once the corrected frame is written (the older entry stays).
+        const auto ready = [&](const fs::path&, int f) {
+            if (what == 0 && f == 12) progress.cancel();
+        };
+        Status s = propagateObject(*clip, d, d.objects[0], documentCacheFolder(doc), progress,
+                                   what == 2 ? Reuse::Nothing : Reuse::EarlierFrames, ready);
+        if (!s && s.error().kind != ErrorKind::Cancelled) {
+            state.SkipWithError(s.error().message.c_str());
+            return;
+        }
+        state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+        if (what != 0) {  // back to the masks without the correction, for the next run
+            LoadedDocument plain = *loadDocument(path);
+            RetimeDocument pd = *readRetimeDocument(plain);
+            (void)propagateObject(*clip, pd, pd.objects[0], documentCacheFolder(plain), quiet);
+        }
+    }
+    fs::remove_all(dir);
+}
+BENCHMARK(BM_PageCorrection)->Args({960, 540, 0})->Args({960, 540, 1})->Args({960, 540, 2})->Args({1920, 1080, 0})
+    ->Args({1920, 1080, 1})->Args({1920, 1080, 2})->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(5);
 
 }  // namespace
 

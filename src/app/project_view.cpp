@@ -197,6 +197,7 @@ ProjectView::ProjectView(std::unique_ptr<Project> project, const StudioMode& pag
     }
     m_inspector = new editing::Inspector(m_project.get(), m_session);
     connect(m_inspector, &editing::Inspector::jobRequested, this, &ProjectView::runItemJob);
+    connect(m_session, &editing::EditSession::jobRequested, this, &ProjectView::runItemJob);
     m_inspectorScroll = new QScrollArea;
     m_inspectorScroll->setWidget(m_inspector);
     m_inspectorScroll->setWidgetResizable(true);
@@ -626,6 +627,11 @@ void ProjectView::setTimelineShowsOutput(bool on) {
 
 nlohmann::json ProjectView::previewRoot() const {
     nlohmann::json root = m_session->previewRoot();  // hidden items are not rendered
+    if (const auto edit = m_tools->liveEdit()) {
+        // The edit the gesture would make (a drag in time), applied as it will be.
+        for (const auto& [pointer, value] : edit->values) root[nlohmann::json::json_pointer(pointer)] = value;
+        return root;
+    }
     const auto live = m_tools->liveItem();
     const editing::ItemKind* kind = live ? m_session->kind(live->kind) : nullptr;
     if (!kind) return root;

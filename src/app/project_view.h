@@ -114,11 +114,15 @@ public:
     bool previewUpToDate() const { return !m_previewPending && !m_previewQueued && !m_renderSoon.isActive(); }
     /// Render to a file on the worker, with the progress bar and Cancel; `done` gets the status.
     bool renderTo(const QString& output, std::function<void(const Status&)> done = {});
+    /// What the preview renders: the document without its hidden items, with the item a live
+    /// tool is drawing or the edit its gesture would make (ToolBinding::live).
+    nlohmann::json previewRoot() const;
 
 signals:
     void titleChanged();
     /// An error for the user (the engine's message), for a dialog.
     void errorRaised(const QString& message);
+
 
 protected:
     /// The viewer's and the transport's plain keys, wherever the focus is in this project but in
@@ -140,9 +144,6 @@ private:
     void documentChanged(const QString& pointer);
     /// Render the preview on the next event-loop turn, a proxy first when the mode has one.
     void schedulePreview();
-    /// What the preview renders: the document without its hidden items, with the item a live
-    /// tool is drawing.
-    nlohmann::json previewRoot() const;
     /// A preview job ended: false when it succeeded; else B says why (a cancel says nothing).
     bool previewFailed(const Status& s);
     /// The timeline's frame through the page's FrameRenderer (EditorSpec::frameRenderer).

@@ -1,8 +1,11 @@
 // The retime page driven as an editor uses it, with real mouse and key events on the window: a
 // rectangle and Track give the masks `timelight retime segment` gives; a correction stroke on a
-// frame changes that frame's masks and the later ones only; a time-map key dragged up by six
+// frame tracks the object again by itself, from that frame on (the earlier frames are kept, not
+// made again); a time-map key dragged up by six
 // frames is a shift of six and the page's frame is the render; the hole strip is zero where
 // nothing moved and non-zero where a frozen object left its place.
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include <QAction>
@@ -77,6 +80,13 @@ std::vector<Image> cachedMasks(const std::string& path, int o) {
         out.push_back((*m)->clone());
     }
     return out;
+}
+
+/// The inode of a file (0 when it cannot be read): a mask taken from an older cache entry is a
+/// hard link to its file there.
+ino_t inodeOf(const std::string& path) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0 ? st.st_ino : 0;
 }
 
 bool sameMask(const Image& a, const Image& b) {
@@ -190,6 +200,13 @@ TEST(RetimeEditor, ARectangleAndTrackGiveTheMasksOfRetimeSegmentAndACorrectionCh
     const std::vector<Image> cli = cachedMasks(path, 0);
     ASSERT_EQ(cli.size(), 32u);
     for (int f = 0; f < 32; ++f) EXPECT_TRUE(sameMask(page[std::size_t(f)], cli[std::size_t(f)])) << "frame " << f;
+    const auto maskFile = [&](int f) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%06d.png", f);
+        return (projectCacheFolder(path) / retime::maskKind(objects[0]["id"].get<std::string>()) / b).string();
+    };
+    std::vector<ino_t> cliInodes;
+    for (int f = 0; f < 32; ++f) cliInodes.push_back(inodeOf(maskFile(f)));
 
     // A correction on frame 10 (B: add a band beside the disc), tracked again.
     test::goToFrame(view, 10);
@@ -201,12 +218,15 @@ TEST(RetimeEditor, ARectangleAndTrackGiveTheMasksOfRetimeSegmentAndACorrectionCh
     EXPECT_EQ(objects[0]["corrections"][0]["frame"], 10);
     EXPECT_EQ(objects[0]["corrections"][0]["feed_back"], true);
     EXPECT_EQ(objects[0]["corrections"][0]["stroke"]["erase"], false);
+    // Fed back, the stroke tracks the object again by itself, from frame 10 on: the frames
+    // before are the older entry's files (hard links, the same inodes), not made again.
     ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
-    view->session()->setSelection({app::editing::ItemRef{"object", 0}});
-    QTest::keyClick(vp, Qt::Key_T, Qt::ControlModifier);
     test::settle(*studio.window, 120000);
     const std::vector<Image> corrected = cachedMasks(path, 0);
-    ASSERT_EQ(corrected.size(), 32u);
+    ASSERT_EQ(corrected.size(), 32u) << "the correction was tracked on";
+    for (int f = 0; f < 32; ++f)
+        if (f < 10) EXPECT_EQ(inodeOf(maskFile(f)), cliInodes[std::size_t(f)]) << "frame " << f << " was made again";
+        else EXPECT_NE(inodeOf(maskFile(f)), cliInodes[std::size_t(f)]) << "frame " << f;
     for (int f = 0; f < 10; ++f) EXPECT_TRUE(sameMask(corrected[std::size_t(f)], page[std::size_t(f)])) << "frame " << f << " is before the correction";
     EXPECT_FALSE(sameMask(corrected[10], page[10])) << "frame 10 has the stroke";
     EXPECT_GT(corrected[10].at<std::uint8_t>(230, 20), 127);
@@ -530,6 +550,40 @@ TEST(RetimeEditor, DraggingAnObjectAlongItsMotionMovesItInTime) {
     const QPointF across(-v->y * 5, v->x * 5);
     test::dragImage(vp, {centre, centre + across});
     EXPECT_EQ(view->project()->root()["objects"][0]["time_map"], keys);
+
+    // Alt+drag with the select tool does the same, and the preview follows the mouse: half way,
+    // the page renders the key the drag would set while the document is unchanged. The disc is
+    // now shown five frames on (input frame 15): the drag starts there and goes back.
+    QTest::keyClick(vp, Qt::Key_Escape);
+    QTest::keyClick(vp, Qt::Key_V);
+    ASSERT_EQ(view->tools()->toolNamed(), "select");
+    const test::Spot from = test::spot(vp, centre + along), half = test::spot(vp, centre + along / 2), to = test::spot(vp, centre);
+    auto v15 = retime::objectMotion(scene, 0, 15, quiet);
+    ASSERT_TRUE(v15.ok());
+    const auto framesAlong = [&](const test::Spot& a, const test::Spot& b) {  // the engine's k
+        const QPointF d = b.image - a.image;
+        return (d.x() * v15->x + d.y() * v15->y) / (v15->x * v15->x + v15->y * v15->y);
+    };
+    const double shift0 = keys[0]["shift"].get<double>();
+    const double shiftHalf = shift0 + framesAlong(from, half), shiftEnd = shift0 + framesAlong(from, to);
+    EXPECT_NEAR(shiftHalf, 2.5, 0.5);
+    QTest::mousePress(vp, Qt::LeftButton, Qt::AltModifier, from.widget);
+    for (const QPoint& at : {from.widget + (half.widget - from.widget) / 2, half.widget}) {
+        QMouseEvent move(QEvent::MouseMove, at, vp->mapToGlobal(at), Qt::NoButton, Qt::LeftButton, Qt::AltModifier);
+        QApplication::sendEvent(vp, &move);
+    }
+    const json live = view->previewRoot()["objects"][0]["time_map"];
+    ASSERT_EQ(live.size(), 1u) << live.dump();
+    EXPECT_NEAR(live[0]["shift"].get<double>(), shiftHalf, 0.01) << "the key as the drag would set it";
+    EXPECT_EQ(view->project()->root()["objects"][0]["time_map"], keys) << "the document waits for the release";
+    test::settlePreview(view);
+    QTest::mouseRelease(vp, Qt::LeftButton, Qt::AltModifier, to.widget);
+    const json moved = view->project()->root()["objects"][0]["time_map"];
+    ASSERT_EQ(moved.size(), 1u) << moved.dump();
+    EXPECT_NEAR(moved[0]["shift"].get<double>(), shiftEnd, 0.01) << "back along the path from the key's five";
+    EXPECT_NEAR(shiftEnd, 0.0, 0.6);
+    EXPECT_EQ(view->tools()->toolNamed(), "select") << "the select tool is back after the drag";
+    EXPECT_EQ(view->previewRoot()["objects"][0]["time_map"], moved);
 }
 
 

@@ -1,5 +1,7 @@
 // The document, the mask cache, the order of objects, the fills' agreement and the render's
 // contracts (chunks, errors), on the synthetic scene.
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -511,6 +513,105 @@ TEST(RetimeCorrections, StrokesAndKeyframedLassosEditTheMasksOfTheirFrames) {
     EXPECT_NE(maskBounds((*masks->mask(0, 2))->view()), PixelRect{});
     EXPECT_LE(maskBounds((*masks->mask(0, 3))->view()).y1, 26);  // only the lasso's square is left
     for (int f = 4; f <= 5; ++f) EXPECT_EQ(maskBounds((*masks->mask(0, f))->view()), PixelRect{}) << "frame " << f;
+}
+
+/// The inode of a file (0 when it cannot be read): a frame taken from an older cache entry is
+/// a hard link to its file there, the same inode.
+ino_t inodeOf(const std::string& path) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0 ? st.st_ino : 0;
+}
+
+/// Every mask of object 0 of a segmented project, by input frame.
+std::vector<Image> storedMasks(const std::string& project, int frames) {
+    std::vector<Image> out;
+    SilentProgress progress;
+    auto doc = loadDocument(project);
+    auto d = readRetimeDocument(*doc);
+    auto clip = RetimeClip::open(*doc, *d);
+    auto masks = MaskSet::open(*doc, *d, **clip, true, progress);
+    EXPECT_TRUE(masks.ok()) << masks.error().message;
+    if (!masks) return out;
+    for (int f = 0; f < frames; ++f) out.push_back((*masks->mask(0, f))->clone());
+    return out;
+}
+
+TEST(RetimeCorrections, ACorrectionResumesFromItsFrameAndGivesTheMasksOfAFullPropagation) {
+    test::ScratchDir dir;
+    SampleSceneParams p;
+    p.width = 240;
+    p.height = 136;
+    p.frames = 10;
+    writeScene(dir, p);
+    const glm::vec2 a = sampleObjectA(p, 0);
+    const int r = int(kSampleDiscRadius) + 6;
+    nlohmann::json fields = {{"input", {{"path", "clip.####.exr"}, {"color_space", "linear"}}},
+                             {"static_camera", true},
+                             {"objects", {{{"id", "disc"}, {"rect", {int(a.x) - r, int(a.y) - r, 2 * r, 2 * r}}}}}};
+    const std::string project = dir.file("resume.json");
+    ASSERT_TRUE(saveDocument(project, "retime", fields).ok());
+    const ModeCommand& segment = findMode("retime")->commands.at(0);
+    SilentProgress progress;
+    ASSERT_TRUE(segment.run({project, "--quiet"}, progress).ok());
+    const std::string entry = (projectCacheFolder(project) / maskKind("disc")).string();
+    const std::vector<Image> before = storedMasks(project, p.frames);
+    auto inodeAt = [&](int f) {
+        char b[32];
+        std::snprintf(b, sizeof b, "/%06d.png", f);
+        return inodeOf(entry + b);
+    };
+    std::vector<ino_t> first;
+    for (int f = 0; f < p.frames; ++f) first.push_back(inodeAt(f));
+    ASSERT_NE(first[3], 0u);
+
+    // A fed-back correction on frame 6 erases the disc's top: the propagation goes on from what
+    // is left (the colour models and state of frames 0–5 restored from the older entry).
+    const float top = sampleObjectA(p, 6).y - 16;
+    fields["objects"][0]["corrections"] = {
+        {{"frame", 6}, {"stroke", {{"points", {{0, top}, {239, top}}}, {"width", 16}, {"erase", true}}}}};
+    ASSERT_TRUE(saveDocument(project, "retime", fields).ok());
+    ASSERT_TRUE(segment.run({project, "--quiet"}, progress).ok());
+    const std::vector<Image> resumed = storedMasks(project, p.frames);
+    for (int f = 0; f < 6; ++f) {
+        EXPECT_EQ(inodeAt(f), first[std::size_t(f)]) << "frame " << f << " is taken from the older masks, not made again";
+        EXPECT_TRUE(identical(resumed[std::size_t(f)].view(), before[std::size_t(f)].view())) << "frame " << f;
+    }
+    for (int f = 6; f < p.frames; ++f) EXPECT_NE(inodeAt(f), first[std::size_t(f)]) << "frame " << f;
+    EXPECT_FALSE(identical(resumed[6].view(), before[6].view()));
+    EXPECT_NE(maskBounds(resumed[9].view()), PixelRect{}) << "the rest of the disc is carried on";
+
+    // Propagating every frame again (--force) gives the resumed masks bit for bit.
+    ASSERT_TRUE(segment.run({project, "--force", "--quiet"}, progress).ok());
+    const std::vector<Image> full = storedMasks(project, p.frames);
+    for (int f = 0; f < p.frames; ++f) {
+        EXPECT_TRUE(identical(full[std::size_t(f)].view(), resumed[std::size_t(f)].view())) << "frame " << f;
+        EXPECT_NE(inodeAt(f), first[std::size_t(f)]) << "frame " << f << " was made again";
+    }
+
+    // A damaged state is never used: a second correction, on frame 7, propagates from the start
+    // since the state after frame 6 is damaged.
+    const std::string state = entry + "/state-000006.zst";
+    ASSERT_TRUE(test::fs::exists(state));
+    {
+        std::FILE* f = std::fopen(state.c_str(), "r+b");
+        ASSERT_NE(f, nullptr);
+        std::fseek(f, 20, SEEK_SET);
+        std::fputc(0x5a, f);
+        std::fputc(0xa5, f);
+        std::fclose(f);
+    }
+    std::vector<ino_t> forced;
+    for (int f = 0; f < p.frames; ++f) forced.push_back(inodeAt(f));
+    fields["objects"][0]["corrections"].push_back(
+        {{"frame", 7}, {"stroke", {{"points", {{0, 68}, {239, 68}}}, {"width", 120}, {"erase", true}}}});
+    ASSERT_TRUE(saveDocument(project, "retime", fields).ok());
+    ASSERT_TRUE(segment.run({project, "--quiet"}, progress).ok());
+    const std::vector<Image> again = storedMasks(project, p.frames);
+    for (int f = 0; f < 7; ++f) {
+        EXPECT_NE(inodeAt(f), forced[std::size_t(f)]) << "frame " << f << " was made again";
+        EXPECT_TRUE(identical(again[std::size_t(f)].view(), full[std::size_t(f)].view())) << "frame " << f;
+    }
+    for (int f = 7; f < p.frames; ++f) EXPECT_EQ(maskBounds(again[std::size_t(f)].view()), PixelRect{}) << "frame " << f;
 }
 
 }  // namespace

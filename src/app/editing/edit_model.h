@@ -101,6 +101,9 @@ struct DocumentEdit {
     std::vector<std::pair<std::string, nlohmann::json>> values;
     QString text;
     std::optional<ItemRef> select;
+    /// An item action whose job runs once the edit is applied (a retime correction fed back
+    /// re-tracks its object from the corrected frame on): ItemAction::id and its item.
+    std::optional<std::pair<QString, ItemRef>> thenRun;
 };
 
 /// A keyframed property of an item: its keys are the objects of `keysKey`, each with a time under
@@ -163,6 +166,7 @@ struct ToolBinding {
     QString hint;                      // "Drag to draw a scribble"
     /// The page previews the item while it is drawn, at every mouse move (a light stroke growing
     /// under the brush), not only when the gesture ends; the document still changes only then.
+    /// With `edit`, the preview shows the edit the gesture would make (a drag in time).
     bool live = false;
     /// Options the tool bar offers while this tool is active, handed to create() in
     /// Gesture::options: [{"key", "label", "kind": "number" | "bool" | "color", "default",
@@ -183,6 +187,10 @@ struct ToolBinding {
     std::function<Expected<DocumentEdit>(const Gesture& g, const LoadedDocument& doc)> edit;
     /// A lasso binding with an `edit` that also takes a click: `edit` gets one point.
     bool clicks = false;
+    /// Held at the press with the select tool (V), these modifiers make the drag this binding's
+    /// gesture for once (retime: Alt+drag an object along its motion retimes it); the select tool
+    /// is back when the drag ends.
+    Qt::KeyboardModifiers dragModifiers = Qt::NoModifier;
     /// Drawn over the gesture in progress, in widget coordinates through imageToWidget (a patch's
     /// region following the cursor while its source is dragged).
     std::function<void(QPainter& painter, const QTransform& imageToWidget, const LoadedDocument& doc, const Gesture& g)> drawGesture;

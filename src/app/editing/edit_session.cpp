@@ -193,6 +193,7 @@ void EditSession::apply(const DocumentEdit& edit) {
     }
     if (changed.size() > 1) m_project->undoStack()->endMacro();
     if (edit.select) setSelection({*edit.select});
+    if (edit.thenRun) emit jobRequested(edit.thenRun->first, edit.thenRun->second);
 }
 
 void EditSession::replaceItem(const ItemRef& r, const json& after, int gesture) { replaceItems({r}, {after}, gesture); }

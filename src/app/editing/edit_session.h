@@ -91,6 +91,8 @@ public:
 
 signals:
     void selectionChanged();
+    /// An applied edit asks for an item action's job (DocumentEdit::thenRun).
+    void jobRequested(const QString& actionId, const tl::app::editing::ItemRef& item);
     /// Hidden, locked or the frame changed: redraw.
     void viewStateChanged();
     void frameChanged(double frame);

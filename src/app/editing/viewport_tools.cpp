@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "app/editing/edit_session.h"
 #include "app/project.h"
@@ -211,8 +212,11 @@ void ViewportTools::cancelGesture() {
     m_moveDelta = {};
     m_pointIndex = -1;
     m_polygonByClicks = false;
+    const ToolBinding* b = activeBinding();
+    const bool liveEdit = b && b->live && b->edit;
+    returnBorrowedTool();
     changed();
-    if (wasLive) emit liveItemChanged();
+    if (wasLive || liveEdit) emit liveItemChanged();
 }
 
 void ViewportTools::stepChoice(const ToolBinding& b, const std::string& key) {
@@ -282,6 +286,17 @@ void ViewportTools::press(QMouseEvent* e) {
     m_pressWidget = e->position();
     m_pressImage = m_lastImage = toImage(e->position());
     m_dragged = false;
+    if (const EditorSpec* spec = m_session->spec(); spec && m_tool == ToolId::Select && m_mode == Mode::Idle) {
+        // A binding's modifiers held: this one drag is that binding's gesture.
+        for (std::size_t i = 0; i < spec->tools.size(); ++i) {
+            const Qt::KeyboardModifiers mods = spec->tools[i].dragModifiers;
+            if (mods == Qt::NoModifier || (e->modifiers() & mods) != mods) continue;
+            m_borrowedFrom = std::make_pair(m_tool, m_binding);
+            m_tool = spec->tools[i].tool;
+            m_binding = int(i);
+            break;
+        }
+    }
     switch (m_tool) {
     case ToolId::Rectangle:
     case ToolId::Line:
@@ -391,13 +406,14 @@ void ViewportTools::move(QMouseEvent* e) {
     case Mode::Drawing:
         if (m_tool == ToolId::Rectangle || m_tool == ToolId::Line) {
             m_points[1] = ip;
+            if (const ToolBinding* b = activeBinding(); b && b->live) emit liveItemChanged();
         } else {
             // A new point once the cursor has moved a screen pixel: as fine as the user can see.
             const QPointF last = m_viewport->imageToWidget(Viewport::A).map(m_points.back());
             if (QLineF(last, e->position()).length() >= 1.0) {
                 m_points.push_back(ip);
                 m_times.push_back(m_gestureClock.isValid() ? m_gestureClock.nsecsElapsed() * 1e-9 : 0.0);
-                if (liveItem()) emit liveItemChanged();
+                if (const ToolBinding* b = activeBinding(); b && b->live) emit liveItemChanged();
             }
         }
         break;
@@ -461,6 +477,7 @@ void ViewportTools::release(QMouseEvent* e) {
                 auto edit = b->edit(g, m_session->project()->loaded());
                 if (!edit) emit hintChanged(QString::fromStdString(edit.error().message) + " · Esc cancels");
                 else m_session->apply(*edit);
+                returnBorrowedTool();
                 changed();
                 return;
             }
@@ -554,6 +571,21 @@ std::optional<ViewportTools::LiveItem> ViewportTools::liveItem() const {
     return LiveItem{k->id, itemOf(*b, *k, gesture())};
 }
 
+std::optional<DocumentEdit> ViewportTools::liveEdit() const {
+    if (m_mode != Mode::Drawing || m_points.size() < 2) return std::nullopt;
+    const ToolBinding* b = activeBinding();
+    if (!b || !b->live || !b->edit) return std::nullopt;
+    auto edit = b->edit(gesture(), m_session->project()->loaded());
+    if (!edit) return std::nullopt;
+    return *edit;
+}
+
+void ViewportTools::returnBorrowedTool() {
+    if (!m_borrowedFrom) return;
+    std::tie(m_tool, m_binding) = *m_borrowedFrom;
+    m_borrowedFrom.reset();
+}
+
 void ViewportTools::finishCreating() {
     const ToolBinding* b = activeBinding();
     const ItemKind* k = b && !b->edit ? m_session->kind(b->kind) : nullptr;
@@ -581,6 +613,7 @@ void ViewportTools::finishCreating() {
             m_session->addItem(k->id, item, parent);
         }
     }
+    returnBorrowedTool();
     changed();
 }
 

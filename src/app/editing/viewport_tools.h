@@ -82,6 +82,9 @@ public:
         nlohmann::json item;
     };
     std::optional<LiveItem> liveItem() const;
+    /// The edit the gesture in progress would make, for a live binding with an `edit`
+    /// (ToolBinding::live); nullopt otherwise or while the edit is refused.
+    std::optional<DocumentEdit> liveEdit() const;
 
     /// A key for the tools (tool keys, Esc, Enter, Backspace, Delete, arrows, [ ], Ctrl+A/D);
     /// true when it was used.
@@ -169,6 +172,10 @@ private:
     int m_overlayId = 0;
     ToolId m_tool = ToolId::Select;
     int m_binding = -1;  // the active binding (EditorSpec::tools), −1 for select and hand
+    // A binding taken for one drag by its modifiers (ToolBinding::dragModifiers): the tool and
+    // binding to return to when the gesture ends.
+    std::optional<std::pair<ToolId, int>> m_borrowedFrom;
+    void returnBorrowedTool();
     double m_brushWidth = 12.0;
     Mode m_mode = Mode::Idle;
     // The gesture in progress.

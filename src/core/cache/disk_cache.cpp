@@ -51,6 +51,17 @@ bool sameFolder(const fs::path& a, const fs::path& b) {
     return fs::absolute(a, ec).lexically_normal() == fs::absolute(b, ec).lexically_normal();
 }
 
+/// `from` as `to`: a hard link where the file system allows, else a copy.
+std::error_code linkOrCopy(const fs::path& from, const fs::path& to) {
+    std::error_code ec;
+    fs::create_hard_link(from, to, ec);
+    if (ec) {
+        ec.clear();
+        fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
+    }
+    return ec;
+}
+
 /// The manifest's kind and key when `entry` is a complete entry named after its kind.
 std::optional<std::pair<std::string, std::string>> entryIdentity(const fs::path& entry) {
     std::error_code ec;
@@ -152,6 +163,14 @@ std::optional<fs::path> findCacheEntry(const fs::path& cacheFolder, const std::s
     return entry;
 }
 
+std::optional<fs::path> findCacheEntryOfKind(const fs::path& cacheFolder, const std::string& kind) {
+    if (!isSafeCacheKind(kind)) return std::nullopt;
+    const fs::path entry = cacheFolder / kind;
+    const auto id = entryIdentity(entry);
+    if (!id || id->first != kind) return std::nullopt;
+    return entry;
+}
+
 Expected<CacheEntryWriter> CacheEntryWriter::begin(const fs::path& cacheFolder, const std::string& kind,
                                                    const CacheKey& key) {
     if (!isSafeCacheKind(kind))
@@ -180,6 +199,15 @@ CacheEntryWriter::~CacheEntryWriter() {
     if (m_tmp.empty()) return;
     std::error_code ec;
     fs::remove_all(m_tmp, ec);
+}
+
+Status CacheEntryWriter::take(const fs::path& file, const std::string& name) {
+    if (m_tmp.empty()) return Error::internal("cache entry already committed");
+    if (name.empty() || name.find('/') != std::string::npos || name == "." || name == ".." || name == kManifest)
+        return Error::internal("\"" + name + "\" cannot name a file of a cache entry.");
+    if (std::error_code ec = linkOrCopy(file, m_tmp / name))
+        return Error::badInput(quoted((m_tmp / name).string()) + ": cannot store the cache entry (" + ec.message() + ").");
+    return {};
 }
 
 Expected<fs::path> CacheEntryWriter::commit(nlohmann::json info) {
@@ -238,11 +266,7 @@ Expected<fs::path> adoptCacheEntry(const fs::path& entry, const fs::path& cacheF
         if (it->is_directory(fileEc)) {
             fs::create_directories(target, fileEc);
         } else if (rel != kManifest) {
-            fs::create_hard_link(it->path(), target, fileEc);
-            if (fileEc) {
-                fileEc.clear();
-                fs::copy_file(it->path(), target, fs::copy_options::overwrite_existing, fileEc);
-            }
+            fileEc = linkOrCopy(it->path(), target);
         }
         if (fileEc)
             return Error::badInput(quoted(target.string()) + ": cannot store the cache entry (" + fileEc.message() + ").");

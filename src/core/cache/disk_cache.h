@@ -63,6 +63,11 @@ std::filesystem::path documentCacheFolder(const LoadedDocument& doc);
 std::optional<std::filesystem::path> findCacheEntry(const std::filesystem::path& cacheFolder,
                                                     const std::string& kind, const CacheKey& key);
 
+/// The complete entry `kind` in `cacheFolder` whatever its key, or nullopt: the data an edit
+/// made stale, which a writer may take the still valid part of (retime masks before a correction).
+std::optional<std::filesystem::path> findCacheEntryOfKind(const std::filesystem::path& cacheFolder,
+                                                          const std::string& kind);
+
 /// Writes one entry: fill dir() with files, then commit(); destroyed uncommitted, it removes its
 /// temporary folder (cancel, error). commit() replaces any older entry of the same kind.
 class CacheEntryWriter {
@@ -74,6 +79,9 @@ public:
     ~CacheEntryWriter();
 
     const std::filesystem::path& dir() const { return m_tmp; }
+    /// Put a file of another complete entry into this one as `name`: a hard link where the file
+    /// system allows (entries are never edited in place), else a copy.
+    Status take(const std::filesystem::path& file, const std::string& name);
     /// Write the manifest (`info` plus the key), rename into place; returns the final folder.
     Expected<std::filesystem::path> commit(nlohmann::json info = nlohmann::json::object());
 

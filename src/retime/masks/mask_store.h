@@ -8,10 +8,14 @@
 //
 // Corrections: strokes and lassos of a frame are applied to that frame's mask right after it is
 // propagated; those with feed_back (the default) also replace the propagator's state, so the
-// following frames start from the corrected mask (re-propagation from that frame on).
+// following frames start from the corrected mask (re-propagation from that frame on). The entry
+// keeps the propagator's state after every frame ("state-NNNNNN.zst") and, in its manifest, the
+// corrections it was made with: a new correction on frame k re-propagates from k alone.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/cache/disk_cache.h"
@@ -39,7 +43,9 @@ private:
     std::string m_path;
 };
 
-std::string maskKind(const RetimeObject& o);
+/// The cache kind of an object's masks (its id, encoded to one file name).
+std::string maskKind(std::string_view objectId);
+inline std::string maskKind(const RetimeObject& o) { return maskKind(o.id); }
 CacheKey maskKey(const RetimeClip& clip, const RetimeDocument& d, const RetimeObject& o);
 
 /// The last input frame of an object's masks.
@@ -76,13 +82,29 @@ private:
     FramePtr m_empty;
 };
 
-/// Propagate the masks of every object that has no complete cache entry (or all, with force),
-/// writing them into the project's cache. Returns the number of objects propagated.
+/// Propagate the masks of every object that has no complete cache entry (or all, every frame
+/// again, with force), writing them into the project's cache. Returns the number of objects
+/// propagated.
 Expected<int> segmentObjects(const LoadedDocument& doc, const RetimeDocument& d, RetimeClip& clip, bool force,
                              Progress& progress);
 
-/// Propagate one object's masks into `cacheFolder` (what segmentObjects does per object).
+/// Called when the stored mask of input frame `frame` is written, as `maskFile` of the entry being
+/// written (a page shows it before the entry is complete; the file's folder is renamed when the
+/// entry is done, so a late read fails and the page takes the complete entry).
+using FrameReady = std::function<void(const std::filesystem::path& maskFile, int frame)>;
+
+/// What propagateObject may take from the object's older entry.
+enum class Reuse {
+    EarlierFrames,  // the frames before the first one whose corrections changed
+    Nothing,        // propagate every frame again (`retime segment --force`)
+};
+
+/// Propagate one object's masks into `cacheFolder` (what segmentObjects does per object). With
+/// Reuse::EarlierFrames, when the object's older entry differs only by corrections from frame k
+/// on, frames before k are taken from it and the propagation resumes from its state after k − 1:
+/// the same masks as propagating from the start, in the time of the frames from k on.
 Status propagateObject(RetimeClip& clip, const RetimeDocument& d, const RetimeObject& o,
-                       const std::filesystem::path& cacheFolder, Progress& progress);
+                       const std::filesystem::path& cacheFolder, Progress& progress,
+                       Reuse reuse = Reuse::EarlierFrames, const FrameReady& ready = {});
 
 }  // namespace tl::retime

@@ -2,12 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <optional>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/imgproc/detail/gcgraph.hpp>
 #include <opencv2/tracking.hpp>
 #include <opencv2/ximgproc.hpp>
+#include <zstd.h>
 
 #include "core/color/transfer.h"
 
@@ -42,6 +45,69 @@ void keepComponentsTouching(cv::Mat& bin, const cv::Mat& seed) {
     }
 }
 
+/// The propagator's state as bytes: little-endian fields, one zstd frame with its checksum.
+constexpr std::uint32_t kStateMagic = 0x31535054;  // "TPS1"
+
+class StateWriter {
+public:
+    StateWriter& u32(std::uint32_t v) { return bytes(&v, sizeof v); }
+    StateWriter& bytes(const void* p, std::size_t n) {
+        const auto* b = static_cast<const std::uint8_t*>(p);
+        m_raw.insert(m_raw.end(), b, b + n);
+        return *this;
+    }
+    StateWriter& floats(const std::vector<float>& v) {
+        u32(std::uint32_t(v.size()));
+        return bytes(v.data(), v.size() * sizeof(float));
+    }
+    std::vector<std::uint8_t> compressed() const {
+        std::vector<std::uint8_t> out(ZSTD_compressBound(m_raw.size()));
+        ZSTD_CCtx* c = ZSTD_createCCtx();
+        ZSTD_CCtx_setParameter(c, ZSTD_c_compressionLevel, 1);
+        ZSTD_CCtx_setParameter(c, ZSTD_c_checksumFlag, 1);
+        const std::size_t n = ZSTD_compress2(c, out.data(), out.size(), m_raw.data(), m_raw.size());
+        ZSTD_freeCCtx(c);
+        if (ZSTD_isError(n)) return {};
+        out.resize(n);
+        return out;
+    }
+
+private:
+    std::vector<std::uint8_t> m_raw;
+};
+
+class StateReader {
+public:
+    /// The bytes of one zstd frame whose checksum holds, at most 1 GiB.
+    static std::optional<std::vector<std::uint8_t>> decompress(const std::vector<std::uint8_t>& z) {
+        const unsigned long long size = ZSTD_getFrameContentSize(z.data(), z.size());
+        if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN || size > (1ull << 30)) return std::nullopt;
+        std::vector<std::uint8_t> raw(size);
+        const std::size_t n = ZSTD_decompress(raw.data(), raw.size(), z.data(), z.size());
+        if (ZSTD_isError(n) || n != size) return std::nullopt;
+        return raw;
+    }
+    explicit StateReader(const std::vector<std::uint8_t>& raw) : m_raw(raw) {}
+    bool u32(std::uint32_t& v) { return bytes(&v, sizeof v); }
+    bool bytes(void* p, std::size_t n) {
+        if (n > m_raw.size() - m_at) return false;
+        std::memcpy(p, m_raw.data() + m_at, n);
+        m_at += n;
+        return true;
+    }
+    bool floats(std::vector<float>& v) {
+        std::uint32_t n = 0;
+        if (!u32(n) || n > (m_raw.size() - m_at) / sizeof(float)) return false;
+        v.resize(n);
+        return bytes(v.data(), n * sizeof(float));
+    }
+    bool atEnd() const { return m_at == m_raw.size(); }
+
+private:
+    const std::vector<std::uint8_t>& m_raw;
+    std::size_t m_at = 0;
+};
+
 class FlowPropagator final : public MaskPropagator {
 public:
     explicit FlowPropagator(const PropagationParams& p) : m_p(p) {}
@@ -66,6 +132,50 @@ public:
     }
 
     int reanchorCount() const override { return m_reanchors; }
+
+    std::vector<std::uint8_t> saveState() const override {
+        if (m_p.tracker || m_mask.empty()) return {};
+        // The previous frame's grey and colour come back from the frame itself; what the frames
+        // taught (the tight mask, the colour models) is kept.
+        StateWriter w;
+        w.u32(kStateMagic).u32(std::uint32_t(m_width)).u32(std::uint32_t(m_height));
+        w.bytes(m_mask.data, m_mask.total());
+        w.floats(m_fgHist).floats(m_bgHist);
+        w.u32(std::uint32_t(m_fgStrip.size()));
+        for (std::size_t i = 0; i < m_fgStrip.size(); ++i) w.floats(m_fgStrip[i]).floats(m_bgStrip[i]);
+        return w.compressed();
+    }
+
+    Status restoreState(ConstImageView frame, const std::vector<std::uint8_t>& state) override {
+        if (m_p.tracker) return Error::badInput("retime: a propagation with the tracker cannot be resumed.");
+        const auto bad = [] { return Error::badInput("retime: the saved propagation state is damaged."); };
+        auto raw = StateReader::decompress(state);
+        if (!raw) return bad();
+        StateReader r(*raw);
+        std::uint32_t magic = 0, w = 0, h = 0, strips = 0;
+        if (!r.u32(magic) || magic != kStateMagic || !r.u32(w) || !r.u32(h)) return bad();
+        if (int(w) != frame.width() || int(h) != frame.height()) return bad();
+        cv::Mat mask(int(h), int(w), CV_8U);
+        std::vector<float> fg, bg;
+        if (!r.bytes(mask.data, mask.total()) || !r.floats(fg) || !r.floats(bg) || !r.u32(strips) || strips > 64)
+            return bad();
+        std::vector<std::vector<float>> fgStrip(strips), bgStrip(strips);
+        for (std::uint32_t i = 0; i < strips; ++i)
+            if (!r.floats(fgStrip[i]) || !r.floats(bgStrip[i])) return bad();
+        if (!r.atEnd()) return bad();
+        auto grey = vision::flowGrey(frame);
+        if (!grey) return grey.error();
+        m_grey = toMat(grey->view()).clone();
+        m_colour = srgbBgr8(frame);
+        m_mask = mask;
+        m_width = int(w);
+        m_height = int(h);
+        m_fgHist = std::move(fg);
+        m_bgHist = std::move(bg);
+        m_fgStrip = std::move(fgStrip);
+        m_bgStrip = std::move(bgStrip);
+        return {};
+    }
 
     Expected<Image> next(ConstImageView frame, Progress& progress) override {
         if (frame.width() != m_width || frame.height() != m_height)

@@ -38,6 +38,7 @@
 //
 // Masks are 1-channel U8, 255 on the object. Frames are linear light (float or half, 3 or 4
 // channels), converted to sRGB codes for colour models and to flowGrey() for the flow.
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -120,12 +121,22 @@ void visitFields(V& v, Self& p) {
 /// Propagates one object's mask from frame to frame. start() takes the first frame and its mask;
 /// each next() takes the following frame and returns its mask; correct() replaces the current
 /// mask (a corrected mask is fed back to the following frames).
+///
+/// saveState() after a frame and restoreState() with that frame resume the propagation there
+/// exactly: the next frames come out bit for bit as if it had never stopped (a correction on
+/// frame k re-propagates from k without redoing the frames before).
 class MaskPropagator {
 public:
     virtual ~MaskPropagator() = default;
     virtual Status start(ConstImageView frame, ConstImageView mask) = 0;
     virtual Expected<Image> next(ConstImageView frame, Progress& progress) = 0;
     virtual void correct(ConstImageView mask) = 0;
+    /// The state after the last frame, compressed with a checksum; empty when it cannot be kept
+    /// (the re-anchoring tracker's state is OpenCV's own).
+    virtual std::vector<std::uint8_t> saveState() const { return {}; }
+    /// Resume after `frame`, the frame saveState() was called after. An error (a damaged or
+    /// foreign state) leaves the propagator as it was.
+    virtual Status restoreState(ConstImageView frame, const std::vector<std::uint8_t>& state) = 0;
     /// How many frames were re-anchored by the tracker so far (for tests and logs).
     virtual int reanchorCount() const { return 0; }
 };

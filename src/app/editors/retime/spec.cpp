@@ -25,6 +25,7 @@
 #include "app/editors/retime/mismatch_volume.h"
 #include "app/editors/retime/time_map_editor.h"
 #include "core/cache/disk_cache.h"
+#include "core/io/image_io.h"
 #include "retime/composite.h"
 #include "retime/document.h"
 #include "retime/drag.h"
@@ -63,6 +64,9 @@ void notifyPages() {
 struct Tracking {
     std::mutex mutex;
     std::map<std::string, std::pair<int, int>> done;  // "project\nid" → (first frame, frames done)
+    // "project\nid" → input frame → its mask file in the entry being written, shown before the
+    // entry is complete (a re-track after a correction: the corrected frame at once).
+    std::map<std::string, std::map<int, std::filesystem::path>> fresh;
 };
 Tracking& tracking() {
     static Tracking t;
@@ -384,6 +388,9 @@ void registerRetimeEditor() {
                 e.values.push_back({base + "/corrections", list});
                 e.text = erase ? "Correction: remove" : "Correction: add";
                 e.select = ItemRef{"correction", int(list.size()) - 1, o};
+                // Fed back: a tracked object is tracked again from this frame on.
+                if (findCacheEntryOfKind(documentCacheFolder(doc), retime::maskKind(obj.value("id", ""))))
+                    e.thenRun = std::make_pair(QString("track"), ItemRef{"object", o, -1});
             }
             return e;
         };
@@ -561,6 +568,9 @@ void registerRetimeEditor() {
     retimeDrag.name = "retime-drag";
     retimeDrag.title = "Drag in time";
     retimeDrag.key = 'D';
+    // Alt+drag with the select tool does the same; B follows the mouse (the edit as it would be).
+    retimeDrag.dragModifiers = Qt::AltModifier;
+    retimeDrag.live = true;
     retimeDrag.edit = [](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
         Engine& e = engineFor(doc);
         if (!e.d || !e.masks) return Error::badInput("Track the objects first (Ctrl+T)");
@@ -604,10 +614,18 @@ void registerRetimeEditor() {
         const int first = o.startFrame, last = retime::objectLastFrame(o, (*clip)->info().frameCount);
         const std::string key = doc.path + "\n" + o.id;
         TrackingProgress p(progress, key, first, last - first + 1);
-        Status s = retime::propagateObject(**clip, *d, o, documentCacheFolder(doc), p);
+        const auto ready = [&key](const std::filesystem::path& file, int f) {
+            {
+                std::lock_guard lock(tracking().mutex);
+                tracking().fresh[key][f] = file;
+            }
+            notifyPages();
+        };
+        Status s = retime::propagateObject(**clip, *d, o, documentCacheFolder(doc), p, retime::Reuse::EarlierFrames, ready);
         {
             std::lock_guard lock(tracking().mutex);
             tracking().done.erase(key);
+            tracking().fresh.erase(key);
         }
         ++g_generation;
         notifyPages();
@@ -662,15 +680,9 @@ void registerRetimeEditor() {
     masks.defaultOpacity = 0.45;
     masks.drawAt = [](QPainter& p, const QTransform& t, const LoadedDocument& doc, double time) {
         Engine& e = engineFor(doc);
-        if (!e.someMasks) return;
+        if (!e.d) return;
         const int f = int(std::lround(time));
-        p.save();
-        p.setTransform(t, true);
-        for (std::size_t k = 0; k < e.someObjects.size(); ++k) {
-            auto m = e.someMasks->mask(int(k), f);
-            if (!m) continue;
-            const Image& mask = **m;
-            const QColor c = objectColour(e.someObjects[k]);
+        const auto draw = [&p](const Image& mask, const QColor& c) {
             QImage img(mask.width(), mask.height(), QImage::Format_ARGB32_Premultiplied);
             img.fill(Qt::transparent);
             for (int y = 0; y < mask.height(); ++y) {
@@ -680,6 +692,29 @@ void registerRetimeEditor() {
                     if (row[x] > 127) out[x] = qRgba(c.red(), c.green(), c.blue(), 255);
             }
             p.drawImage(QPointF(0, 0), img);
+        };
+        p.save();
+        p.setTransform(t, true);
+        std::set<int> drawn;
+        if (e.someMasks)
+            for (std::size_t k = 0; k < e.someObjects.size(); ++k)
+                if (auto m = e.someMasks->mask(int(k), f)) {
+                    draw(**m, objectColour(e.someObjects[k]));
+                    drawn.insert(e.someObjects[k]);
+                }
+        // An object being tracked: the frames its job has written so far.
+        for (std::size_t i = 0; i < e.d->objects.size(); ++i) {
+            if (drawn.count(int(i))) continue;
+            std::filesystem::path file;
+            {
+                std::lock_guard lock(tracking().mutex);
+                auto it = tracking().fresh.find(doc.path + "\n" + e.d->objects[i].id);
+                if (it == tracking().fresh.end()) continue;
+                auto at = it->second.find(f);
+                if (at == it->second.end()) continue;
+                file = at->second;
+            }
+            if (auto m = readImage(file.string()); m && m->channels() == 1 && m->type() == PixelType::U8) draw(*m, objectColour(int(i)));
         }
         p.restore();
     };
