@@ -536,6 +536,25 @@ std::vector<Image> storedMasks(const std::string& project, int frames) {
     return out;
 }
 
+TEST(RetimePropagation, AMaskThatIsAThinLineAcrossAWideFrameIsPropagated) {
+    // A long thin correction stroke fed back leaves the object a line: its crop is 18:1, too thin
+    // for the flow unless it grows across.
+    SampleSceneParams p;
+    p.width = 1920;
+    p.height = 1080;
+    p.frames = 2;
+    const Image f0 = renderSampleScene(p, 0, 0, 0).colour, f1 = renderSampleScene(p, 1, 1, 1).colour;
+    Image line(p.width, p.height, 1, PixelType::U8);
+    for (int y = 9; y < 15; ++y)
+        for (int x = 20; x < 960; ++x) line.at<std::uint8_t>(x, y) = 255;
+    auto prop = makeFlowPropagator({});
+    ASSERT_TRUE(prop->start(f0.view(), line.view()).ok());
+    SilentProgress quiet;
+    auto next = prop->next(f1.view(), quiet);
+    ASSERT_TRUE(next.ok()) << next.error().message;
+    EXPECT_EQ(next->width(), p.width);
+}
+
 TEST(RetimeCorrections, ACorrectionResumesFromItsFrameAndGivesTheMasksOfAFullPropagation) {
     test::ScratchDir dir;
     SampleSceneParams p;

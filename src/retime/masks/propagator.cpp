@@ -45,6 +45,10 @@ void keepComponentsTouching(cv::Mat& bin, const cv::Mat& seed) {
     }
 }
 
+/// The shortest side of the reduced crop the flow runs on (px): DIS's coarsest level must hold
+/// its patches (vision/flow.h refuses less).
+constexpr double kMinCropSidePx = 48.0;
+
 /// The propagator's state as bytes: little-endian fields, one zstd frame with its checksum.
 constexpr std::uint32_t kStateMagic = 0x31535054;  // "TPS1"
 
@@ -216,6 +220,17 @@ public:
                         crop.height + 2 * m_p.marginPx) &
                cv::Rect(0, 0, m_width, m_height);
         const double s = std::min(1.0, double(m_p.workSidePx) / std::max(crop.width, crop.height));
+        // The flow needs a few patches across: a thin crop (a long thin stroke fed back, an
+        // object reduced to a line) grows across, inside the frame.
+        const int minSide = std::min(int(std::ceil(kMinCropSidePx / s)), std::min(m_width, m_height));
+        if (crop.width < minSide) {
+            crop.x = std::clamp(crop.x - (minSide - crop.width) / 2, 0, m_width - minSide);
+            crop.width = minSide;
+        }
+        if (crop.height < minSide) {
+            crop.y = std::clamp(crop.y - (minSide - crop.height) / 2, 0, m_height - minSide);
+            crop.height = minSide;
+        }
         const cv::Size ss(std::max(8, int(std::lround(crop.width * s))), std::max(8, int(std::lround(crop.height * s))));
         const double sx = double(ss.width) / crop.width, sy = double(ss.height) / crop.height;
 
