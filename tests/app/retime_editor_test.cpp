@@ -230,6 +230,25 @@ TEST(RetimeEditor, ARectangleAndTrackGiveTheMasksOfRetimeSegmentAndACorrectionCh
     for (int f = 0; f < 10; ++f) EXPECT_TRUE(sameMask(corrected[std::size_t(f)], page[std::size_t(f)])) << "frame " << f << " is before the correction";
     EXPECT_FALSE(sameMask(corrected[10], page[10])) << "frame 10 has the stroke";
     EXPECT_GT(corrected[10].at<std::uint8_t>(230, 20), 127);
+
+    // Q on frame 20: a lasso (a key at 20) around a patch of background, also tracked again by
+    // itself from its frame on.
+    std::vector<ino_t> correctedInodes;
+    for (int f = 0; f < 32; ++f) correctedInodes.push_back(inodeOf(maskFile(f)));
+    test::goToFrame(view, 20);
+    view->session()->setSelection({app::editing::ItemRef{"object", 0}});
+    QTest::keyClick(vp, Qt::Key_Q);
+    test::dragImage(vp, {{250, 140}, {290, 140}, {290, 170}, {250, 170}});
+    objects = view->project()->root()["objects"];
+    ASSERT_EQ(objects[0]["lassos"].size(), 1u) << objects[0].dump();
+    EXPECT_EQ(objects[0]["lassos"][0]["keys"][0]["frame"], 20);
+    test::settle(*studio.window, 120000);
+    ASSERT_TRUE(view->project()->save(QString::fromStdString(path)).ok());
+    const std::vector<Image> lassoed = cachedMasks(path, 0);
+    ASSERT_EQ(lassoed.size(), 32u) << "the lasso was tracked on";
+    for (int f = 0; f < 20; ++f) EXPECT_EQ(inodeOf(maskFile(f)), correctedInodes[std::size_t(f)]) << "frame " << f << " was made again";
+    EXPECT_GT(lassoed[20].at<std::uint8_t>(270, 155), 127) << "the lasso's inside joins the mask on its frame";
+    EXPECT_EQ(corrected[20].at<std::uint8_t>(270, 155), 0);
 }
 
 TEST(RetimeEditor, ATimeMapKeyDraggedUpSixFramesIsAShiftOfSixAndThePageFrameIsTheRender) {

@@ -274,6 +274,15 @@ private:
     int m_first, m_frames;
 };
 
+/// A correction of object `o` fed back: when the object was tracked, the edit runs Track after
+/// itself, which propagates again from the first frame the correction changes.
+void retrackIfTracked(DocumentEdit& e, const LoadedDocument& doc, int o) {
+    const json objects = doc.root.value("objects", json::array());
+    if (!objects.is_array() || o < 0 || o >= int(objects.size()) || !objects[std::size_t(o)].is_object()) return;
+    if (findCacheEntryOfKind(documentCacheFolder(doc), retime::maskKind(objects[std::size_t(o)].value("id", ""))))
+        e.thenRun = std::make_pair(QString("track"), ItemRef{"object", o, -1});
+}
+
 /// `keys` (objects with a time "t", in time order) with `key` put at its time, replacing a key
 /// there: a shift or a time-map key set at a frame.
 json withKeyAt(const json& keys, const json& key) {
@@ -362,7 +371,8 @@ void registerRetimeEditor() {
         return c.is_object() && c.value("stroke", json::object()).value("erase", false) ? QColor(255, 90, 90) : QColor(90, 220, 120);
     };
     spec.kinds.push_back(correction);
-    spec.kinds.push_back(keyedShapeKind("lasso", "Lassos", "/objects/*/lassos", Shape::Polygon, "keys", "frame", "points", ""));
+    const ItemKind lassoKind = keyedShapeKind("lasso", "Lassos", "/objects/*/lassos", Shape::Polygon, "keys", "frame", "points", "");
+    spec.kinds.push_back(lassoKind);
 
     // B / E: on the object's start frame a scribble of its selection; on any other frame a
     // correction of that frame's mask (fed back onwards by default).
@@ -388,9 +398,7 @@ void registerRetimeEditor() {
                 e.values.push_back({base + "/corrections", list});
                 e.text = erase ? "Correction: remove" : "Correction: add";
                 e.select = ItemRef{"correction", int(list.size()) - 1, o};
-                // Fed back: a tracked object is tracked again from this frame on.
-                if (findCacheEntryOfKind(documentCacheFolder(doc), retime::maskKind(obj.value("id", ""))))
-                    e.thenRun = std::make_pair(QString("track"), ItemRef{"object", o, -1});
+                retrackIfTracked(e, doc, o);
             }
             return e;
         };
@@ -420,6 +428,21 @@ void registerRetimeEditor() {
     ToolBinding remove{ToolId::Erase, "scribble", json::object(), "Drag over background near the object (on another frame: a correction)"};
     remove.edit = brush(true);
     ToolBinding lasso{ToolId::Lasso, "lasso", json::object(), "Drag around a correction of the selected object's mask"};
+    // Q: a keyed lasso of the selected object (fed back: a tracked object is tracked again).
+    lasso.edit = [lassoKind](const Gesture& g, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const json objects = doc.root.value("objects", json::array());
+        const int n = objects.is_array() ? int(objects.size()) : 0;
+        const int o = g.parent >= 0 && g.parent < n ? g.parent : n == 1 ? 0 : -1;
+        if (o < 0) return Error::badInput(n == 0 ? "Draw the object's rectangle (R) first" : "Select the object to correct first");
+        json list = objects[std::size_t(o)].value("lassos", json::array());
+        list.push_back(lassoKind.create(g, g.time));
+        DocumentEdit e;
+        e.values.push_back({"/objects/" + std::to_string(o) + "/lassos", list});
+        e.text = "Lasso";
+        e.select = ItemRef{"lasso", int(list.size()) - 1, o};
+        retrackIfTracked(e, doc, o);
+        return e;
+    };
     // M: a spatial shift of the selected object, keyed at this frame.
     ToolBinding move{ToolId::Line, "object", json::object(), "Drag the selected object to a new place (its shift, keyed at this frame)"};
     move.name = "shift";
