@@ -7,6 +7,7 @@
 
 #include "core/parallel.h"
 #include "motionblur/gpu_convolve.h"
+#include "vision/patch_inpaint.h"
 
 namespace tl::motionblur {
 
@@ -62,8 +63,15 @@ inline int pingPong(int i, int m) {
 
 /// mirrorInpaint with the objects' bounds already found (the compositor finds them once).
 int mirrorInpaintIn(const CompositeInput& in, int k, ImageView premult, PixelRect box);
+int patchFillIn(const CompositeInput& in, int k, ImageView premult, PixelRect box, Progress& progress);
 
 }  // namespace
+
+int patchFill(const CompositeInput& in, int k, ImageView premult, Progress& progress) {
+    return patchFillIn(in, k, premult,
+                       objectBounds(*in.depth, in.photo.width(), in.photo.height(), static_cast<int>(in.objects.size()))[k],
+                       progress);
+}
 
 int mirrorInpaint(const CompositeInput& in, int k, ImageView premult) {
     return mirrorInpaintIn(in, k, premult, objectBounds(*in.depth, in.photo.width(), in.photo.height(),
@@ -156,6 +164,60 @@ int mirrorInpaintIn(const CompositeInput& in, int k, ImageView premult, PixelRec
     return filled.load();
 }
 
+int patchFillIn(const CompositeInput& in, int k, ImageView premult, PixelRect box, Progress& progress) {
+    const int W = in.photo.width(), H = in.photo.height();
+    const std::vector<std::uint16_t>& depth = *in.depth;
+    const int n = static_cast<int>(in.objects.size());
+    bool nearMoving = false;
+    float nearReach = 0;
+    for (int j = k + 1; j < n; ++j) {
+        nearMoving |= in.objects[j].moving();
+        nearReach = std::max(nearReach, in.objects[j].reach());
+    }
+    if (k == n - 1 || box.empty() || (!in.objects[k].moving() && !nearMoving)) return 0;
+    const int R = static_cast<int>(std::ceil(in.objects[k].reach() + nearReach)) + 2;
+    // The hole: nearer objects' pixels within R of O_k. The sources: O_k's pixels in a margin
+    // around it as wide again, so the texture comes from near where it is missing.
+    const PixelRect region = grow(box, R, W, H), crop = grow(box, 3 * R + 16, W, H);
+    const int cw = crop.width(), chh = crop.height();
+    cv::Mat notK(chh, cw, CV_8U);
+    for (int y = 0; y < chh; ++y) {
+        const std::uint16_t* d = depth.data() + static_cast<std::size_t>(y + crop.y0) * W + crop.x0;
+        for (int x = 0; x < cw; ++x) notK.at<std::uint8_t>(y, x) = d[x] == k ? 0 : 255;
+    }
+    cv::Mat dist;
+    cv::distanceTransform(notK, dist, cv::DIST_L2, 3);
+    Image image(cw, chh, 3, PixelType::Float), hole(cw, chh, 1, PixelType::U8), source(cw, chh, 1, PixelType::U8);
+    int holes = 0;
+    for (int y = 0; y < chh; ++y)
+        for (int x = 0; x < cw; ++x) {
+            const int gx = x + crop.x0, gy = y + crop.y0;
+            const int owner = depth[static_cast<std::size_t>(gy) * W + gx];
+            const float* s = in.photo.row<float>(gy) + 3 * gx;
+            for (int c = 0; c < 3; ++c) image.at<float>(x, y, c) = s[c];
+            const bool fill = owner > k && dist.at<float>(y, x) <= float(R) && gx >= region.x0 && gx < region.x1 &&
+                              gy >= region.y0 && gy < region.y1;
+            hole.at<std::uint8_t>(x, y) = fill ? 255 : 0;
+            source.at<std::uint8_t>(x, y) = owner == k ? 255 : 0;
+            holes += fill;
+        }
+    if (holes == 0) return 0;
+    SilentProgress inner;
+    if (!vision::patchInpaint(image.view(), hole.view(), source.view(), {}, inner))
+        return mirrorInpaintIn(in, k, premult, box);  // no patch of O_k to copy from
+    if (progress.cancelled()) return 0;
+    for (int y = 0; y < chh; ++y) {
+        float* out = premult.row<float>(y + crop.y0);
+        for (int x = 0; x < cw; ++x) {
+            if (!hole.at<std::uint8_t>(x, y)) continue;
+            float* o = out + 4 * (x + crop.x0);
+            for (int c = 0; c < 3; ++c) o[c] = image.at<float>(x, y, c);
+            o[3] = 1.0f;
+        }
+    }
+    return holes;
+}
+
 }  // namespace
 
 Expected<Image> compositeLayers(const CompositeInput& in, Progress& progress) {
@@ -198,7 +260,11 @@ Expected<Image> compositeLayers(const CompositeInput& in, Progress& progress) {
             }
         });
         // 2. Disocclusions.
-        if (in.inpaint) mirrorInpaintIn(in, k, P.view(), box);
+        if (in.inpaint) {
+            if (in.fill == RevealedFill::Patch) patchFillIn(in, k, P.view(), box, progress);
+            else mirrorInpaintIn(in, k, P.view(), box);
+            if (progress.cancelled()) return Error::cancelled();
+        }
         if (!progress.step("composite", k + 0.5, n)) return Error::cancelled();
 
         // 3. Blur and compose.

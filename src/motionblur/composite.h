@@ -5,7 +5,9 @@
 // Objects O_0 (the background) … O_n are ordered back to front; `depth` gives each pixel's
 // object. For each object in turn, with B_0 = 0:
 //   1. I_k, M_k: the photo's pixels of O_k and its 0/1 mask (premultiplied RGB plus alpha);
-//   2. disocclusions: O_k is extended beneath the nearer objects O_j (j > k) by the mirror
+//   2. disocclusions: O_k is extended beneath the nearer objects O_j (j > k), within the reach
+//      of the blurs, by an exemplar fill (RevealedFill::Patch, the default: vision/patch_inpaint.h
+//      from O_k's own pixels around, never the nearer objects') or by the mirror
 //      ("ping-pong") inpainting of the text: from a pixel p of a nearer object, walk one pixel
 //      at a time along the motion direction d of O_k (of O_j's when O_k is static) towards O_k;
 //      after a steps inside the nearer objects, the run of O_k pixels that follows is mirrored
@@ -32,6 +34,7 @@
 #include "core/image/image.h"
 #include "core/progress.h"
 #include "gpu/context.h"
+#include "motionblur/document.h"
 #include "motionblur/fields.h"
 #include "motionblur/kernels.h"
 
@@ -59,6 +62,7 @@ struct CompositeInput {
     const std::vector<std::uint16_t>* depth = nullptr;  // per pixel, the object's index
     std::vector<LayerObject> objects;     // back to front; [0] is the background
     bool inpaint = true;                  // false: the text's "assume disoccluded pixels are black" ablation
+    RevealedFill fill = RevealedFill::Patch;
     /// When set, kernel blurs run on the GPU twin (gpu_convolve.h) over the whole image; the
     /// field walk, inpainting and compositing stay on the CPU.
     gpu::Context* gpu = nullptr;
@@ -71,5 +75,10 @@ Expected<Image> compositeLayers(const CompositeInput& in, Progress& progress);
 /// holding M_k I_k and M_k) gets the mirrored values and alpha 1 at the pixels it fills.
 /// Returns the number of pixels filled.
 int mirrorInpaint(const CompositeInput& in, int k, ImageView premult);
+
+/// The same step by exemplar inpainting: every pixel of a nearer object within the blurs' reach
+/// of O_k is filled from patches of O_k's pixels around it. Falls back to mirrorInpaint when O_k
+/// has no whole patch near the hole. Returns the number of pixels filled.
+int patchFill(const CompositeInput& in, int k, ImageView premult, Progress& progress);
 
 }  // namespace tl::motionblur

@@ -180,6 +180,12 @@ inline bool operator==(const solvers::DiffusionParams& a, const solvers::Diffusi
            a.converged == b.converged && a.tolerance == b.tolerance && a.maxCycles == b.maxCycles;
 }
 
+/// How the background an object reveals is filled (composite.h, step 2).
+enum class RevealedFill {
+    Patch,   // exemplar inpainting from the layer's own pixels: texture and structure continue
+    Mirror,  // the text's mirror ("ping-pong") along the motion
+};
+
 struct MotionBlurDocument {
     MediaRef photo;
     std::vector<float> rect;                    // [x0, y0, x1, y1]; empty: no rectangle
@@ -197,6 +203,7 @@ struct MotionBlurDocument {
     std::optional<MirrorAxis> mirror;
     PsfParams psf;
     solvers::DiffusionParams diffusion;
+    RevealedFill revealedFill = RevealedFill::Patch;
     bool operator==(const MotionBlurDocument&) const = default;
 };
 
@@ -219,6 +226,8 @@ void visitFields(V& v, Self& d) {
     v.field("mirror", d.mirror, "Mirror axis for reflections");
     v.field("psf", d.psf, "Motion kernel settings");
     v.field("diffusion", d.diffusion, "Diffusion of multi-directional annotations");
+    v.choice("revealed_fill", d.revealedFill, {{"patch", RevealedFill::Patch}, {"mirror", RevealedFill::Mirror}},
+             "How the background a moving object reveals is filled: patches of what is around it, or the mirror along the motion");
 }
 
 /// Read and validate a motion blur document: points have two values, rectangles four, object

@@ -433,6 +433,7 @@ Expected<Image> renderPhoto(const MotionBlurDocument& d, ConstImageView photo, c
     ci.photo = linear.view();
     ci.depth = &scene->depth;
     ci.objects = std::move(*objects);
+    ci.fill = d.revealedFill;
     return compositeLayers(ci, progress);
 }
 
@@ -527,6 +528,7 @@ Status renderMotionBlur(const RenderJob& job, Progress& progress) {
     ci.photo = linear.view();
     ci.depth = &scene->depth;
     ci.objects = std::move(*objects);
+    ci.fill = used.revealedFill;
     auto choice = gpu::parseGpuChoice(job.options.gpu);
     if (!choice) return choice.error();
     auto context = gpu::acquire(*choice, !job.options.quiet);  // null: the CPU path

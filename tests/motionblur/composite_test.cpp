@@ -109,6 +109,33 @@ TEST(MotionBlurComposite, BeatsWholeImageBlurAndNaivePasteOnGroundTruth) {
     EXPECT_GT(sOurs, sNaive);
 }
 
+TEST(MotionBlurComposite, ThePatchFillContinuesABrickWallWhereTheMirrorBreaksIt) {
+    test::DiscScene s;  // the disc moving 40 px right over bricks
+    s.bricks = true;
+    const Image truth = test::renderGroundTruth(s, 64), input = test::renderSubframe(s, 0.0f), mask = test::discMask(s);
+    MotionBlurDocument d = oneObjectDocument(s.motion, Anchor::Start);
+    const Image patch = render(d, input, mask);
+    d.revealedFill = RevealedFill::Mirror;
+    const Image mirror = render(d, input, mask);
+    ASSERT_FALSE(patch.empty());
+    ASSERT_FALSE(mirror.empty());
+    const Image swept = sweptRegion(s, 2.0f), start = sweptRegion(test::DiscScene{.radius = s.radius - 1, .motion = {0, 0}}, 0.0f);
+    const double pPatch = test::regionPsnr(patch, truth, swept), pMirror = test::regionPsnr(mirror, truth, swept);
+    const double fPatch = test::regionPsnr(patch, truth, start), fMirror = test::regionPsnr(mirror, truth, start);
+    const Image whole(s.width, s.height, 1, PixelType::Float);
+    Image all = whole.clone();
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) all.at<float>(x, y) = 1.0f;
+    std::printf("bricks: swept region patch %.2f dB, mirror %.2f dB | start footprint patch %.2f, mirror %.2f | whole "
+                "frame patch %.2f, mirror %.2f\n",
+                pPatch, pMirror, fPatch, fMirror, test::regionPsnr(patch, truth, all), test::regionPsnr(mirror, truth, all));
+    savePng(patch, "motionblur_bricks_patch.png");
+    savePng(mirror, "motionblur_bricks_mirror.png");
+    savePng(truth, "motionblur_bricks_truth.png");
+    EXPECT_GE(pPatch, pMirror + 1.0);
+    EXPECT_GE(fPatch, fMirror + 1.0);
+}
+
 TEST(MotionBlurComposite, WithoutInpaintingTheDisocclusionDarkens) {
     // The text's ablation: disoccluded pixels taken as black leave a dark halo; the mirror
     // inpainting removes it.

@@ -9,6 +9,7 @@
 
 #include "core/image/image.h"
 #include "motionblur/kernels.h"
+#include "support/brick_texture.h"
 
 namespace tl::motionblur::test {
 
@@ -18,6 +19,7 @@ struct DiscScene {
     float radius = 30.0f;
     glm::vec2 motion{40.0f, 0.0f};
     bool objectMoves = true;  // false: the background moves by −motion (a panning camera)
+    bool bricks = false;      // a brick wall behind (support/brick_texture.h) instead of smooth waves
 };
 
 inline void backgroundColour(float x, float y, float* rgb) {
@@ -43,6 +45,7 @@ inline Image renderSubframe(const DiscScene& s, float t) {
             float* d = &img.at<float>(x, y, 0);
             float u = px - obj.x, v = py - obj.y;
             if (u * u + v * v < s.radius * s.radius) objectColour(u, v, d);
+            else if (s.bricks) tl::test::brickColour(px - bgShift.x, py - bgShift.y, d);
             else backgroundColour(px - bgShift.x, py - bgShift.y, d);
         }
     return img;

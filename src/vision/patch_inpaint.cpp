@@ -1,0 +1,356 @@
+#include "vision/patch_inpaint.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace tl::vision {
+
+namespace {
+
+/// One pyramid level: pixels, hole, sources, and the patch centres that may be copied from.
+struct Level {
+    int w = 0, h = 0, c = 0;
+    std::vector<float> img;           // w·h·c
+    std::vector<std::uint8_t> hole;   // 1: to fill
+    std::vector<std::uint8_t> source; // 1: may be copied from (never in the hole)
+    std::vector<std::uint8_t> ignore; // 1: neither (another object's pixels): left out of distances
+    std::vector<std::uint8_t> centreOk;  // 1: the patch around it lies wholly on sources
+    std::vector<int> centres;         // the centres with centreOk, as indices
+};
+
+/// Whether the (2r + 1)² window around each pixel holds `want` set pixels of `m` (all: want =
+/// the window's area; any: want = 1), by a summed-area table; centres within r of the border are 0.
+std::vector<std::uint8_t> windowHolds(const std::vector<std::uint8_t>& m, int w, int h, int r, bool all) {
+    std::vector<int> sat(std::size_t(w + 1) * (h + 1), 0);
+    for (int y = 0; y < h; ++y) {
+        int run = 0;
+        for (int x = 0; x < w; ++x) {
+            run += m[std::size_t(y) * w + x];
+            sat[std::size_t(y + 1) * (w + 1) + x + 1] = sat[std::size_t(y) * (w + 1) + x + 1] + run;
+        }
+    }
+    const int area = (2 * r + 1) * (2 * r + 1);
+    std::vector<std::uint8_t> out(std::size_t(w) * h, 0);
+    for (int y = r; y < h - r; ++y)
+        for (int x = r; x < w - r; ++x) {
+            const int s = sat[std::size_t(y + r + 1) * (w + 1) + x + r + 1] - sat[std::size_t(y - r) * (w + 1) + x + r + 1] -
+                          sat[std::size_t(y + r + 1) * (w + 1) + x - r] + sat[std::size_t(y - r) * (w + 1) + x - r];
+            out[std::size_t(y) * w + x] = all ? s == area : s > 0;
+        }
+    return out;
+}
+
+void findCentres(Level& L, int r) {
+    L.centreOk = windowHolds(L.source, L.w, L.h, r, true);
+    L.centres.clear();
+    for (int i = 0; i < L.w * L.h; ++i)
+        if (L.centreOk[std::size_t(i)]) L.centres.push_back(i);
+}
+
+Level halve(const Level& f, int r) {
+    Level L;
+    L.w = (f.w + 1) / 2;
+    L.h = (f.h + 1) / 2;
+    L.c = f.c;
+    L.img.assign(std::size_t(L.w) * L.h * L.c, 0.0f);
+    L.hole.assign(std::size_t(L.w) * L.h, 0);
+    L.source.assign(std::size_t(L.w) * L.h, 0);
+    L.ignore.assign(std::size_t(L.w) * L.h, 0);
+    for (int y = 0; y < L.h; ++y)
+        for (int x = 0; x < L.w; ++x) {
+            int known = 0, children = 0;
+            bool anyHole = false, allSource = true;
+            float sum[4] = {0, 0, 0, 0};
+            for (int dy = 0; dy < 2; ++dy)
+                for (int dx = 0; dx < 2; ++dx) {
+                    const int fx = 2 * x + dx, fy = 2 * y + dy;
+                    if (fx >= f.w || fy >= f.h) continue;
+                    ++children;
+                    const std::size_t i = std::size_t(fy) * f.w + fx;
+                    anyHole |= f.hole[i] != 0;
+                    allSource &= f.source[i] != 0;
+                    if (f.hole[i]) continue;
+                    ++known;
+                    for (int k = 0; k < f.c; ++k) sum[k] += f.img[i * f.c + k];
+                }
+            const std::size_t j = std::size_t(y) * L.w + x;
+            L.hole[j] = anyHole;
+            L.source[j] = allSource && !anyHole && children > 0;
+            L.ignore[j] = !L.hole[j] && !L.source[j];
+            if (known > 0)
+                for (int k = 0; k < L.c; ++k) L.img[j * L.c + k] = sum[k] / known;
+        }
+    findCentres(L, r);
+    return L;
+}
+
+/// How deep the hole is: the largest distance from a hole pixel to a pixel outside it.
+float holeDepth(const Level& L) {
+    cv::Mat m(L.h, L.w, CV_8U);
+    for (int i = 0; i < L.w * L.h; ++i) m.data[i] = L.hole[std::size_t(i)] ? 255 : 0;
+    cv::Mat d;
+    cv::distanceTransform(m, d, cv::DIST_L2, 3);
+    double mx = 0;
+    cv::minMaxLoc(d, nullptr, &mx);
+    return float(mx);
+}
+
+/// The coarsest start: every hole pixel the mean of its 4-neighbours that are sources or filled
+/// already, ring by ring (ignored pixels give nothing and get nothing).
+void fillFromBorder(Level& L) {
+    std::vector<std::uint8_t> known(L.hole.size());
+    for (std::size_t i = 0; i < known.size(); ++i) known[i] = L.source[i];
+    bool any = true;
+    while (any) {
+        any = false;
+        std::vector<std::uint8_t> next = known;
+        for (int y = 0; y < L.h; ++y)
+            for (int x = 0; x < L.w; ++x) {
+                const std::size_t i = std::size_t(y) * L.w + x;
+                if (known[i] || !L.hole[i]) continue;
+                float sum[4] = {0, 0, 0, 0};
+                int n = 0;
+                const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+                for (int k = 0; k < 4; ++k) {
+                    if (nx[k] < 0 || ny[k] < 0 || nx[k] >= L.w || ny[k] >= L.h) continue;
+                    const std::size_t j = std::size_t(ny[k]) * L.w + nx[k];
+                    if (!known[j]) continue;
+                    for (int ch = 0; ch < L.c; ++ch) sum[ch] += L.img[j * L.c + ch];
+                    ++n;
+                }
+                if (n == 0) continue;
+                for (int ch = 0; ch < L.c; ++ch) L.img[i * L.c + ch] = sum[ch] / n;
+                next[i] = 1;
+                any = true;
+            }
+        known.swap(next);
+    }
+}
+
+/// The nearest-patch field of one level: for each target centre (a patch touching the hole), the
+/// source centre it copies and their distance.
+class PatchField {
+public:
+    PatchField(Level& L, int r, std::mt19937& rng) : m_L(L), m_r(r), m_rng(rng) {
+        const std::vector<std::uint8_t> touches = windowHolds(L.hole, L.w, L.h, r, false);
+        m_targetAt.assign(std::size_t(L.w) * L.h, -1);
+        for (int i = 0; i < L.w * L.h; ++i)
+            if (touches[std::size_t(i)]) {
+                m_targetAt[std::size_t(i)] = int(m_targets.size());
+                m_targets.push_back(i);
+            }
+        m_match.assign(m_targets.size(), -1);
+        m_dist.assign(m_targets.size(), std::numeric_limits<float>::max());
+    }
+
+    /// Random matches (the coarsest level), or matches from the coarser level doubled.
+    void start(const PatchField* coarser) {
+        std::uniform_int_distribution<std::size_t> pick(0, m_L.centres.size() - 1);
+        for (std::size_t t = 0; t < m_targets.size(); ++t) {
+            int q = -1;
+            if (coarser) {
+                const int px = m_targets[t] % m_L.w, py = m_targets[t] / m_L.w;
+                const int cq = coarser->matchNear(px / 2, py / 2);
+                if (cq >= 0) {
+                    const int qx = 2 * (cq % coarser->m_L.w) + px % 2, qy = 2 * (cq / coarser->m_L.w) + py % 2;
+                    if (qx < m_L.w && qy < m_L.h && m_L.centreOk[std::size_t(qy) * m_L.w + qx]) q = qy * m_L.w + qx;
+                }
+            }
+            m_match[t] = q >= 0 ? q : m_L.centres[pick(m_rng)];
+        }
+    }
+
+    /// One PatchMatch pass: propagation from the scan's previous neighbours, then random search.
+    void search(bool forward) {
+        const int n = int(m_targets.size());
+        const int step = forward ? 1 : -1;
+        for (int k = 0; k < n; ++k) {
+            const int t = forward ? k : n - 1 - k;
+            const int p = m_targets[std::size_t(t)];
+            const int px = p % m_L.w, py = p / m_L.w;
+            int& best = m_match[std::size_t(t)];
+            float& bestD = m_dist[std::size_t(t)];
+            const auto tryCentre = [&](int qx, int qy) {
+                if (qx < m_r || qy < m_r || qx >= m_L.w - m_r || qy >= m_L.h - m_r) return;
+                const int q = qy * m_L.w + qx;
+                if (q == best || !m_L.centreOk[std::size_t(q)]) return;
+                const float d = distance(p, q, bestD);
+                if (d < bestD) best = q, bestD = d;
+            };
+            for (const auto& [dx, dy] : {std::pair{step, 0}, std::pair{0, step}}) {
+                const int nx = px - dx, ny = py - dy;
+                if (nx < 0 || ny < 0 || nx >= m_L.w || ny >= m_L.h) continue;
+                const int nt = m_targetAt[std::size_t(ny) * m_L.w + nx];
+                if (nt < 0) continue;
+                const int nq = m_match[std::size_t(nt)];
+                tryCentre(nq % m_L.w + dx, nq / m_L.w + dy);
+            }
+            for (int radius = std::max(m_L.w, m_L.h); radius >= 1; radius /= 2) {
+                std::uniform_int_distribution<int> off(-radius, radius);
+                tryCentre(best % m_L.w + off(m_rng), best / m_L.w + off(m_rng));
+            }
+        }
+    }
+
+    /// Distances again (the hole's pixels changed).
+    void measure() {
+        for (std::size_t t = 0; t < m_targets.size(); ++t)
+            m_dist[t] = distance(m_targets[t], m_match[t], std::numeric_limits<float>::max());
+    }
+
+    /// Every hole pixel from the patches over it, weighted by how well each fits.
+    void vote() {
+        std::vector<float> d = m_dist;
+        std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
+        const float sigma2 = std::max(d[d.size() / 2], 1e-8f);
+        std::vector<float> acc(m_L.img.size(), 0.0f), weight(m_L.hole.size(), 0.0f);
+        const int c = m_L.c;
+        for (std::size_t t = 0; t < m_targets.size(); ++t) {
+            const float wgt = std::exp(-m_dist[t] / (2.0f * sigma2)) + 1e-12f;
+            const int p = m_targets[t], q = m_match[t];
+            for (int dy = -m_r; dy <= m_r; ++dy)
+                for (int dx = -m_r; dx <= m_r; ++dx) {
+                    const std::size_t x = std::size_t(p + dy * m_L.w + dx);
+                    if (!m_L.hole[x]) continue;
+                    const std::size_t s = std::size_t(q + dy * m_L.w + dx);
+                    for (int k = 0; k < c; ++k) acc[x * c + k] += wgt * m_L.img[s * c + k];
+                    weight[x] += wgt;
+                }
+        }
+        for (std::size_t x = 0; x < m_L.hole.size(); ++x)
+            if (m_L.hole[x] && weight[x] > 0)
+                for (int k = 0; k < c; ++k) m_L.img[x * c + k] = acc[x * c + k] / weight[x];
+    }
+
+    /// The match of the target at (x, y), or of a target next to it; −1 when none is near.
+    int matchNear(int x, int y) const {
+        for (int rr = 0; rr <= 1; ++rr)
+            for (int dy = -rr; dy <= rr; ++dy)
+                for (int dx = -rr; dx <= rr; ++dx) {
+                    const int nx = x + dx, ny = y + dy;
+                    if (nx < 0 || ny < 0 || nx >= m_L.w || ny >= m_L.h) continue;
+                    const int t = m_targetAt[std::size_t(ny) * m_L.w + nx];
+                    if (t >= 0) return m_match[std::size_t(t)] - dy * m_L.w - dx;
+                }
+        return -1;
+    }
+
+private:
+    /// Sum of squared differences of the patches at centres p and q, over the target patch's
+    /// pixels that are not ignored; stops past `bound`.
+    float distance(int p, int q, float bound) const {
+        const int c = m_L.c, n = 2 * m_r + 1;
+        float sum = 0;
+        for (int dy = -m_r; dy <= m_r; ++dy) {
+            const std::size_t row = std::size_t(p + dy * m_L.w - m_r);
+            const float* a = m_L.img.data() + row * c;
+            const float* b = m_L.img.data() + std::size_t(q + dy * m_L.w - m_r) * c;
+            const std::uint8_t* skip = m_L.ignore.data() + row;
+            for (int i = 0; i < n; ++i) {
+                if (skip[i]) continue;
+                for (int k = 0; k < c; ++k) {
+                    const float e = a[i * c + k] - b[i * c + k];
+                    sum += e * e;
+                }
+            }
+            if (sum >= bound) return sum;
+        }
+        return sum;
+    }
+
+    Level& m_L;
+    int m_r;
+    std::mt19937& m_rng;
+    std::vector<int> m_targets, m_targetAt, m_match;
+    std::vector<float> m_dist;
+};
+
+}  // namespace
+
+Status patchInpaint(ImageView image, ConstImageView hole, ConstImageView source, const PatchInpaintParams& params,
+                    Progress& progress) {
+    const int w = image.width(), h = image.height(), c = image.channels(), r = std::max(1, params.patchRadius);
+    if (image.type() != PixelType::Float || c < 1 || c > 4)
+        return Error::internal("patchInpaint: the image must be Float with 1 to 4 channels.");
+    if (hole.width() != w || hole.height() != h || source.width() != w || source.height() != h ||
+        hole.type() != PixelType::U8 || source.type() != PixelType::U8)
+        return Error::internal("patchInpaint: the hole and source masks must be U8 and the image's size.");
+    std::vector<Level> levels(1);
+    Level& L0 = levels[0];  // valid until the pyramid grows
+    L0.w = w;
+    L0.h = h;
+    L0.c = c;
+    L0.img.resize(std::size_t(w) * h * c);
+    L0.hole.resize(std::size_t(w) * h);
+    L0.source.resize(std::size_t(w) * h);
+    L0.ignore.resize(std::size_t(w) * h);
+    bool anyHole = false;
+    for (int y = 0; y < h; ++y) {
+        const float* in = image.row<float>(y);
+        std::copy(in, in + std::size_t(w) * c, L0.img.begin() + std::ptrdiff_t(std::size_t(y) * w * c));
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * w + x;
+            L0.hole[i] = hole.at<std::uint8_t>(x, y) > 127;
+            L0.source[i] = !L0.hole[i] && source.at<std::uint8_t>(x, y) > 127;
+            L0.ignore[i] = !L0.hole[i] && !L0.source[i];
+            anyHole |= L0.hole[i] != 0;
+        }
+    }
+    if (!anyHole) return {};
+    findCentres(L0, r);
+    if (L0.centres.empty())
+        return Error::badInput("the area around the hole has no " + std::to_string(2 * r + 1) + "-pixel patch to fill it from.");
+    while (holeDepth(levels.back()) > float(params.deepestCoarsePx)) {
+        Level next = halve(levels.back(), r);
+        if (next.w < 2 * r + 1 || next.h < 2 * r + 1 || next.centres.size() < 16) break;
+        levels.push_back(std::move(next));
+    }
+
+    std::mt19937 rng(params.seed);
+    std::unique_ptr<PatchField> coarser;
+    const int top = int(levels.size()) - 1;
+    for (int l = top; l >= 0; --l) {
+        Level& L = levels[std::size_t(l)];
+        if (l == top) {
+            fillFromBorder(L);
+        } else {
+            // The hole starts as the coarser level's fill, each pixel its parent's.
+            const Level& C = levels[std::size_t(l + 1)];
+            for (int y = 0; y < L.h; ++y)
+                for (int x = 0; x < L.w; ++x) {
+                    const std::size_t i = std::size_t(y) * L.w + x;
+                    if (!L.hole[i]) continue;
+                    const std::size_t j = std::size_t(y / 2) * C.w + x / 2;
+                    for (int k = 0; k < c; ++k) L.img[i * c + k] = C.img[j * c + k];
+                }
+        }
+        auto field = std::make_unique<PatchField>(L, r, rng);
+        field->start(coarser.get());
+        const int rounds = l == top ? 2 * params.iterations : params.iterations;
+        for (int it = 0; it < rounds; ++it) {
+            field->measure();
+            field->search(it % 2 == 0);
+            field->search(it % 2 != 0);
+            field->vote();
+            if (!progress.step("patch fill", double(top - l) + double(it + 1) / rounds, double(top + 1))) return Error::cancelled();
+        }
+        coarser = std::move(field);
+    }
+    const Level& full = levels[0];  // (L0 went with the vector's growth)
+    for (int y = 0; y < h; ++y) {
+        float* out = image.row<float>(y);
+        for (int x = 0; x < w; ++x) {
+            const std::size_t i = std::size_t(y) * w + x;
+            if (full.hole[i])
+                for (int k = 0; k < c; ++k) out[std::size_t(x) * c + k] = full.img[i * c + k];
+        }
+    }
+    return {};
+}
+
+}  // namespace tl::vision
