@@ -109,11 +109,14 @@ void BM_UniformObjectBlur(benchmark::State& state) {
         ci.photo = in.linear.view();
         ci.depth = &scene->depth;
         ci.objects = std::move(*objects);
+        ci.fill = state.range(1) == 0 ? RevealedFill::Patch : RevealedFill::Mirror;
         auto out = compositeLayers(ci, progress);
         benchmark::DoNotOptimize(out);
     }
 }
-BENCHMARK(BM_UniformObjectBlur)->Arg(960)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Arg 1: the revealed background's fill, 0 = patch (the default), 1 = mirror (side by side).
+BENCHMARK(BM_UniformObjectBlur)->Args({960, 0})->Args({960, 1})->Args({1920, 0})->Args({1920, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_SegmentationAndUniformBlur(benchmark::State& state) {
     int w = static_cast<int>(state.range(0));

@@ -80,6 +80,40 @@ int mirrorInpaint(const CompositeInput& in, int k, ImageView premult) {
 
 namespace {
 
+/// From a pixel (x, y) of a nearer object, the walk along the motion (O_k's, or the pixel's
+/// owner's when O_k is static) to O_k: `steps` (0 when O_k is not reached within R, or
+/// another object comes first), the sense, and one step (a pixel along the major axis).
+struct ExitAlong {
+    int steps = 0, sign = 0;
+    glm::vec2 step{0.0f};
+};
+ExitAlong exitAlong(const CompositeInput& in, int k, int x, int y, int R) {
+    const int W = in.photo.width(), H = in.photo.height();
+    const std::vector<std::uint16_t>& depth = *in.depth;
+    const int owner = depth[static_cast<std::size_t>(y) * W + x];
+    const glm::vec2 dir = in.objects[k].moving() ? directionAt(in.objects[k], x, y) : directionAt(in.objects[owner], x, y);
+    const float major = std::max(std::abs(dir.x), std::abs(dir.y));
+    ExitAlong out;
+    if (major < 1e-6f) return out;
+    out.step = dir / major;
+    const glm::vec2 pc(x + 0.5f, y + 0.5f);
+    for (int sign = 1; sign >= -1; sign -= 2) {
+        for (int t = 1; t <= R && (out.steps == 0 || t < out.steps); ++t) {
+            const int qx = static_cast<int>(std::floor(pc.x + sign * t * out.step.x));
+            const int qy = static_cast<int>(std::floor(pc.y + sign * t * out.step.y));
+            if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
+            const int dq = depth[static_cast<std::size_t>(qy) * W + qx];
+            if (dq > k) continue;
+            if (dq == k) {
+                out.steps = t;
+                out.sign = sign;
+            }
+            break;
+        }
+    }
+    return out;
+}
+
 int mirrorInpaintIn(const CompositeInput& in, int k, ImageView premult, PixelRect box) {
     const int W = in.photo.width(), H = in.photo.height();
     const std::vector<std::uint16_t>& depth = *in.depth;
@@ -117,27 +151,10 @@ int mirrorInpaintIn(const CompositeInput& in, int k, ImageView premult, PixelRec
             for (int x = region.x0; x < region.x1; ++x) {
                 int owner = depthAt(x, y);
                 if (owner <= k || drow[x - region.x0] > float(R)) continue;
-                glm::vec2 dir = kMoving ? directionAt(ok, x, y) : directionAt(in.objects[owner], x, y);
-                float major = std::max(std::abs(dir.x), std::abs(dir.y));
-                if (major < 1e-6f) continue;
-                glm::vec2 s = dir / major;  // one pixel along the major axis per step
-                glm::vec2 pc(x + 0.5f, y + 0.5f);
-                int bestA = 0, bestSign = 0;
-                for (int sign = 1; sign >= -1; sign -= 2) {
-                    for (int t = 1; t <= R && (bestA == 0 || t < bestA); ++t) {
-                        int qx = static_cast<int>(std::floor(pc.x + sign * t * s.x));
-                        int qy = static_cast<int>(std::floor(pc.y + sign * t * s.y));
-                        if (qx < 0 || qy < 0 || qx >= W || qy >= H) break;
-                        int dq = depthAt(qx, qy);
-                        if (dq > k) continue;
-                        if (dq == k) {
-                            bestA = t;
-                            bestSign = sign;
-                        }
-                        break;
-                    }
-                }
-                if (bestA == 0) continue;
+                const ExitAlong exit = exitAlong(in, k, x, y, R);
+                if (exit.steps == 0) continue;
+                const int bestA = exit.steps, bestSign = exit.sign;
+                const glm::vec2 s = exit.step, pc(x + 0.5f, y + 0.5f);
                 // The run of O_k pixels after the exit, as long as the mirror needs (a pixels).
                 int m = 0;
                 int qx = 0, qy = 0;
@@ -176,32 +193,46 @@ int patchFillIn(const CompositeInput& in, int k, ImageView premult, PixelRect bo
     }
     if (k == n - 1 || box.empty() || (!in.objects[k].moving() && !nearMoving)) return 0;
     const int R = static_cast<int>(std::ceil(in.objects[k].reach() + nearReach)) + 2;
-    // The hole: nearer objects' pixels within R of O_k. The sources: O_k's pixels in a margin
-    // around it as wide again, so the texture comes from near where it is missing.
-    const PixelRect region = grow(box, R, W, H), crop = grow(box, 3 * R + 16, W, H);
-    const int cw = crop.width(), chh = crop.height();
-    cv::Mat notK(chh, cw, CV_8U);
-    for (int y = 0; y < chh; ++y) {
-        const std::uint16_t* d = depth.data() + static_cast<std::size_t>(y + crop.y0) * W + crop.x0;
-        for (int x = 0; x < cw; ++x) notK.at<std::uint8_t>(y, x) = d[x] == k ? 0 : 255;
+    // The hole: what the blur can reveal, the nearer objects' pixels from which a walk along the
+    // motion meets O_k within R (the mirror's pixels).
+    const PixelRect region = grow(box, R, W, H);
+    cv::Mat notK(region.height(), region.width(), CV_8U);
+    for (int y = 0; y < region.height(); ++y) {
+        const std::uint16_t* d = depth.data() + static_cast<std::size_t>(y + region.y0) * W + region.x0;
+        for (int x = 0; x < region.width(); ++x) notK.at<std::uint8_t>(y, x) = d[x] == k ? 0 : 255;
     }
     cv::Mat dist;
     cv::distanceTransform(notK, dist, cv::DIST_L2, 3);
+    cv::Mat inHole(region.height(), region.width(), CV_8U, cv::Scalar(0));
+    parallelFor(region.height(), [&](int b, int e) {
+        for (int y = b; y < e; ++y)
+            for (int x = 0; x < region.width(); ++x) {
+                const int gx = x + region.x0, gy = y + region.y0;
+                if (depth[static_cast<std::size_t>(gy) * W + gx] > k && dist.at<float>(y, x) <= float(R) &&
+                    exitAlong(in, k, gx, gy, R).steps > 0)
+                    inHole.at<std::uint8_t>(y, x) = 255;
+            }
+    });
+    const cv::Rect hb = cv::boundingRect(inHole);
+    if (hb.area() == 0) return 0;
+    // The sources: O_k's pixels around the hole, two reaches wide, so the texture comes from
+    // near where it is missing.
+    const PixelRect holeBox{hb.x + region.x0, hb.y + region.y0, hb.x + hb.width + region.x0, hb.y + hb.height + region.y0};
+    const PixelRect crop = grow(holeBox, 2 * R + 16, W, H);
+    const int cw = crop.width(), chh = crop.height();
     Image image(cw, chh, 3, PixelType::Float), hole(cw, chh, 1, PixelType::U8), source(cw, chh, 1, PixelType::U8);
     int holes = 0;
     for (int y = 0; y < chh; ++y)
         for (int x = 0; x < cw; ++x) {
             const int gx = x + crop.x0, gy = y + crop.y0;
-            const int owner = depth[static_cast<std::size_t>(gy) * W + gx];
             const float* s = in.photo.row<float>(gy) + 3 * gx;
             for (int c = 0; c < 3; ++c) image.at<float>(x, y, c) = s[c];
-            const bool fill = owner > k && dist.at<float>(y, x) <= float(R) && gx >= region.x0 && gx < region.x1 &&
-                              gy >= region.y0 && gy < region.y1;
+            const bool fill = gx >= region.x0 && gx < region.x1 && gy >= region.y0 && gy < region.y1 &&
+                              inHole.at<std::uint8_t>(gy - region.y0, gx - region.x0);
             hole.at<std::uint8_t>(x, y) = fill ? 255 : 0;
-            source.at<std::uint8_t>(x, y) = owner == k ? 255 : 0;
+            source.at<std::uint8_t>(x, y) = depth[static_cast<std::size_t>(gy) * W + gx] == k ? 255 : 0;
             holes += fill;
         }
-    if (holes == 0) return 0;
     SilentProgress inner;
     if (!vision::patchInpaint(image.view(), hole.view(), source.view(), {}, inner))
         return mirrorInpaintIn(in, k, premult, box);  // no patch of O_k to copy from

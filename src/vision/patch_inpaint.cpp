@@ -8,9 +8,24 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "core/parallel.h"
+
 namespace tl::vision {
 
 namespace {
+
+/// SplitMix64: a small, fast random stream for the search (seeded per band and pass).
+struct SearchRandom {
+    std::uint64_t state;
+    std::uint32_t next() {
+        std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return std::uint32_t((z ^ (z >> 31)) >> 32);
+    }
+    /// Uniform in [−r, r].
+    int within(int r) { return int(next() % std::uint32_t(2 * r + 1)) - r; }
+};
 
 /// One pyramid level: pixels, hole, sources, and the patch centres that may be copied from.
 struct Level {
@@ -166,65 +181,70 @@ public:
     }
 
     /// One PatchMatch pass: propagation from the scan's previous neighbours, then random search.
-    void search(bool forward) {
-        const int n = int(m_targets.size());
-        const int step = forward ? 1 : -1;
-        for (int k = 0; k < n; ++k) {
-            const int t = forward ? k : n - 1 - k;
-            const int p = m_targets[std::size_t(t)];
-            const int px = p % m_L.w, py = p / m_L.w;
-            int& best = m_match[std::size_t(t)];
-            float& bestD = m_dist[std::size_t(t)];
-            const auto tryCentre = [&](int qx, int qy) {
-                if (qx < m_r || qy < m_r || qx >= m_L.w - m_r || qy >= m_L.h - m_r) return;
-                const int q = qy * m_L.w + qx;
-                if (q == best || !m_L.centreOk[std::size_t(q)]) return;
-                const float d = distance(p, q, bestD);
-                if (d < bestD) best = q, bestD = d;
-            };
-            for (const auto& [dx, dy] : {std::pair{step, 0}, std::pair{0, step}}) {
-                const int nx = px - dx, ny = py - dy;
-                if (nx < 0 || ny < 0 || nx >= m_L.w || ny >= m_L.h) continue;
-                const int nt = m_targetAt[std::size_t(ny) * m_L.w + nx];
-                if (nt < 0) continue;
-                const int nq = m_match[std::size_t(nt)];
-                tryCentre(nq % m_L.w + dx, nq / m_L.w + dy);
+    /// Bands of kBandRows rows run in parallel, each in scan order; a neighbour in another band
+    /// is read as it was when the pass began, and each band has its own random stream (seeded by
+    /// pass and band), so the result never depends on the thread count or timing.
+    void search(bool forward, std::uint32_t passSeed, int searchRadius) {
+        const std::vector<int> before = m_match;
+        const int bands = (m_L.h + kBandRows - 1) / kBandRows;
+        parallelFor(bands, [&](int b0, int b1) {
+            for (int b = b0; b < b1; ++b) {
+                const int band = forward ? b : bands - 1 - b;
+                SearchRandom rng{(std::uint64_t(passSeed) << 32) ^ std::uint64_t(band) * 0x2545F4914F6CDD1Dull};
+                const int y0 = band * kBandRows, y1 = std::min(m_L.h, y0 + kBandRows);
+                for (int yy = 0; yy < y1 - y0; ++yy) {
+                    const int y = forward ? y0 + yy : y1 - 1 - yy;
+                    for (int xx = 0; xx < m_L.w; ++xx) {
+                        const int x = forward ? xx : m_L.w - 1 - xx;
+                        const int t = m_targetAt[std::size_t(y) * m_L.w + x];
+                        if (t >= 0) improve(t, forward, y0, y1, before, searchRadius, rng);
+                    }
+                }
             }
-            for (int radius = std::max(m_L.w, m_L.h); radius >= 1; radius /= 2) {
-                std::uniform_int_distribution<int> off(-radius, radius);
-                tryCentre(best % m_L.w + off(m_rng), best / m_L.w + off(m_rng));
-            }
-        }
+        });
     }
 
     /// Distances again (the hole's pixels changed).
     void measure() {
-        for (std::size_t t = 0; t < m_targets.size(); ++t)
-            m_dist[t] = distance(m_targets[t], m_match[t], std::numeric_limits<float>::max());
+        parallelFor(int(m_targets.size()), [&](int b, int e) {
+            for (int t = b; t < e; ++t)
+                m_dist[std::size_t(t)] = distance(m_targets[std::size_t(t)], m_match[std::size_t(t)], std::numeric_limits<float>::max());
+        });
     }
 
-    /// Every hole pixel from the patches over it, weighted by how well each fits.
+    /// Every hole pixel from the patches over it, weighted by how well each fits (gathered per
+    /// pixel, so rows run in parallel).
     void vote() {
         std::vector<float> d = m_dist;
         std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
         const float sigma2 = std::max(d[d.size() / 2], 1e-8f);
-        std::vector<float> acc(m_L.img.size(), 0.0f), weight(m_L.hole.size(), 0.0f);
+        std::vector<float> weightOf(m_targets.size());
+        for (std::size_t t = 0; t < m_targets.size(); ++t) weightOf[t] = std::exp(-m_dist[t] / (2.0f * sigma2)) + 1e-12f;
+        std::vector<float> out(m_L.img.size());
         const int c = m_L.c;
-        for (std::size_t t = 0; t < m_targets.size(); ++t) {
-            const float wgt = std::exp(-m_dist[t] / (2.0f * sigma2)) + 1e-12f;
-            const int p = m_targets[t], q = m_match[t];
-            for (int dy = -m_r; dy <= m_r; ++dy)
-                for (int dx = -m_r; dx <= m_r; ++dx) {
-                    const std::size_t x = std::size_t(p + dy * m_L.w + dx);
-                    if (!m_L.hole[x]) continue;
-                    const std::size_t s = std::size_t(q + dy * m_L.w + dx);
-                    for (int k = 0; k < c; ++k) acc[x * c + k] += wgt * m_L.img[s * c + k];
-                    weight[x] += wgt;
+        parallelFor(m_L.h, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = 0; x < m_L.w; ++x) {
+                    const std::size_t i = std::size_t(y) * m_L.w + x;
+                    if (!m_L.hole[i]) continue;
+                    float acc[4] = {0, 0, 0, 0}, weight = 0;
+                    for (int dy = -m_r; dy <= m_r; ++dy)
+                        for (int dx = -m_r; dx <= m_r; ++dx) {
+                            const int px = x - dx, py = y - dy;  // the patch centre whose (dx, dy) is this pixel
+                            if (px < 0 || py < 0 || px >= m_L.w || py >= m_L.h) continue;
+                            const int t = m_targetAt[std::size_t(py) * m_L.w + px];
+                            if (t < 0) continue;
+                            const float wgt = weightOf[std::size_t(t)];
+                            const std::size_t src = std::size_t(m_match[std::size_t(t)] + dy * m_L.w + dx);
+                            for (int k = 0; k < c; ++k) acc[k] += wgt * m_L.img[src * c + k];
+                            weight += wgt;
+                        }
+                    for (int k = 0; k < c; ++k) out[i * c + k] = weight > 0 ? acc[k] / weight : m_L.img[i * c + k];
                 }
-        }
-        for (std::size_t x = 0; x < m_L.hole.size(); ++x)
-            if (m_L.hole[x] && weight[x] > 0)
-                for (int k = 0; k < c; ++k) m_L.img[x * c + k] = acc[x * c + k] / weight[x];
+        });
+        for (std::size_t i = 0; i < m_L.hole.size(); ++i)
+            if (m_L.hole[i])
+                for (int k = 0; k < c; ++k) m_L.img[i * c + k] = out[i * c + k];
     }
 
     /// The match of the target at (x, y), or of a target next to it; −1 when none is near.
@@ -241,6 +261,37 @@ public:
     }
 
 private:
+    static constexpr int kBandRows = 16;
+
+    /// Propagation and random search for target t, in a band of rows [y0, y1): neighbours in the
+    /// band as they are now, others as `before`.
+    void improve(int t, bool forward, int y0, int y1, const std::vector<int>& before, int searchRadius, SearchRandom& rng) {
+        const int step = forward ? 1 : -1;
+        const int p = m_targets[std::size_t(t)];
+        const int px = p % m_L.w, py = p / m_L.w;
+        int& best = m_match[std::size_t(t)];
+        float& bestD = m_dist[std::size_t(t)];
+        const auto tryCentre = [&](int qx, int qy) {
+            if (qx < m_r || qy < m_r || qx >= m_L.w - m_r || qy >= m_L.h - m_r) return;
+            const int q = qy * m_L.w + qx;
+            if (q == best || !m_L.centreOk[std::size_t(q)]) return;
+            const float d = distance(p, q, bestD);
+            if (d < bestD) best = q, bestD = d;
+        };
+        for (const auto& [dx, dy] : {std::pair{step, 0}, std::pair{0, step}}) {
+            const int nx = px - dx, ny = py - dy;
+            if (nx < 0 || ny < 0 || nx >= m_L.w || ny >= m_L.h) continue;
+            const int nt = m_targetAt[std::size_t(ny) * m_L.w + nx];
+            if (nt < 0) continue;
+            const int nq = ny >= y0 && ny < y1 ? m_match[std::size_t(nt)] : before[std::size_t(nt)];
+            tryCentre(nq % m_L.w + dx, nq / m_L.w + dy);
+        }
+        for (int radius = searchRadius; radius >= 1; radius /= 2) {
+            const int ox = rng.within(radius), oy = rng.within(radius);
+            tryCentre(best % m_L.w + ox, best / m_L.w + oy);
+        }
+    }
+
     /// Sum of squared differences of the patches at centres p and q, over the target patch's
     /// pixels that are not ignored; stops past `bound`.
     float distance(int p, int q, float bound) const {
@@ -331,11 +382,14 @@ Status patchInpaint(ImageView image, ConstImageView hole, ConstImageView source,
         }
         auto field = std::make_unique<PatchField>(L, r, rng);
         field->start(coarser.get());
-        const int rounds = l == top ? 2 * params.iterations : params.iterations;
+        const int rounds = l == top ? 2 * params.iterations : l == 0 ? params.finestIterations : params.iterations;
         for (int it = 0; it < rounds; ++it) {
             field->measure();
-            field->search(it % 2 == 0);
-            field->search(it % 2 != 0);
+            const std::uint32_t pass = params.seed ^ std::uint32_t(l * 1000 + it) * 7919u;
+            // The coarsest level searches the whole image; finer ones refine what came up.
+            const int radius = l == top ? std::max(L.w, L.h) : std::min(std::max(L.w, L.h), params.refineRadiusPx);
+            field->search(it % 2 == 0, pass, radius);
+            field->search(it % 2 != 0, pass + 1, radius);
             field->vote();
             if (!progress.step("patch fill", double(top - l) + double(it + 1) / rounds, double(top + 1))) return Error::cancelled();
         }

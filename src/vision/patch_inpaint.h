@@ -15,6 +15,10 @@
 //      the patches over it propose, each weighted by exp(−d / 2σ²), σ² the median distance —
 //      the patches that fit best win, so edges stay sharp.
 //   4. The nearest patches go up a level (coordinates doubled) and vote the finer level's start.
+//      The random search reaches the whole image on every level by default (refineRadiusPx
+//      limits it below the coarsest: faster, but on bricks 2–3 dB worse in the hole).
+// The search runs in parallel bands of rows with their own random streams: the fill is the same
+// whatever the thread count.
 //
 // Pixels that are neither hole nor source (another object's) are left out of the distances: a
 // patch over the hole's edge is matched on what it shows of the source and of the fill only.
@@ -30,6 +34,8 @@ namespace tl::vision {
 struct PatchInpaintParams {
     int patchRadius = 3;          // patches of (2r + 1)² pixels
     int iterations = 5;           // search-and-vote rounds per level (the coarsest gets twice)
+    int finestIterations = 2;     // on the full-size level, which starts from a good field
+    int refineRadiusPx = 1 << 20; // the random search's reach below the coarsest level (px)
     int deepestCoarsePx = 3;      // levels are added until the hole is at most this deep
     std::uint32_t seed = 0x5eed;  // the random search's
 };

@@ -132,8 +132,9 @@ TEST(MotionBlurComposite, ThePatchFillContinuesABrickWallWhereTheMirrorBreaksIt)
     savePng(patch, "motionblur_bricks_patch.png");
     savePng(mirror, "motionblur_bricks_mirror.png");
     savePng(truth, "motionblur_bricks_truth.png");
-    EXPECT_GE(pPatch, pMirror + 1.0);
-    EXPECT_GE(fPatch, fMirror + 1.0);
+    EXPECT_GE(pPatch, pMirror + 3.0);
+    EXPECT_GE(fPatch, fMirror + 3.0);
+    EXPECT_GE(pPatch, 31.0);
 }
 
 TEST(MotionBlurComposite, WithoutInpaintingTheDisocclusionDarkens) {

@@ -40,8 +40,10 @@ TEST(MotionBlurProxy, AHalfSizeProxyIsTheFullRenderShrunk) {
         ASSERT_EQ(proxy->height(), (full->height() + 1) / 2);
         const Image shrunk = resized(full->view(), proxy->width(), proxy->height(), Resample::Area);
         const double db = tl::test::psnr(proxy->view(), shrunk.view());
-        // Measured 44.4 and 53.4 dB; with the motions left unscaled (twice the blur), 29.6 and 35.1.
-        EXPECT_GT(db, 40.0);
+        // Measured 39.4 and 53.4 dB (44.4 on the objects scene with the mirror fill: the patch fill
+        // picks its patches anew at each size); with the motions left unscaled (twice the blur),
+        // 29.6 and 35.1.
+        EXPECT_GT(db, 37.0);
         std::printf("%s: proxy vs shrunk full render %.1f dB\n", demo.output.c_str(), db);
         // The proxy is not the render: the full size still renders the same afterwards.
         auto again = renderAt(demo.project, dir.file("again.png"), 1.0);

@@ -7,6 +7,7 @@
 
 #include "core/color/transfer.h"
 #include "core/io/image_io.h"
+#include "core/parallel.h"
 #include "support/brick_texture.h"
 #include "vision/patch_inpaint.h"
 
@@ -74,8 +75,35 @@ TEST(PatchInpaint, ADiscCutFromABrickWallIsFilledWithBricks) {
     // Outside the hole nothing changed.
     for (int y = 0; y < 160; ++y)
         for (int x = 0; x < 240; ++x) {
-            if (!s.hole.at<std::uint8_t>(x, y)) ASSERT_EQ(filled.at<float>(x, y, 1), s.truth.at<float>(x, y, 1));
+            if (!s.hole.at<std::uint8_t>(x, y)) {
+                ASSERT_EQ(filled.at<float>(x, y, 1), s.truth.at<float>(x, y, 1));
+            }
         }
+}
+
+TEST(PatchInpaint, TheFillIsTheSameWhateverTheThreadCount) {
+    const Wall s = wallWithHole(200, 120, 100, 60, 24);
+    SilentProgress quiet;
+    Image one = s.truth.clone(), many = s.truth.clone();
+    const int threads = threadCount();
+    setThreadCount(1);
+    ASSERT_TRUE(patchInpaint(one.view(), s.hole.view(), s.source.view(), {}, quiet).ok());
+    setThreadCount(4);
+    ASSERT_TRUE(patchInpaint(many.view(), s.hole.view(), s.source.view(), {}, quiet).ok());
+    setThreadCount(threads);
+    for (int y = 0; y < 120; ++y)
+        for (int x = 0; x < 200; ++x)
+            for (int c = 0; c < 3; ++c) ASSERT_EQ(one.at<float>(x, y, c), many.at<float>(x, y, c)) << x << "," << y;
+}
+
+TEST(PatchInpaint, NoSourcePatchIsAClearError) {
+    Wall s = wallWithHole(40, 40, 20, 20, 8);
+    for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 40; ++x) s.source.at<std::uint8_t>(x, y) = (x + y) % 5 == 0 ? 255 : 0;  // no whole 7×7 patch
+    SilentProgress quiet;
+    Status st = patchInpaint(s.truth.view(), s.hole.view(), s.source.view(), {}, quiet);
+    ASSERT_FALSE(st.ok());
+    EXPECT_NE(st.error().message.find("patch"), std::string::npos) << st.error().message;
 }
 
 }  // namespace
