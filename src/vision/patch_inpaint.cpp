@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/parallel.h"
+#include "solvers/poisson.h"
 
 namespace tl::vision {
 
@@ -247,6 +248,40 @@ public:
                 for (int k = 0; k < c; ++k) m_L.img[i * c + k] = out[i * c + k];
     }
 
+    /// What the patches say of the source pixels next to the hole (4-neighbours of a hole
+    /// pixel), weighted as in vote(); pixels no patch covers keep their own value. `out` holds
+    /// the level's pixels and gets the predictions.
+    void predictRing(std::vector<float>& out) const {
+        std::vector<float> d = m_dist;
+        std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
+        const float sigma2 = std::max(d[d.size() / 2], 1e-8f);
+        const int c = m_L.c;
+        parallelFor(m_L.h, [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = 0; x < m_L.w; ++x) {
+                    const std::size_t i = std::size_t(y) * m_L.w + x;
+                    if (!m_L.source[i]) continue;
+                    const bool ring = (x > 0 && m_L.hole[i - 1]) || (x + 1 < m_L.w && m_L.hole[i + 1]) ||
+                                      (y > 0 && m_L.hole[i - std::size_t(m_L.w)]) || (y + 1 < m_L.h && m_L.hole[i + std::size_t(m_L.w)]);
+                    if (!ring) continue;
+                    float acc[4] = {0, 0, 0, 0}, weight = 0;
+                    for (int dy = -m_r; dy <= m_r; ++dy)
+                        for (int dx = -m_r; dx <= m_r; ++dx) {
+                            const int px = x - dx, py = y - dy;
+                            if (px < 0 || py < 0 || px >= m_L.w || py >= m_L.h) continue;
+                            const int t = m_targetAt[std::size_t(py) * m_L.w + px];
+                            if (t < 0) continue;
+                            const float wgt = std::exp(-m_dist[std::size_t(t)] / (2.0f * sigma2)) + 1e-12f;
+                            const std::size_t src = std::size_t(m_match[std::size_t(t)] + dy * m_L.w + dx);
+                            for (int k = 0; k < c; ++k) acc[k] += wgt * m_L.img[src * c + k];
+                            weight += wgt;
+                        }
+                    if (weight > 0)
+                        for (int k = 0; k < c; ++k) out[i * c + k] = acc[k] / weight;
+                }
+        });
+    }
+
     /// The match of the target at (x, y), or of a target next to it; −1 when none is near.
     int matchNear(int x, int y) const {
         for (int rr = 0; rr <= 1; ++rr)
@@ -395,7 +430,23 @@ Status patchInpaint(ImageView image, ConstImageView hole, ConstImageView source,
         }
         coarser = std::move(field);
     }
-    const Level& full = levels[0];  // (L0 went with the vector's growth)
+    Level& full = levels[0];  // (L0 went with the vector's growth)
+    if (params.blendSeams) {
+        // The fill continues what the patches say the border is; where that differs from the
+        // border itself, a guided Poisson solve spreads the difference smoothly into the hole.
+        std::vector<float> guide = full.img;
+        coarser->predictRing(guide);
+        Image guideImage(w, h, c, PixelType::Float), known(w, h, c, PixelType::Float), mask(w, h, 1, PixelType::U8);
+        for (int y = 0; y < h; ++y) {
+            std::copy_n(guide.begin() + std::ptrdiff_t(std::size_t(y) * w * c), std::size_t(w) * c, guideImage.row<float>(y));
+            std::copy_n(full.img.begin() + std::ptrdiff_t(std::size_t(y) * w * c), std::size_t(w) * c, known.row<float>(y));
+            for (int x = 0; x < w; ++x) mask.at<std::uint8_t>(x, y) = full.hole[std::size_t(y) * w + x] ? 255 : 0;
+        }
+        auto blended = solvers::poissonFill(known.view(), mask.view(), guideImage.view(), {}, progress);
+        if (!blended) return blended.error();
+        for (int y = 0; y < h; ++y)
+            std::copy_n(blended->row<float>(y), std::size_t(w) * c, full.img.begin() + std::ptrdiff_t(std::size_t(y) * w * c));
+    }
     for (int y = 0; y < h; ++y) {
         float* out = image.row<float>(y);
         for (int x = 0; x < w; ++x) {

@@ -15,6 +15,9 @@
 //      the patches over it propose, each weighted by exp(−d / 2σ²), σ² the median distance —
 //      the patches that fit best win, so edges stay sharp.
 //   4. The nearest patches go up a level (coordinates doubled) and vote the finer level's start.
+//   5. The seam: the patches also predict the known pixels around the hole; the difference
+//      between those and the real ones is spread smoothly into the hole by the guided Poisson
+//      solver (solvers/poisson.h, the fill as the guide), so no edge is left at the border.
 //      The random search reaches the whole image on every level by default (refineRadiusPx
 //      limits it below the coarsest: faster, but on bricks 2–3 dB worse in the hole).
 // The search runs in parallel bands of rows with their own random streams: the fill is the same
@@ -36,6 +39,7 @@ struct PatchInpaintParams {
     int iterations = 5;           // search-and-vote rounds per level (the coarsest gets twice)
     int finestIterations = 2;     // on the full-size level, which starts from a good field
     int refineRadiusPx = 1 << 20; // the random search's reach below the coarsest level (px)
+    bool blendSeams = true;       // a guided Poisson solve (solvers/poisson.h) takes the seam away
     int deepestCoarsePx = 3;      // levels are added until the hole is at most this deep
     std::uint32_t seed = 0x5eed;  // the random search's
 };

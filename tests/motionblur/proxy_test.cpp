@@ -40,7 +40,7 @@ TEST(MotionBlurProxy, AHalfSizeProxyIsTheFullRenderShrunk) {
         ASSERT_EQ(proxy->height(), (full->height() + 1) / 2);
         const Image shrunk = resized(full->view(), proxy->width(), proxy->height(), Resample::Area);
         const double db = tl::test::psnr(proxy->view(), shrunk.view());
-        // Measured 39.4 and 53.4 dB (44.4 on the objects scene with the mirror fill: the patch fill
+        // Measured 39.6 and 53.6 dB (44.4 on the objects scene with the mirror fill: the patch fill
         // picks its patches anew at each size); with the motions left unscaled (twice the blur),
         // 29.6 and 35.1.
         EXPECT_GT(db, 37.0);
