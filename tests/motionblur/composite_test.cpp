@@ -137,6 +137,36 @@ TEST(MotionBlurComposite, ThePatchFillContinuesABrickWallWhereTheMirrorBreaksIt)
     EXPECT_GE(pPatch, 31.0);
 }
 
+TEST(MotionBlurComposite, APanningCameraStreaksTheBrickWallBehindTheSharpObject) {
+    // The camera follows the disc: the wall streaks by 40 px behind it, and what passes behind
+    // the disc during the exposure is wall the photo never shows.
+    test::DiscScene s;
+    s.bricks = true;
+    s.objectMoves = false;
+    const Image truth = test::renderGroundTruth(s, 64), input = test::renderSubframe(s, 0.0f), mask = test::discMask(s);
+    MotionBlurDocument d = oneObjectDocument(s.motion, Anchor::Start);
+    d.camera = CameraMode::Panning;
+    const Image patch = render(d, input, mask);
+    d.revealedFill = RevealedFill::Mirror;
+    const Image mirror = render(d, input, mask);
+    ASSERT_FALSE(patch.empty());
+    ASSERT_FALSE(mirror.empty());
+    // The band the wall passes behind the disc in: the disc's rows, up to the motion's length
+    // beside it, the disc itself left out.
+    Image band(s.width, s.height, 1, PixelType::Float);
+    for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+            const float dx = x + 0.5f - s.centre.x, dy = y + 0.5f - s.centre.y;
+            const bool rows = std::abs(dy) < s.radius - 2, near = std::abs(dx) < s.radius + s.motion.x;
+            band.at<float>(x, y) = rows && near && std::hypot(dx, dy) > s.radius + 1 ? 1.0f : 0.0f;
+        }
+    const double pPatch = test::regionPsnr(patch, truth, band), pMirror = test::regionPsnr(mirror, truth, band);
+    std::printf("panning over bricks, the band behind the disc: patch %.2f dB, mirror %.2f dB\n", pPatch, pMirror);
+    savePng(patch, "motionblur_panning_bricks_patch.png");
+    savePng(truth, "motionblur_panning_bricks_truth.png");
+    EXPECT_GE(pPatch, pMirror + 1.0);
+}
+
 TEST(MotionBlurComposite, WithoutInpaintingTheDisocclusionDarkens) {
     // The text's ablation: disoccluded pixels taken as black leave a dark halo; the mirror
     // inpainting removes it.
