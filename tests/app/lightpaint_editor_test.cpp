@@ -2,13 +2,15 @@
 // painted with the brush becomes the path of a moving light from the inspector's button, its
 // progress curve is edited in the curve editor, the timeline scrubs the animation (B equals the
 // command line's frame), Render to File writes the movie the command line writes; a drawing is
-// imported, placed in the frame and lights it.
+// imported, placed in the frame and lights it; the preparation's problems are listed with their
+// frames.
 #include <gtest/gtest.h>
 
 #include <QAction>
 #include <QApplication>
 #include <QPushButton>
 #include <QTest>
+#include <QTreeWidget>
 
 #include <cmath>
 #include <filesystem>
@@ -24,6 +26,7 @@
 #include "core/document/mode_registry.h"
 #include "core/io/frame_source.h"
 #include "core/io/image_io.h"
+#include "lightpaint/coverage.h"
 #include "painting_support.h"
 #include "studio_support.h"
 #include "support/test_support.h"
@@ -203,6 +206,41 @@ TEST(LightpaintEditor, AnImportedDrawingIsPlacedInTheFrameAndLightsIt) {
     EXPECT_NEAR(kept[2].get<double>() / kept[3].get<double>(), 2.0, 0.02) << kept.dump();
     EXPECT_GT(kept[2].get<double>(), rect[2].get<double>() + 5);
     test::settlePreview(view);
+}
+
+
+TEST(LightpaintEditor, ThePreparationsProblemsAreListedWithTheirFrames) {
+    SKIP_WITHOUT_DISPLAY();
+    test::ScratchDir dir;
+    test::Studio studio;
+    ProjectView* view = openPainting(dir, studio);
+    ASSERT_NE(view, nullptr);
+    auto bundle = lightpaint::preparedCapture(view->project()->loaded());
+    ASSERT_TRUE(bundle.has_value());
+    const auto& problems = (*bundle)->problems();
+    ASSERT_FALSE(problems.empty()) << "the sample's pole hides the light on each pass";
+
+    // The tool bar's "Capture problems" opens the list: one row per problem, its frames beside it.
+    auto* action = studio.window->findChild<QAction*>("window-problems");
+    ASSERT_NE(action, nullptr);
+    action->trigger();
+    QWidget* window = view->pageWindow("problems");
+    ASSERT_NE(window, nullptr);
+    EXPECT_TRUE(window->isVisible());
+    auto* tree = window->findChild<QTreeWidget*>("captureProblems");
+    if (!tree) tree = qobject_cast<QTreeWidget*>(window);
+    ASSERT_NE(tree, nullptr);
+    ASSERT_EQ(tree->topLevelItemCount(), int(problems.size()));
+    for (int i = 0; i < tree->topLevelItemCount(); ++i) {
+        const QTreeWidgetItem* row = tree->topLevelItem(i);
+        const auto& p = problems[std::size_t(i)];
+        EXPECT_EQ(row->data(0, Qt::UserRole).toString().toStdString(), p.kind);
+        EXPECT_EQ(row->text(0).toStdString(), p.message);
+        QStringList frames;
+        for (int f : p.frames) frames << QString::number(f);
+        EXPECT_EQ(row->text(1), frames.join(", "));
+    }
+    window->grab().save(QString::fromStdString((test::artifactDir() / "lightpaint-problems.png").string()));
 }
 
 }  // namespace tl

@@ -85,6 +85,36 @@ TEST(GroundTruth, TrackedPositionsWithinOnePointFivePixelsMedian) {
     EXPECT_LE(median, 1.5f);
 }
 
+TEST(GroundTruth, ThePolesHidingOfTheLightIsAPreparationProblemWithItsFrames) {
+    const auto& gt = test::groundTruth();
+    const PreparationProblem* hidden = nullptr;
+    for (const PreparationProblem& p : gt.bundle->problems()) {
+        EXPECT_FALSE(p.message.empty());
+        EXPECT_FALSE(p.frames.empty()) << p.kind;
+        if (p.kind == "light-hidden") hidden = &p;
+    }
+    ASSERT_NE(hidden, nullptr) << "the pole hides the light on each pass";
+    EXPECT_EQ(hidden->layer, 0);
+    EXPECT_NE(hidden->message.find(std::to_string(hidden->frames.size()) + " frame"), std::string::npos) << hidden->message;
+    // Every frame named has the light behind the pole (within its width and the light's radius),
+    // and each pass has at least one.
+    const float x0 = 0.63f * gt.params.width, x1 = x0 + 5.0f;
+    std::set<int> passes;
+    for (int f : hidden->frames) {
+        const auto q = sampleLightPosition(gt.params, f);
+        ASSERT_TRUE(q.has_value()) << "frame " << f;
+        EXPECT_GT(q->x, x0 - gt.params.lightRadius - 4.0f) << "frame " << f;
+        EXPECT_LT(q->x, x1 + gt.params.lightRadius + 4.0f) << "frame " << f;
+        passes.insert(samplePass(gt.params, f));
+    }
+    EXPECT_EQ(passes.size(), 2u);
+    // The bundle keeps them: reopened, the same problems.
+    auto again = CaptureBundle::open(gt.bundle->folder());
+    ASSERT_TRUE(again.ok());
+    ASSERT_EQ((*again)->problems().size(), gt.bundle->problems().size());
+    EXPECT_EQ((*again)->problems()[0].frames, gt.bundle->problems()[0].frames);
+}
+
 TEST(GroundTruth, AmbientFramesAreDetectedAndTheAmbientImageMatches) {
     const auto& gt = groundTruth();
     ASSERT_TRUE(gt.bundle);

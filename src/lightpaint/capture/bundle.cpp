@@ -85,7 +85,7 @@ Status writeLightFile(const fs::path& path, ConstImageView rgb, LightStorage sto
 
 nlohmann::json bundleManifest(LightStorage storage, int width, int height, const Linearization& lin,
                               const std::vector<CaptureLayer>& layers, const std::vector<CapturedLight>& lights,
-                              const nlohmann::json& params) {
+                              const nlohmann::json& params, const std::vector<PreparationProblem>& problems) {
     nlohmann::json j;
     j["format"] = kBundleFormat;
     j["version"] = storage == LightStorage::Raw ? kRawBundleVersion : kBundleVersion;
@@ -103,6 +103,9 @@ nlohmann::json bundleManifest(LightStorage storage, int width, int height, const
                                {"layer", l.layer}, {"first_frame", l.firstFrame}, {"frame_count", l.frameCount},
                                {"occluded", l.occluded}});
     j["params"] = params;
+    j["problems"] = nlohmann::json::array();
+    for (const PreparationProblem& p : problems)
+        j["problems"].push_back({{"kind", p.kind}, {"message", p.message}, {"layer", p.layer}, {"frames", p.frames}});
     return j;
 }
 
@@ -149,6 +152,9 @@ Expected<std::shared_ptr<CaptureBundle>> CaptureBundle::open(const fs::path& fol
             c.occluded = l.at("occluded").get<bool>();
             b->m_lights.push_back(c);
         }
+        for (const auto& p : j.value("problems", nlohmann::json::array()))
+            b->m_problems.push_back({p.at("kind").get<std::string>(), p.at("message").get<std::string>(), p.at("layer").get<int>(),
+                                     p.at("frames").get<std::vector<int>>()});
     } catch (const std::exception& e) {
         return Error::badInput(where + " is damaged (" + e.what() + "); run `timelight lightpaint prepare` again.");
     }

@@ -7,7 +7,8 @@
 //                       "linearization": {"gamma", "white"}, "layers": [{"video", "frames", "fps",
 //                       "ambient_frames", "ambient": "ambient_0.exr"}], "lights": [{"file", "x",
 //                       "y", "size", "pass", "person", "layer", "first_frame", "frame_count",
-//                       "occluded"}], "params": {...}}
+//                       "occluded"}], "params": {...}, "problems": [{"kind", "message", "layer",
+//                       "frames"}]}
 //   ambient_K.exr      the ambient image A of layer K per frame (linear float RGB)
 //   guide_K.exr        the trimmed-mean guide of layer K (linear, for inspection)
 //   L/NNNNNN.tll       one lighting image (version 2): the light's own added light in linear
@@ -60,6 +61,15 @@ struct CapturedLight {
     bool occluded = false; // the light was hidden; position interpolated
 };
 
+/// Something the preparation noticed in one video that the artist should know, with the frames
+/// concerned (bundle.json "problems"; absent in bundles made before it was recorded).
+struct PreparationProblem {
+    std::string kind;         // "light-lost", "light-hidden", "person-side-guessed"
+    std::string message;      // one sentence for the artist
+    int layer = 0;            // the video (depth layer)
+    std::vector<int> frames;  // its frames
+};
+
 struct CaptureLayer {
     std::string video;
     int frames = 0;
@@ -91,6 +101,7 @@ public:
     int height() const { return m_height; }
     const std::vector<CapturedLight>& lights() const { return m_lights; }
     const std::vector<CaptureLayer>& layers() const { return m_layers; }
+    const std::vector<PreparationProblem>& problems() const { return m_problems; }
     const Linearization& linearization() const { return m_lin; }
     const std::filesystem::path& folder() const { return m_folder; }
     /// The ambient image per frame of layer 0 (float RGB).
@@ -116,6 +127,7 @@ private:
     Linearization m_lin;
     std::vector<CapturedLight> m_lights;
     std::vector<CaptureLayer> m_layers;
+    std::vector<PreparationProblem> m_problems;
     Image m_ambient;
     struct Mapping {
         void* data = nullptr;
@@ -134,6 +146,7 @@ std::string lightFileName(int index, LightStorage storage);
 
 /// bundle.json text for the metadata (the version that goes with `storage`).
 nlohmann::json bundleManifest(LightStorage storage, int width, int height, const Linearization& lin, const std::vector<CaptureLayer>& layers,
-                              const std::vector<CapturedLight>& lights, const nlohmann::json& params);
+                              const std::vector<CapturedLight>& lights, const nlohmann::json& params,
+                              const std::vector<PreparationProblem>& problems = {});
 
 }  // namespace tl::lightpaint

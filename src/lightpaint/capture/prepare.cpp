@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 std::string prepareKeyText(const std::vector<std::string>& videos, const PrepareParams& params) {
     CacheKey k;
-    k.add(std::string_view("lightpaint-capture-v")).add(static_cast<std::int64_t>(kBundleVersion));
+    // "+problems": bundles from before the preparation's problems were recorded are made again.
+    k.add(std::string_view("lightpaint-capture-v")).add(static_cast<std::int64_t>(kBundleVersion)).add(std::string_view("+problems"));
     for (const std::string& v : videos) {
         // The file itself, however the project names it: the same video reached through a
         // symbolic link or "..", from a project anywhere, is the same preparation.
@@ -68,7 +69,7 @@ std::vector<int> assignPasses(const std::vector<TrackSample>& t) {
     return pass;
 }
 
-Side personSide(ConstImageView f, ConstImageView t, float lightX, int pass) {
+Side personSide(ConstImageView f, ConstImageView t, float lightX, int pass, bool* guessed) {
     const int w = f.width(), h = f.height();
     const int lx = std::clamp(static_cast<int>(lightX), 0, w);
     std::vector<double> col(w, 0.0);
@@ -89,7 +90,9 @@ Side personSide(ConstImageView f, ConstImageView t, float lightX, int pass) {
     left /= std::max(1, lx);
     right /= std::max(1, w - lx);
     const double m = std::max(left, right);
-    if (m < 1e-4 || std::abs(left - right) < 0.1 * m) return pass == 0 ? Side::Left : Side::Right;
+    const bool alike = m < 1e-4 || std::abs(left - right) < 0.1 * m;
+    if (guessed) *guessed = alike;
+    if (alike) return pass == 0 ? Side::Left : Side::Right;
     return left > right ? Side::Left : Side::Right;
 }
 
@@ -119,7 +122,16 @@ void subtractInPlace(ImageView a, ConstImageView b) {
 struct LayerResult {
     CaptureLayer layer;
     std::vector<CapturedLight> lights;
+    std::vector<PreparationProblem> problems;
 };
+
+/// The problem of `kind` for these frames of `layer` (none when there are no frames).
+void noteProblem(std::vector<PreparationProblem>& out, const char* kind, int layer, std::vector<int> frames,
+                 const std::string& what) {
+    if (frames.empty()) return;
+    const std::string n = std::to_string(frames.size()) + (frames.size() == 1 ? " frame" : " frames");
+    out.push_back({kind, what.substr(0, what.find("{n}")) + n + what.substr(what.find("{n}") + 3), layer, std::move(frames)});
+}
 
 /// Merges consecutive near-duplicate lighting images: an accumulator of the pending one.
 struct Pending {
@@ -205,6 +217,24 @@ Expected<LayerResult> prepareLayer(const std::string& video, int layerIndex, con
         return Error::badInput(quoted(video) + ": the light was tracked in " + std::to_string(tracked) +
                                " frames; a capture needs at least " + std::to_string(P.minLightFrames) + ".");
 
+    LayerResult out;
+    {
+        // What the artist should know: where the light went missing between its first and last
+        // sighting (those frames are left out), where it was hidden (interpolated).
+        int firstTracked = -1, lastTracked = -1;
+        for (int f = 0; f < n; ++f)
+            if (track[f].state != TrackState::None) lastTracked = f, firstTracked = firstTracked < 0 ? f : firstTracked;
+        std::vector<int> lost, hidden;
+        for (int f = std::max(ambient, firstTracked); f <= lastTracked; ++f) {
+            if (track[f].state == TrackState::None) lost.push_back(f);
+            if (track[f].state == TrackState::Occluded) hidden.push_back(f);
+        }
+        noteProblem(out.problems, "light-lost", layerIndex, std::move(lost),
+                    "The light was not found in {n} between its first and last sighting; they are left out of the lighting.");
+        noteProblem(out.problems, "light-hidden", layerIndex, std::move(hidden),
+                    "The light was hidden in {n} (behind the person or a prop); its position there is interpolated.");
+    }
+
     // ---- pass 2: ambient, guide, lighting images ----
     Image A(w, h, 3, PixelType::Float);
     for (int f = 0; f < ambient; ++f) {
@@ -242,8 +272,8 @@ Expected<LayerResult> prepareLayer(const std::string& video, int layerIndex, con
         !s)
         return s.error();
 
-    LayerResult out;
     out.layer = {video, n, info.fps, ambient, ambientName};
+    std::vector<int> sideGuessed;
     Pending pending;
     SilentProgress quiet;
     for (int f = ambient; f < n; ++f) {
@@ -253,7 +283,9 @@ Expected<LayerResult> prepareLayer(const std::string& video, int layerIndex, con
         auto raw = src.read(f);
         if (!raw) return raw.error();
         Image L = linearizeFrame(raw->view(), lin);
-        const Side side = personSide(L.view(), A.view(), t.position.x, passes[f]);
+        bool guessed = false;
+        const Side side = personSide(L.view(), A.view(), t.position.x, passes[f], &guessed);
+        if (guessed) sideGuessed.push_back(f);
         subtractInPlace(L.view(), A.view());
         if (t.state == TrackState::Seen) {
             Image rgb = encodedRgb(raw->view());
@@ -317,6 +349,8 @@ Expected<LayerResult> prepareLayer(const std::string& video, int layerIndex, con
         pending.light.occluded = t.state == TrackState::Occluded;
     }
     if (Status s = flush(pending, folder, storage, out.lights, fileIndex); !s) return s.error();
+    noteProblem(out.problems, "person-side-guessed", layerIndex, std::move(sideGuessed),
+                "The person's side of the light could not be told in {n}; it was taken from the direction of the pass.");
     return out;
 }
 
@@ -330,6 +364,7 @@ Status prepareCapture(const std::vector<std::string>& videos, const PrepareParam
     if (ec) return Error::badInput(quoted(folder.string()) + ": could not create the folder (" + ec.message() + ").");
     std::vector<CaptureLayer> layers;
     std::vector<CapturedLight> lights;
+    std::vector<PreparationProblem> problems;
     Linearization lin;
     int fileIndex = 0, w = 0, h = 0;
     for (std::size_t i = 0; i < videos.size(); ++i) {
@@ -345,8 +380,9 @@ Status prepareCapture(const std::vector<std::string>& videos, const PrepareParam
         }
         layers.push_back(r->layer);
         lights.insert(lights.end(), r->lights.begin(), r->lights.end());
+        problems.insert(problems.end(), r->problems.begin(), r->problems.end());
     }
-    nlohmann::json j = bundleManifest(storage, w, h, lin, layers, lights, writeFields(params));
+    nlohmann::json j = bundleManifest(storage, w, h, lin, layers, lights, writeFields(params), problems);
     std::FILE* f = std::fopen((folder / "bundle.json").c_str(), "wb");
     if (!f) return Error::badInput(quoted((folder / "bundle.json").string()) + ": cannot write.");
     const std::string text = j.dump(1);

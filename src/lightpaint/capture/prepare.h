@@ -85,6 +85,7 @@ int detectAmbientFrames(int firstSeen, const std::vector<double>& brightness);
 std::vector<int> assignPasses(const std::vector<TrackSample>& track);
 
 /// The person's side for a frame (see the header comment); lightX in px.
-Side personSide(ConstImageView linearFrame, ConstImageView ambient, float lightX, int pass);
+/// `guessed`, when given, says whether the two sides were too alike to tell (the pass decided).
+Side personSide(ConstImageView linearFrame, ConstImageView ambient, float lightX, int pass, bool* guessed = nullptr);
 
 }  // namespace tl::lightpaint

@@ -5,13 +5,18 @@
 // visible thickness, spacing and trail; the brush's speed mode records when the pointer passed
 // each point, so the slow parts are brighter, as in a real exposure.
 #include <QFileInfo>
+#include <QHeaderView>
 #include <QPainter>
+#include <QTimer>
+#include <QTreeWidget>
 
 #include <cmath>
 #include <optional>
 
 
 #include "app/editing/edit_model.h"
+#include "app/editing/edit_session.h"
+#include "app/project.h"
 #include "app/editors/editors.h"
 #include "core/io/image_io.h"
 #include "lightpaint/coverage.h"
@@ -216,6 +221,59 @@ void registerLightpaintEditor() {
         return std::make_pair(frames.is_number_integer() ? std::max(1, frames.get<int>()) : 48,
                               fps.is_number() ? fps.get<double>() : 24.0);
     };
+    // What the preparation noticed, with the frames concerned, in a window of its own.
+    PageWindow problems;
+    problems.id = "problems";
+    problems.label = "Capture problems";
+    problems.tip = "What the preparation noticed in the capture (the light lost or hidden, the person's side guessed), "
+                   "with the frames concerned";
+    problems.make = [](EditSession* session) -> QWidget* {
+        auto* tree = new QTreeWidget;
+        tree->setObjectName("captureProblems");
+        tree->setColumnCount(2);
+        tree->setHeaderLabels({"Problem", "Frames"});
+        tree->header()->setStretchLastSection(false);
+        tree->header()->setSectionResizeMode(0, QHeaderView::Stretch);
+        tree->header()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+        tree->setRootIsDecorated(false);
+        tree->setWordWrap(true);
+        tree->setTextElideMode(Qt::ElideNone);
+        tree->setMinimumSize(760, 200);
+        // Filled from the prepared capture; looked at again every second while the capture is
+        // being prepared, and when the document changes.
+        auto* timer = new QTimer(tree);
+        timer->setInterval(1000);
+        auto refresh = [tree, session, timer] {
+            const LoadedDocument doc = session->project()->loaded();
+            auto bundle = lightpaint::preparedCapture(doc);
+            tree->clear();
+            if (!bundle) {
+                tree->addTopLevelItem(new QTreeWidgetItem(QStringList{"The capture is not prepared yet.", ""}));
+                timer->start();
+                return;
+            }
+            timer->stop();
+            const auto& list = (*bundle)->problems();
+            if (list.empty()) tree->addTopLevelItem(new QTreeWidgetItem(QStringList{"No problems found.", ""}));
+            for (const lightpaint::PreparationProblem& p : list) {
+                QStringList frames;
+                for (int f : p.frames) frames << QString::number(f);
+                const QString video = (*bundle)->layers().size() > 1 ? QString("Video %1: ").arg(p.layer + 1) : QString();
+                auto* item = new QTreeWidgetItem(QStringList{video + QString::fromStdString(p.message), frames.join(", ")});
+                item->setData(0, Qt::UserRole, QString::fromStdString(p.kind));
+                item->setToolTip(0, item->text(0));
+                item->setToolTip(1, item->text(1));
+                tree->addTopLevelItem(item);
+            }
+        };
+        QObject::connect(timer, &QTimer::timeout, tree, refresh);
+        QObject::connect(session->project(), &Project::changed, tree, [refresh](const QString& pointer) {
+            if (pointer.startsWith("/capture") || pointer.isEmpty() || pointer == "/") refresh();
+        });
+        refresh();
+        return tree;
+    };
+    spec.pageWindows = {problems};
     registerEditorSpec("lightpaint", spec);
 }
 
