@@ -468,6 +468,7 @@ TEST(Studio, OpensTheDemoProjectsWithTheirRenders) {
             ProjectView* v = s.window->openFile(QString::fromStdString(p.project));
             ASSERT_NE(v, nullptr) << s.errors.join("; ").toStdString();
             settle(*s.window);
+            test::settlePreview(v);  // the jobs can end before the preview they make way for is started
             EXPECT_TRUE(v->viewport()->hasImage(Viewport::A));
             EXPECT_TRUE(v->viewport()->hasImage(Viewport::B)) << p.project << ": the render is shown";
             ++opened;
