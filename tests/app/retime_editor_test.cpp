@@ -17,6 +17,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "app/editing/bar_graph_editor.h"
 #include "app/editing/edit_session.h"
 #include "app/editing/inspector.h"
 #include "app/editing/outliner.h"
@@ -605,6 +606,33 @@ TEST(RetimeEditor, DraggingAnObjectAlongItsMotionMovesItInTime) {
     EXPECT_EQ(view->previewRoot()["objects"][0]["time_map"], moved);
 }
 
+
+TEST(RetimeEditor, AnObjectGetsItsOwnShutterAsABarGraphFromTheInspector) {
+    SKIP_WITHOUT_DISPLAY();
+    DiscPage page(json::array(), 10);
+    ProjectView* view = page.view;
+    ASSERT_NE(view, nullptr);
+    test::clickRow(view->outliner(), {"object", 0});
+    auto* add = view->inspector()->findChild<QPushButton*>("action-object-shutter");
+    ASSERT_NE(add, nullptr);
+    EXPECT_EQ(add->text(), "Add a shutter");
+    QTest::mouseClick(add, Qt::LeftButton);
+    QTest::qWait(50);
+    EXPECT_EQ(view->project()->root()["objects"][0]["shutter"]["weights"], json::array({1.0, 1.0, 1.0}));
+    // The weights are a bar graph with the shutter library's presets; the button now removes it.
+    auto* bars = view->inspector()->findChild<app::editing::BarGraphEditor*>();
+    ASSERT_NE(bars, nullptr) << "the weights show as bars";
+    EXPECT_EQ(bars->values().size(), 3u);
+    auto* remove = view->inspector()->findChild<QPushButton*>("action-object-shutter");
+    ASSERT_NE(remove, nullptr);
+    EXPECT_EQ(remove->text(), "Remove its shutter");
+    QTest::mouseClick(remove, Qt::LeftButton);
+    QTest::qWait(50);
+    EXPECT_TRUE(view->project()->root()["objects"][0]["shutter"]["weights"].empty());
+    // One undo step each.
+    view->project()->undoStack()->undo();
+    EXPECT_EQ(view->project()->root()["objects"][0]["shutter"]["weights"].size(), 3u) << "undo brings it back";
+}
 
 TEST(RetimeEditor, AClickOnAHoleWithTheTemporalFillOutlinesThatHole) {
     SKIP_WITHOUT_DISPLAY();

@@ -654,7 +654,30 @@ void registerRetimeEditor() {
         notifyPages();
         return s;
     };
-    spec.itemActions = {track};
+    // The object's own shutter (5.3.4): a box over three frames to start from, its weights then
+    // a bar graph in the inspector with the shutter library's presets.
+    ItemAction objectShutter;
+    objectShutter.id = "object-shutter";
+    objectShutter.kind = "object";
+    const auto hasShutter = [](const ItemRef& r, const LoadedDocument& doc) {
+        const json objects = doc.root.value("objects", json::array());
+        if (!objects.is_array() || r.index < 0 || r.index >= int(objects.size()) || !objects[std::size_t(r.index)].is_object())
+            return false;
+        const json shutter = objects[std::size_t(r.index)].value("shutter", json::object());
+        return shutter.is_object() && !shutter.value("weights", json::array()).empty();
+    };
+    objectShutter.label = [hasShutter](const ItemRef& r, const LoadedDocument& doc) {
+        return hasShutter(r, doc) ? QString("Remove its shutter") : QString("Add a shutter");
+    };
+    objectShutter.tip = "The object's own shutter: its frames summed over a window around its time (a box over three "
+                        "frames to start; edit the bars or pick a preset)";
+    objectShutter.apply = [hasShutter](const ItemRef& r, const LoadedDocument& doc) -> Expected<DocumentEdit> {
+        const std::string ptr = "/objects/" + std::to_string(r.index) + "/shutter";
+        if (hasShutter(r, doc)) return DocumentEdit{{{ptr + "/weights", json::array()}}, "Remove the object's shutter", r};
+        return DocumentEdit{{{ptr, json{{"weights", {1.0, 1.0, 1.0}}}}}, "Add a shutter to the object", r};
+    };
+    spec.itemActions = {track, objectShutter};
+    spec.valuesPresets = shutterWeightPresets;
     spec.subscribe = [](std::function<void()> refresh) {
         std::lock_guard lock(g_listenersMutex);
         g_listeners.push_back(std::move(refresh));

@@ -203,6 +203,18 @@ ItemKind shutterKind(QString id, QString title, std::string pointer, bool single
 
 }  // namespace
 
+std::vector<ValuesPreset> shutterWeightPresets(int window) {
+    std::vector<ValuesPreset> out;
+    auto presets = shutter::listPresets();
+    if (!presets) return out;
+    for (const shutter::Preset& p : *presets) {
+        if (p.generator == "setup") continue;  // a whole configuration, not one shutter's weights
+        auto f = shutter::generateShutter(p, window);
+        if (f) out.push_back({QString::fromStdString(p.label), QString::fromStdString(p.description), f->weights});
+    }
+    return out;
+}
+
 void registerShutterEditor() {
     EditorSpec spec;
     ItemKind fallback = shutterKind("default", "Default shutter", "/default_shutter", true);
@@ -307,17 +319,7 @@ void registerShutterEditor() {
     spec.tools = {scribble, lasso, probe};
 
     // The weights' bar graphs offer the preset library (resources/shutters), made for the window.
-    spec.valuesPresets = [](int window) {
-        std::vector<ValuesPreset> out;
-        auto presets = shutter::listPresets();
-        if (!presets) return out;
-        for (const shutter::Preset& p : *presets) {
-            if (p.generator == "setup") continue;  // a whole configuration, not one shutter's weights
-            auto f = shutter::generateShutter(p, window);
-            if (f) out.push_back({QString::fromStdString(p.label), QString::fromStdString(p.description), f->weights});
-        }
-        return out;
-    };
+    spec.valuesPresets = shutterWeightPresets;
 
     // A shutter named by its preset alone gets its weights written out, to edit them as bars.
     ItemAction editWeights;
