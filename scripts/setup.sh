@@ -16,6 +16,7 @@ packages=(
   libzstd-dev                                                     # light painting: the lighting images, compressed
   gegl                                                            # a peer the motion-blur benchmark times
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang                                                           # the fuzz build (scripts/fuzz.sh): libFuzzer, sanitizers
   xvfb xauth                                                      # the studio's tests (a virtual display)
   libgl1-mesa-dri qt6-qpa-plugins                                 # Qt's X11 platform, Mesa's GLX under Xvfb
   desktop-file-utils                                              # the package test validates the desktop entry

@@ -15,6 +15,7 @@ foreach(d ${core_dirs})
   endif()
 endforeach()
 tl_add_test_folder(${CMAKE_CURRENT_SOURCE_DIR}/solvers solvers DEPS tl_solvers)
+add_subdirectory(fuzz)  # the fuzz targets' replay of their seeds and failed inputs
 
 if(NOT TL_CORE_ONLY)
   tl_add_test_folder(${CMAKE_CURRENT_SOURCE_DIR}/solvers/gpu gpu DEPS tl_solvers_gpu)

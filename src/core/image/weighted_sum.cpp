@@ -1,5 +1,6 @@
 #include "core/image/weighted_sum.h"
 
+#include <cpuid.h>
 #include <immintrin.h>
 
 #include <algorithm>
@@ -197,8 +198,10 @@ TL_F16C void rowsF16c(const Job& job, int y0, int y1) {
 #undef TL_F16C
 
 bool hasF16c() {
+    // F16C from CPUID leaf 1 (ECX bit 29): clang 14's __builtin_cpu_supports does not know "f16c".
+    unsigned a = 0, b = 0, c = 0, d = 0;
     static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("avx") &&
-                            __builtin_cpu_supports("f16c");
+                            __get_cpuid(1, &a, &b, &c, &d) && (c & bit_F16C) != 0;
     return has;
 }
 

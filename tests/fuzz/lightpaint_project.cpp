@@ -1,0 +1,13 @@
+// Fuzz target: the lightpaint mode's project loader (lightpaint/document.h). The input is a project
+// file; parseDocument and readLightpaintDocument give a document or a clear error. (Its
+// coordinates are checked against the media by the render, which this target does not run.)
+#include "lightpaint/document.h"
+#include "fuzz/fuzz_support.h"
+
+namespace tl::fuzz {
+
+int fuzzOne(const std::uint8_t* data, std::size_t size) {
+    return fuzzProject(data, size, lightpaint::readLightpaintDocument, noFrameCheck);
+}
+
+}  // namespace tl::fuzz
