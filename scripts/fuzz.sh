@@ -11,7 +11,7 @@
 # exhausted) is copied into tests/corpus/TARGET, where the test suite replays it once it is fixed.
 # Each target's line (seconds run, inputs executed, corpus size, finding) is appended to
 # build-fuzz/fuzz-results.txt; its libFuzzer log is build-fuzz/logs/TARGET.log. Exit status 1
-# when any target failed.
+# when any target failed. TL_FUZZ_BUILD=0 runs the programs build-fuzz/ holds without building.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-600}
@@ -25,12 +25,14 @@ for t in "${targets[@]}"; do
 done
 command -v clang++ > /dev/null || { echo "fuzz: clang is needed (scripts/setup.sh installs it)" >&2; exit 1; }
 
-export CCACHE_BASEDIR="$PWD"
-export CCACHE_SLOPPINESS="pch_defines,time_macros,include_file_mtime,include_file_ctime"
-cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
-  -DCMAKE_CXX_COMPILER=clang++ -DTL_BUILD_FUZZ=ON > build-fuzz.log 2>&1 || { cat build-fuzz.log; exit 1; }
-rm -f build-fuzz.log
-cmake --build build-fuzz -j "${TL_FUZZ_BUILD_JOBS:-$(nproc)}" --target "${targets[@]/#/fuzz_}"
+if [ "${TL_FUZZ_BUILD:-1}" != 0 ]; then
+  export CCACHE_BASEDIR="$PWD"
+  export CCACHE_SLOPPINESS="pch_defines,time_macros,include_file_mtime,include_file_ctime"
+  cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+    -DCMAKE_CXX_COMPILER=clang++ -DTL_BUILD_FUZZ=ON > build-fuzz.log 2>&1 || { cat build-fuzz.log; exit 1; }
+  rm -f build-fuzz.log
+  cmake --build build-fuzz -j "${TL_FUZZ_BUILD_JOBS:-$(nproc)}" --target "${targets[@]/#/fuzz_}"
+fi
 
 # The project targets' dictionary: every key a mode's field list names, and JSON's tokens.
 dict=build-fuzz/project.dict

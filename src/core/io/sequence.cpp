@@ -43,8 +43,11 @@ std::optional<SequencePattern> parseSequencePattern(const std::string& path) {
         SequencePattern p;
         p.prefix = path.substr(0, nameStart) + m.prefix().str();
         p.suffix = m.suffix().str();
-        p.padding = m[2].matched ? std::stoi(m[2].str()) : 0;
-        if (p.padding > 9) return std::nullopt;
+        // The width is counted before it is converted: "%08888888882d" would overflow an int.
+        std::string width = m[2].str();
+        width.erase(0, std::min(width.find_first_not_of('0'), width.size()));
+        if (width.size() > 1) return std::nullopt;  // over 9 digits
+        p.padding = width.empty() ? 0 : width[0] - '0';
         return p;
     }
     auto hash = name.find('#');

@@ -23,6 +23,16 @@ TEST(SequencePattern, PrintfAndHashStylesParse) {
     EXPECT_FALSE(parseSequencePattern("plain.png"));
 }
 
+TEST(SequencePattern, AWidthBeyondAnIntIsAUsageErrorNotAnException) {
+    // Found by the sequence_pattern fuzz target (tests/corpus/sequence_pattern/).
+    EXPECT_FALSE(parseSequencePattern("out_%08888888882d.png"));
+    const Status s = checkSequenceSyntax("out_%08888888882d.png");
+    ASSERT_FALSE(s);
+    EXPECT_EQ(s.error().kind, ErrorKind::Usage);
+    EXPECT_EQ(parseSequencePattern("out_%009d.png")->padding, 9);
+    EXPECT_EQ(parseSequencePattern("out_%00d.png")->padding, 0);
+}
+
 TEST(SequencePattern, NumbersMatchTheirPaddingOnly) {
     auto p = *parseSequencePattern("s.####.png");
     EXPECT_EQ(p.numberOf("s.0042.png"), 42);
