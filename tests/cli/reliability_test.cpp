@@ -337,6 +337,10 @@ TEST(CliReliability, APatternPaddedBeyondNineDigitsIsAUsageError) {
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_TRUE(oneErrorLine(r, {"w_%010d.png", "9 digits"}));
     EXPECT_FALSE(fs::exists(dir.file("w_%010d.png")));
+    // A width beyond an int (found by the sequence_pattern fuzz target) is the same usage error.
+    CliRun wide = timelight("render " + q(dir.file("p.json")) + " -o " + q(dir.file("w_%08888888882d.png")) + " --quiet");
+    EXPECT_EQ(wide.status, 2) << wide.err;
+    EXPECT_TRUE(oneErrorLine(wide, {"w_%08888888882d.png", "9 digits"}));
 }
 
 TEST(CliReliability, ASequenceIntoAMissingFolderCreatesIt) {

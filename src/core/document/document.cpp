@@ -1,5 +1,6 @@
 #include "core/document/document.h"
 
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -74,6 +75,27 @@ std::string jsonExcerpt(const nlohmann::json& j) {
     std::string out;
     appendExcerpt(out, j, 0);
     if (out.size() > kExcerptChars + 20) out = out.substr(0, kExcerptChars + 17) + "...";
+    return out;
+}
+
+std::string pointerInMessage(const std::string& pointer) {
+    std::string out;
+    std::size_t tokenChars = 0;
+    for (unsigned char c : pointer) {
+        if (c == '/') tokenChars = 0;
+        else if (++tokenChars > kExcerptChars) {
+            if (tokenChars == kExcerptChars + 1) out += "...";
+            continue;
+        }
+        if (c == '\n') out += "\\n";
+        else if (c == '\r') out += "\\r";
+        else if (c == '\t') out += "\\t";
+        else if (c < 0x20 || c == 0x7f) {
+            char escaped[8];
+            std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
+            out += escaped;
+        } else out += static_cast<char>(c);
+    }
     return out;
 }
 

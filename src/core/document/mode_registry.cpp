@@ -139,7 +139,7 @@ Status checkOutputSparesInputs(const LoadedDocument& doc, const std::string& out
         if (hit == byId.end()) continue;
         const InputFile& in = *hit->second;
         const std::string what = in.pointer.empty() ? "the project file itself"
-                                                    : "an input of " + quoted(doc.path) + " (" + in.pointer + ")";
+                                                    : "an input of " + quoted(doc.path) + " (" + pointerInMessage(in.pointer) + ")";
         return Error::badInput(quoted(output) + ": would overwrite " + quoted(target) + ", " + what +
                                "; choose another output.");
     }

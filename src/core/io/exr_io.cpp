@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -69,6 +70,59 @@ std::string notReadable(const std::string& path, const char* why) {
     return quoted(path) + ": not a readable image (" + why + ").";
 }
 
+/// An error when an attribute of the file's header claims more bytes than the file holds.
+/// OpenEXR allocates an attribute's claimed size before it reads it: a 1 KB file whose string
+/// attribute claims 1.7 GB made it allocate that much (found by the image_reader fuzz target).
+/// The walk follows the header layout (name, type, int32 size, value; an empty name ends a
+/// header; multi-part files have one header per part and an empty one after them) and leaves
+/// anything else it finds odd to OpenEXR.
+Status checkAttributeSizes(const std::string& path) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return {};  // OpenEXR names the failure
+    struct Closer {
+        std::FILE* f;
+        ~Closer() { std::fclose(f); }
+    } closer{f};
+    if (std::fseek(f, 0, SEEK_END) != 0) return {};
+    const long fileSize = std::ftell(f);
+    unsigned char start[8] = {};
+    if (fileSize < 8 || std::fseek(f, 0, SEEK_SET) != 0 || std::fread(start, 1, 8, f) != 8) return {};
+    const bool multiPart = (start[5] & 0x10) != 0;  // version flags: bit 12
+    auto readName = [&](std::string& out) {
+        out.clear();
+        for (int c; (c = std::fgetc(f)) != EOF;) {
+            if (c == 0) return true;
+            if (out.size() >= 255) return false;
+            out += static_cast<char>(c);
+        }
+        return false;
+    };
+    std::string name, type;
+    for (bool headerStart = true;;) {
+        if (!readName(name)) return {};
+        if (name.empty()) {
+            if (!multiPart || headerStart) return {};  // the end of the (last) header
+            headerStart = true;
+            continue;
+        }
+        headerStart = false;
+        unsigned char size[4] = {};
+        if (!readName(type) || std::fread(size, 1, 4, f) != 4) return {};
+        const std::int64_t claimed = std::int32_t(std::uint32_t(size[0]) | std::uint32_t(size[1]) << 8 |
+                                                  std::uint32_t(size[2]) << 16 | std::uint32_t(size[3]) << 24);
+        const long here = std::ftell(f);
+        if (claimed < 0 || claimed > fileSize - here) {
+            name.resize(std::min<std::size_t>(name.size(), 40));
+            for (char& c : name)
+                if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+            return Error::badInput(quoted(path) + ": the header is damaged (its attribute \"" + name + "\" claims " +
+                                   std::to_string(claimed) + " bytes; the file has " + std::to_string(fileSize - here) +
+                                   " more).");
+        }
+        if (std::fseek(f, static_cast<long>(claimed), SEEK_CUR) != 0) return {};
+    }
+}
+
 }  // namespace
 
 bool hasSignature(const std::string& path) {
@@ -86,6 +140,7 @@ bool isCompressionName(const std::string& name) { return compressions().count(na
 void setThreads(int n) { Imf::setGlobalThreadCount(n > 1 ? n : 0); }
 
 std::optional<Expected<ImageSpec>> readSpec(const std::string& path) {
+    if (Status s = checkAttributeSizes(path); !s) return Expected<ImageSpec>(s.error());
     try {
         Imf::InputFile file(path.c_str());
         PixelType type{};
@@ -100,6 +155,7 @@ std::optional<Expected<ImageSpec>> readSpec(const std::string& path) {
 }
 
 std::optional<Expected<Image>> read(const std::string& path, const ReadLimits& limits) {
+    if (Status s = checkAttributeSizes(path); !s) return Expected<Image>(s.error());
     std::unique_ptr<Imf::InputFile> file;
     try {
         file = std::make_unique<Imf::InputFile>(path.c_str());

@@ -104,7 +104,18 @@ int64_t seekTime(const AVPacket* p) {
 
 /// swscale's colour matrix for a frame's tag; untagged video follows the usual convention
 /// (BT.709 from 720 lines up, BT.601 below).
-int swsColorspace(AVColorSpace cs, int height) {
+/// An enum field of an FFmpeg struct as the int it holds. Some decoders copy a bitstream's value
+/// unchecked (a colour space of 34, past AVCOL_SPC_NB), and loading such a value as the C++
+/// enum is undefined behaviour; its bytes read as an int are not.
+template <class Enum>
+int storedInt(const Enum& field) {
+    static_assert(sizeof(Enum) == sizeof(int));
+    int v = 0;
+    std::memcpy(&v, &field, sizeof v);
+    return v;
+}
+
+int swsColorspace(int cs, int height) {
     switch (cs) {
         case AVCOL_SPC_BT709: return SWS_CS_ITU709;
         case AVCOL_SPC_BT470BG:
@@ -502,8 +513,8 @@ Expected<Image> VideoReader::Impl::convertFrame(int n) {
         return img;
     }
 
-    const bool fullRange = last->color_range == AVCOL_RANGE_JPEG || isFullRangeYuvj(f);
-    const int swsCs = swsColorspace(last->colorspace, fh);
+    const bool fullRange = storedInt(last->color_range) == AVCOL_RANGE_JPEG || isFullRangeYuvj(f);
+    const int swsCs = swsColorspace(storedInt(last->colorspace), fh);
     if (sameSize && info.type == PixelType::U16 && isDeepPlanarYuv(f)) {
         convertDeepYuv(last, swsCs, fullRange, img.view());
         return img;

@@ -160,6 +160,17 @@ TEST(Document, QuotedValuesAreShortWhateverTheirSize) {
     EXPECT_EQ(e.rfind("[0,1,2", 0), 0u) << e;
 }
 
+TEST(Document, AKeyWithANewlineOrOfAnyLengthKeepsTheMessageOneShortLine) {
+    // Found by the mix_project fuzz target (tests/corpus/mix_project/): a key "s\nput" split the
+    // one-line error in two.
+    auto err = [](const std::string& text) { return parseDocument(text, "s.json").error().message; };
+    EXPECT_EQ(err(R"({"timelight": 1, "mode": "x", "s\nput": {"a\u0001": 1e309}})"),
+              "\"s.json\": /s\\nput/a\\u0001 is 1e309, beyond the range of numbers a project may hold (about ±1.8e308).");
+    const std::string key(5000, 'k');
+    const std::string longKey = err(R"({"timelight": 1, "mode": "x", ")" + key + R"(": 1, ")" + key + R"(": 2})");
+    EXPECT_EQ(longKey, "\"s.json\": /" + key.substr(0, 60) + "... is given twice; a key may appear once in an object.");
+}
+
 TEST(Document, MalformedJsonGivesLineAndColumn) {
     auto d = parseDocument("{\n  \"timelight\": 1,\n  \"mode\": \"x\",,\n}", "p.json");
     ASSERT_FALSE(d.ok());

@@ -155,4 +155,24 @@ TEST(NativeIo, PngHeaderOverThePixelLimitIsRefusedBeforeAllocating) {
     EXPECT_NE(r.error().message.find("200x100 pixels, over the limit of 10000"), std::string::npos) << r.error().message;
 }
 
+TEST(NativeIo, ExrAttributeClaimingMoreThanTheFileIsRefusedBeforeAllocating) {
+    // Found by the image_reader fuzz target (tests/corpus/image_reader/): OpenEXR allocated the
+    // 1.7 GB a 1 KB file's attribute claimed.
+    test::ScratchDir dir;
+    ASSERT_TRUE(writeImage(dir.file("a.exr"), pattern(4, 4, 3, PixelType::Half)).ok());
+    std::string bytes;
+    {
+        std::ifstream in(dir.file("a.exr"), std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::string attribute("compression\0compression\0", 24);
+    const std::size_t at = bytes.find(attribute);
+    ASSERT_NE(at, std::string::npos);
+    bytes.replace(at + attribute.size(), 4, "\xff\xff\xff\x7f");  // 2^31 - 1 bytes
+    std::ofstream(dir.file("a.exr"), std::ios::binary) << bytes;
+    for (const auto& message : {readImage(dir.file("a.exr")).error().message, readImageSpec(dir.file("a.exr")).error().message})
+        EXPECT_NE(message.find("the header is damaged (its attribute \"compression\" claims 2147483647 bytes"),
+                  std::string::npos) << message;
+}
+
 }  // namespace tl
