@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/document/pointer_text.h"
 #include "core/io/atomic_file.h"
 #include "core/io/frame_source.h"
 #include "core/io/regular_file.h"
@@ -215,16 +216,16 @@ private:
         m_stack.push_back(Frame{object, 0, {}, {}});
         return true;
     }
-    /// The pointer of the value being read.
+    /// The pointer of the value being read, as a message shows it.
     std::string pointer() const {
         std::string p;
         for (const Frame& f : m_stack) {
             p += '/';
             p += f.object ? pointerToken(f.key) : std::to_string(f.count - 1);
         }
-        return p;
+        return pointerInMessage(p);
     }
-    /// The pointer of the value the lexer stopped in (not yet counted).
+    /// The pointer of the value the lexer stopped in (not yet counted), as a message shows it.
     std::string pointerOfNext() const {
         std::string p;
         for (std::size_t i = 0; i < m_stack.size(); ++i) {
@@ -233,7 +234,7 @@ private:
             p += '/';
             p += f.object ? pointerToken(f.key) : std::to_string(last ? f.count : f.count - 1);
         }
-        return p;
+        return pointerInMessage(p);
     }
 
     nlohmann::detail::json_sax_dom_parser<Json> m_dom;

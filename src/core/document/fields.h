@@ -38,16 +38,12 @@ template <class T>
 Range(T, T) -> Range<T>;
 
 /// Where a value sits: the file and its JSON pointer, for messages.
-/// A JSON pointer as a message shows it, on one line and short: control characters a key may
-/// hold (a newline, "\n" in the JSON) written as escapes, and a token over about 60 characters cut.
-std::string pointerInMessage(const std::string& pointer);
-
 struct JsonLocation {
     std::string file;
     std::string pointer;  // "" for the root, else "/a/0/b"
     JsonLocation child(const std::string& key) const { return {file, pointer + "/" + key}; }
     JsonLocation child(std::size_t index) const { return {file, pointer + "/" + std::to_string(index)}; }
-    std::string where() const { return pointer.empty() ? "the document" : pointerInMessage(pointer); }
+    std::string where() const { return pointer.empty() ? "the document" : pointer; }
     Error error(const std::string& problem) const { return Error::badInput(quoted(file) + ": " + where() + " " + problem); }
 };
 

@@ -8,6 +8,7 @@
 
 #include <sys/stat.h>
 
+#include "core/document/pointer_text.h"
 #include "core/io/sequence.h"
 
 namespace tl {
