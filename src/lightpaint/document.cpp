@@ -57,7 +57,7 @@ Expected<LightpaintDocument> readLightpaintDocument(const LoadedDocument& doc) {
         const Stroke& s = d.strokes[i];
         const JsonLocation sa = at.child("strokes").child(i);
         if (s.points.empty()) return sa.child("points").error("is empty; a stroke needs at least one point.");
-        if (!s.id.empty() && !ids.insert(s.id).second) return sa.child("id").error("\"" + s.id + "\" is used by another stroke.");
+        if (!s.id.empty() && !ids.insert(s.id).second) return sa.child("id").error(quotedValue(s.id) + " is used by another stroke.");
         for (std::size_t k = 0; k < s.points.size(); ++k) {
             if (s.points[k].color.size() != 3)
                 return sa.child("points").child(k).child("color").error("has " + std::to_string(s.points[k].color.size()) +
@@ -88,7 +88,7 @@ Expected<LightpaintDocument> readLightpaintDocument(const LoadedDocument& doc) {
             if (!t) return Error::badInput(quoted(doc.path) + ": " + t.error().message);
             a.progress = *t;
         }
-        if (!ids.count(a.stroke)) return aa.child("stroke").error("is \"" + a.stroke + "\"; no stroke has that id.");
+        if (!ids.count(a.stroke)) return aa.child("stroke").error("is " + quotedValue(a.stroke) + "; no stroke has that id.");
         d.animation = std::move(a);
     }
     return d;

@@ -128,8 +128,8 @@ Expected<MotionBlurDocument> readMotionBlurDocument(const LoadedDocument& doc) {
         const ObjectSpec& o = d.objects[i];
         JsonLocation at = root.child("objects").child(i);
         if (o.id.empty() || o.id == "background")
-            return at.child("id").error("is \"" + o.id + "\"; an object id must be a non-empty name other than \"background\".");
-        if (!ids.insert(o.id).second) return at.child("id").error("is \"" + o.id + "\", which another object already uses.");
+            return at.child("id").error("is " + quotedValue(o.id) + "; an object id must be a non-empty name other than \"background\".");
+        if (!ids.insert(o.id).second) return at.child("id").error("is " + quotedValue(o.id) + ", which another object already uses.");
         if (!o.at.empty())
             if (Status s = checkPoint(o.at, at.child("at")); !s) return s.error();
         if (Status s = checkMotion(o.motion, at.child("motion")); !s) return s.error();
@@ -139,21 +139,21 @@ Expected<MotionBlurDocument> readMotionBlurDocument(const LoadedDocument& doc) {
         JsonLocation at = root.child("objects").child(i).child("mirror_of");
         if (o.mirrorOf.empty()) continue;
         if (!ids.count(o.mirrorOf) || o.mirrorOf == o.id)
-            return at.error("is \"" + o.mirrorOf + "\", which names no other object.");
+            return at.error("is " + quotedValue(o.mirrorOf) + ", which names no other object.");
         if (!d.mirror) return at.error("needs a \"mirror\" axis in the document.");
     }
     if (Status s = checkMotion(d.background.motion, root.child("background").child("motion")); !s) return s.error();
     std::set<std::string> ordered;
     for (std::size_t i = 0; i < d.order.size(); ++i) {
         JsonLocation at = root.child("order").child(i);
-        if (!ids.count(d.order[i])) return at.error("is \"" + d.order[i] + "\", which names no object.");
-        if (!ordered.insert(d.order[i]).second) return at.error("is \"" + d.order[i] + "\", which is listed twice.");
+        if (!ids.count(d.order[i])) return at.error("is " + quotedValue(d.order[i]) + ", which names no object.");
+        if (!ordered.insert(d.order[i]).second) return at.error("is " + quotedValue(d.order[i]) + ", which is listed twice.");
     }
     if (!d.order.empty() && ordered.size() != ids.size())
         return root.child("order").error("lists " + std::to_string(ordered.size()) + " of the " +
                                          std::to_string(ids.size()) + " objects; it must list every object once.");
     if (!d.follow.empty() && !ids.count(d.follow))
-        return root.child("follow").error("is \"" + d.follow + "\", which names no object.");
+        return root.child("follow").error("is " + quotedValue(d.follow) + ", which names no object.");
     for (std::size_t i = 0; i < d.hdr.size(); ++i)
         if (Status s = checkRect(d.hdr[i].rect, root.child("hdr").child(i).child("rect")); !s) return s.error();
     if (d.mirror) {

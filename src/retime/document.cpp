@@ -54,7 +54,7 @@ Expected<RetimeDocument> readRetimeDocument(const LoadedDocument& doc) {
         const RetimeObject& o = d.objects[i];
         const JsonLocation at = doc.at("/objects/" + std::to_string(i));
         if (o.id.empty()) return at.child("id").error("is empty; every object needs an id.");
-        if (!ids.insert(o.id).second) return at.child("id").error("is \"" + o.id + "\", which another object already uses.");
+        if (!ids.insert(o.id).second) return at.child("id").error("is " + quotedValue(o.id) + ", which another object already uses.");
         const bool selected = !o.masks && o.source.empty();
         if (selected) {
             if (o.rect.size() != 4)
@@ -85,14 +85,14 @@ Expected<RetimeDocument> readRetimeDocument(const LoadedDocument& doc) {
         if (o.source.empty()) continue;
         const JsonLocation at = doc.at("/objects/" + std::to_string(i) + "/source");
         const int k = findObject(d, o.source);
-        if (k < 0) return at.error("is \"" + o.source + "\"; no object has that id.");
-        if (!d.objects[k].source.empty()) return at.error("is \"" + o.source + "\", itself a duplicate; name the original.");
+        if (k < 0) return at.error("is " + quotedValue(o.source) + "; no object has that id.");
+        if (!d.objects[k].source.empty()) return at.error("is " + quotedValue(o.source) + ", itself a duplicate; name the original.");
     }
     std::set<std::string> seen;
     for (std::size_t i = 0; i < d.order.size(); ++i) {
         const JsonLocation at = doc.at("/order/" + std::to_string(i));
-        if (!ids.count(d.order[i])) return at.error("is \"" + d.order[i] + "\"; no object has that id.");
-        if (!seen.insert(d.order[i]).second) return at.error("is \"" + d.order[i] + "\", listed twice.");
+        if (!ids.count(d.order[i])) return at.error("is " + quotedValue(d.order[i]) + "; no object has that id.");
+        if (!seen.insert(d.order[i]).second) return at.error("is " + quotedValue(d.order[i]) + ", listed twice.");
     }
     for (std::size_t i = 0; i < d.fills.size(); ++i) {
         const Fill& f = d.fills[i];
@@ -113,7 +113,7 @@ Expected<RetimeDocument> readRetimeDocument(const LoadedDocument& doc) {
             }
         }
         if (f.valid == ValidPixels::Object && findObject(d, f.validObject) < 0)
-            return at.child("valid_object").error("is \"" + f.validObject + "\"; no object has that id.");
+            return at.child("valid_object").error("is " + quotedValue(f.validObject) + "; no object has that id.");
     }
     return d;
 }

@@ -32,6 +32,13 @@ std::string jsonTypeName(const nlohmann::json& j) {
 }
 
 namespace {
+/// The longest prefix of s of at most n bytes that ends between two UTF-8 characters: dump()
+/// throws on a cut character (found by the shutter_project fuzz target: a cut "\uAAAA").
+std::size_t utf8Cut(const std::string& s, std::size_t n) {
+    if (n >= s.size()) return s.size();
+    while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+    return n;
+}
 /// Appends a short rendering of j to out (compact, as dump() writes it), never descending more than two levels and stopping
 /// once out holds about kExcerptChars: a message quotes a value, never a whole (or a hostile) tree.
 constexpr std::size_t kExcerptChars = 60;
@@ -39,8 +46,11 @@ void appendExcerpt(std::string& out, const nlohmann::json& j, int depth) {
     if (out.size() > kExcerptChars) return;
     if (j.is_string()) {
         const std::string& s = j.get_ref<const std::string&>();
-        if (s.size() <= kExcerptChars) out += nlohmann::json(s).dump();
-        else out += nlohmann::json(s.substr(0, kExcerptChars)).dump() + "...";
+        if (s.size() <= kExcerptChars) {
+            out += nlohmann::json(s).dump();
+            return;
+        }
+        out += nlohmann::json(s.substr(0, utf8Cut(s, kExcerptChars))).dump() + "...";
         return;
     }
     if (!j.is_structured()) {
@@ -75,19 +85,20 @@ void appendExcerpt(std::string& out, const nlohmann::json& j, int depth) {
 std::string jsonExcerpt(const nlohmann::json& j) {
     std::string out;
     appendExcerpt(out, j, 0);
-    if (out.size() > kExcerptChars + 20) out = out.substr(0, kExcerptChars + 17) + "...";
+    if (out.size() > kExcerptChars + 20) out = out.substr(0, utf8Cut(out, kExcerptChars + 17)) + "...";
     return out;
 }
+
+std::string quotedValue(const std::string& s) { return jsonExcerpt(nlohmann::json(s)); }
 
 std::string pointerInMessage(const std::string& pointer) {
     std::string out;
     std::size_t tokenChars = 0;
     for (unsigned char c : pointer) {
+        // Characters are counted, not bytes: a cut never splits one.
         if (c == '/') tokenChars = 0;
-        else if (++tokenChars > kExcerptChars) {
-            if (tokenChars == kExcerptChars + 1) out += "...";
-            continue;
-        }
+        else if ((c & 0xC0) != 0x80 && ++tokenChars == kExcerptChars + 1) out += "...";
+        if (tokenChars > kExcerptChars) continue;
         if (c == '\n') out += "\\n";
         else if (c == '\r') out += "\\r";
         else if (c == '\t') out += "\\t";

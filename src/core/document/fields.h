@@ -52,6 +52,9 @@ std::string jsonTypeName(const nlohmann::json& j);
 /// A value as a message quotes it: at most about 60 characters and two levels deep, so a huge or
 /// deeply nested value never makes a huge message (nor overflows the stack formatting one).
 std::string jsonExcerpt(const nlohmann::json& j);
+/// A string of a document (an id, a name) as a message quotes it: in JSON's quotes and escapes,
+/// so a newline in it cannot split the message's one line, and cut as jsonExcerpt cuts.
+std::string quotedValue(const std::string& s);
 
 class FieldReader;
 class FieldWriter;
@@ -88,7 +91,7 @@ public:
         if (!x.is_string()) return fail(at.error("must be one of " + list + "; found " + jsonTypeName(x) + "."));
         for (auto& [n, e] : names)
             if (x.get<std::string>() == n) { v = e; return; }
-        fail(at.error("is \"" + x.get<std::string>() + "\"; expected one of " + list + "."));
+        fail(at.error("is " + quotedValue(x.get<std::string>()) + "; expected one of " + list + "."));
     }
 
 private:

@@ -1,4 +1,5 @@
 #include "core/document/document.h"
+#include "core/document/pointer_text.h"
 
 #include <gtest/gtest.h>
 
@@ -85,6 +86,9 @@ TEST(Fields, ErrorsNameFilePointerAndExpectation) {
               "\"shot.json\": /extra/1/weights/1 is 2; expected 0 to 1.");
     EXPECT_EQ(readError(head + R"("blur": {"anchor": "middle"}})"),
               "\"shot.json\": /blur/anchor is \"middle\"; expected one of \"centre\", \"leading\".");
+    // A value quoted in a message keeps it one line (found by the motionblur_project fuzz target).
+    EXPECT_EQ(readError(head + R"("blur": {"anchor": "mid\ndle"}})"),
+              "\"shot.json\": /blur/anchor is \"mid\\ndle\"; expected one of \"centre\", \"leading\".");
     EXPECT_EQ(readError(R"({"timelight": 1, "mode": "test"})"),
               "\"shot.json\": the document has no \"input\" field, which is required.");
     EXPECT_EQ(readError(R"({"timelight": 1, "mode": "test", "input": {"path": "a.png", "color_space": "adobe"}})"),
@@ -158,6 +162,12 @@ TEST(Document, QuotedValuesAreShortWhateverTheirSize) {
     const std::string e = jsonExcerpt(many);
     EXPECT_LE(e.size(), 80u);
     EXPECT_EQ(e.rfind("[0,1,2", 0), 0u) << e;
+    // A cut never splits a UTF-8 character, which made dump() throw (the shutter_project fuzz
+    // target): U+AAAA is 3 bytes, from byte 59 to 61.
+    const std::string wide = std::string(59, 'x') + "\uAAAA" + std::string(20, 'y');
+    const std::string cut = jsonExcerpt(nlohmann::json::parse("\"" + wide + "\""));
+    EXPECT_EQ(cut, "\"" + std::string(59, 'x') + "\"...");
+    EXPECT_EQ(pointerInMessage("/" + std::string(59, 'k') + "\u00e9\u00e9"), "/" + std::string(59, 'k') + "\u00e9...");
 }
 
 TEST(Document, AKeyWithANewlineOrOfAnyLengthKeepsTheMessageOneShortLine) {
