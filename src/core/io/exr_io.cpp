@@ -1,5 +1,7 @@
 #include "core/io/exr_io.h"
 
+#include "core/io/damaged_header.h"
+
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -70,9 +72,8 @@ std::string notReadable(const std::string& path, const char* why) {
     return quoted(path) + ": not a readable image (" + why + ").";
 }
 
-/// An error when an attribute of the file's header claims more bytes than the file holds.
-/// OpenEXR allocates an attribute's claimed size before it reads it: a 1 KB file whose string
-/// attribute claims 1.7 GB made it allocate that much (found by the image_reader fuzz target).
+/// An error when an attribute of the file's header claims more bytes than the file holds
+/// (core/io/damaged_header.h): OpenEXR allocates an attribute's claimed size before it reads it.
 /// The walk follows the header layout (name, type, int32 size, value; an empty name ends a
 /// header; multi-part files have one header per part and an empty one after them) and leaves
 /// anything else it finds odd to OpenEXR.
@@ -111,14 +112,8 @@ Status checkAttributeSizes(const std::string& path) {
         const std::int64_t claimed = std::int32_t(std::uint32_t(size[0]) | std::uint32_t(size[1]) << 8 |
                                                   std::uint32_t(size[2]) << 16 | std::uint32_t(size[3]) << 24);
         const long here = std::ftell(f);
-        if (claimed < 0 || claimed > fileSize - here) {
-            name.resize(std::min<std::size_t>(name.size(), 40));
-            for (char& c : name)
-                if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-            return Error::badInput(quoted(path) + ": the header is damaged (its attribute \"" + name + "\" claims " +
-                                   std::to_string(claimed) + " bytes; the file has " + std::to_string(fileSize - here) +
-                                   " more).");
-        }
+        if (claimed < 0 || claimed > fileSize - here)
+            return claimsMoreThanTheFile(path, "attribute", name, claimed, fileSize - here);
         if (std::fseek(f, static_cast<long>(claimed), SEEK_CUR) != 0) return {};
     }
 }

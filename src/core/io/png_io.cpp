@@ -1,5 +1,7 @@
 #include "core/io/png_io.h"
 
+#include "core/io/damaged_header.h"
+
 #include <png.h>
 
 #include <algorithm>
@@ -64,6 +66,33 @@ std::string notReadable(const std::string& path, const char* why) {
     return quoted(path) + ": not a readable image (" + why + ").";
 }
 
+/// An error when a chunk claims more bytes than the file holds after it (core/io/damaged_header.h):
+/// libpng allocates a text chunk's claimed size whole (2 GB for a 439-byte file). Walks the
+/// chunks' headers from the signature to IEND, then rewinds.
+Status checkChunkSizes(std::FILE* f, const std::string& path) {
+    if (std::fseek(f, 0, SEEK_END) != 0) return {};
+    const long fileSize = std::ftell(f);
+    Status result;
+    for (long at = 8; at + 8 <= fileSize;) {
+        unsigned char head[8];
+        if (std::fseek(f, at, SEEK_SET) != 0 || std::fread(head, 1, 8, f) != 8) break;
+        const std::int64_t claimed = std::int64_t(head[0]) << 24 | head[1] << 16 | head[2] << 8 | head[3];
+        const std::string type(reinterpret_cast<const char*>(head + 4), 4);
+        const std::int64_t remaining = fileSize - (at + 8);
+        if (claimed + 4 > remaining) {  // the data and its CRC
+            // Image data is streamed, not allocated: a cut one is a truncated file, libpng's to
+            // report, as is a cut CRC.
+            if (claimed > remaining && type != "IDAT")
+                result = claimsMoreThanTheFile(path, "chunk", type, claimed, remaining);
+            break;
+        }
+        if (type == "IEND") break;
+        at += 12 + static_cast<long>(claimed);
+    }
+    std::rewind(f);
+    return result;
+}
+
 }  // namespace
 
 bool hasSignature(const std::string& path) {
@@ -75,6 +104,7 @@ bool hasSignature(const std::string& path) {
 Expected<ImageSpec> readSpec(const std::string& path) {
     File f(std::fopen(path.c_str(), "rb"));
     if (!f) return Error::badInput(notReadable(path, std::strerror(errno)));
+    if (Status s = checkChunkSizes(f.get(), path); !s) return s.error();
     Reader r;
     if (!r.info) return Error::internal(quoted(path) + ": libpng could not start.");
     ImageSpec spec;
@@ -88,6 +118,7 @@ Expected<ImageSpec> readSpec(const std::string& path) {
 Expected<Image> read(const std::string& path, const ReadLimits& limits) {
     File f(std::fopen(path.c_str(), "rb"));
     if (!f) return Error::badInput(notReadable(path, std::strerror(errno)));
+    if (Status s = checkChunkSizes(f.get(), path); !s) return s.error();
     Reader r;
     if (!r.info) return Error::internal(quoted(path) + ": libpng could not start.");
     // Declared before setjmp so that the longjmp back finds them as they were.

@@ -175,4 +175,23 @@ TEST(NativeIo, ExrAttributeClaimingMoreThanTheFileIsRefusedBeforeAllocating) {
                   std::string::npos) << message;
 }
 
+TEST(NativeIo, PngChunkClaimingMoreThanTheFileIsRefusedBeforeAllocating) {
+    // Found by the image_reader fuzz target (tests/corpus/image_reader/): libpng allocated the
+    // 2 GB a text chunk of a 439-byte file claimed. A cut image data chunk stays "truncated".
+    test::ScratchDir dir;
+    ASSERT_TRUE(writeImage(dir.file("a.png"), pattern(4, 4, 3, PixelType::U8)).ok());
+    std::string bytes;
+    {
+        std::ifstream in(dir.file("a.png"), std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    const std::size_t iend = bytes.find("IEND");
+    ASSERT_NE(iend, std::string::npos);
+    bytes.insert(iend - 4, std::string("\x78\x00\x00\x00tEXtabc", 11));  // claims 2 GB, holds 3 bytes
+    std::ofstream(dir.file("a.png"), std::ios::binary) << bytes;
+    for (const auto& message : {readImage(dir.file("a.png")).error().message, readImageSpec(dir.file("a.png")).error().message})
+        EXPECT_NE(message.find("the header is damaged (its chunk \"tEXt\" claims 2013265920 bytes"), std::string::npos)
+            << message;
+}
+
 }  // namespace tl
