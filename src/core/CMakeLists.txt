@@ -9,6 +9,8 @@ tl_add_layer(tl_core ${CMAKE_CURRENT_SOURCE_DIR}
        PkgConfig::FFMPEG PkgConfig::RSVG Threads::Threads glm::glm ${CMAKE_DL_LIBS}
   EXCLUDE io/oiio)
 target_include_directories(tl_core PUBLIC ${OpenCV_INCLUDE_DIRS})
+# OpenEXR's core (C) library checks a file's header before the C++ library reads it (exr_io.cpp).
+target_link_libraries(tl_core PRIVATE OpenEXR::OpenEXRCore)
 target_compile_definitions(tl_core PUBLIC TL_VERSION="${PROJECT_VERSION}"
   TL_SHADER_DIR="${TL_SHADER_DIR}" TL_RESOURCE_DIR="${TL_RESOURCE_DIR}")
 # Where a program of the build tree (a test) finds the OpenImageIO module.

@@ -10,6 +10,7 @@
 #include <ImfOutputFile.h>
 #include <ImfPartType.h>
 #include <ImfThreading.h>
+#include <openexr.h>
 
 #include <algorithm>
 #include <array>
@@ -72,50 +73,26 @@ std::string notReadable(const std::string& path, const char* why) {
     return quoted(path) + ": not a readable image (" + why + ").";
 }
 
-/// An error when an attribute of the file's header claims more bytes than the file holds
-/// (core/io/damaged_header.h): OpenEXR allocates an attribute's claimed size before it reads it.
-/// The walk follows the header layout (name, type, int32 size, value; an empty name ends a
-/// header; multi-part files have one header per part and an empty one after them) and leaves
-/// anything else it finds odd to OpenEXR.
-Status checkAttributeSizes(const std::string& path) {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) return {};  // OpenEXR names the failure
-    struct Closer {
-        std::FILE* f;
-        ~Closer() { std::fclose(f); }
-    } closer{f};
-    if (std::fseek(f, 0, SEEK_END) != 0) return {};
-    const long fileSize = std::ftell(f);
-    unsigned char start[8] = {};
-    if (fileSize < 8 || std::fseek(f, 0, SEEK_SET) != 0 || std::fread(start, 1, 8, f) != 8) return {};
-    const bool multiPart = (start[5] & 0x10) != 0;  // version flags: bit 12
-    auto readName = [&](std::string& out) {
-        out.clear();
-        for (int c; (c = std::fgetc(f)) != EOF;) {
-            if (c == 0) return true;
-            if (out.size() >= 255) return false;
-            out += static_cast<char>(c);
-        }
-        return false;
+/// The header read first by OpenEXR's core library, which checks every attribute's size against
+/// the file and reports what it finds wrong instead of allocating it: the C++ library allocates
+/// what an attribute claims before reading it (1.7 GB for a 1 KB file, found by the
+/// image_reader fuzz target), and its readers of some types ignore the stated size, so no walk
+/// of the sizes alone stays in step with it. Any complaint is an error, also one the core only
+/// reports (an attribute's bad size) before going on.
+Status checkHeader(const std::string& path) {
+    std::string complaint;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.user_data = &complaint;
+    init.error_handler_fn = [](exr_const_context_t ctxt, exr_result_t, const char* message) {
+        void* user = nullptr;
+        if (exr_get_user_data(ctxt, &user) == EXR_ERR_SUCCESS && user && static_cast<std::string*>(user)->empty())
+            *static_cast<std::string*>(user) = message ? message : "";
     };
-    std::string name, type;
-    for (bool headerStart = true;;) {
-        if (!readName(name)) return {};
-        if (name.empty()) {
-            if (!multiPart || headerStart) return {};  // the end of the (last) header
-            headerStart = true;
-            continue;
-        }
-        headerStart = false;
-        unsigned char size[4] = {};
-        if (!readName(type) || std::fread(size, 1, 4, f) != 4) return {};
-        const std::int64_t claimed = std::int32_t(std::uint32_t(size[0]) | std::uint32_t(size[1]) << 8 |
-                                                  std::uint32_t(size[2]) << 16 | std::uint32_t(size[3]) << 24);
-        const long here = std::ftell(f);
-        if (claimed < 0 || claimed > fileSize - here)
-            return claimsMoreThanTheFile(path, "attribute", name, claimed, fileSize - here);
-        if (std::fseek(f, static_cast<long>(claimed), SEEK_CUR) != 0) return {};
-    }
+    exr_context_t ctxt = nullptr;
+    const exr_result_t r = exr_start_read(&ctxt, path.c_str(), &init);
+    if (ctxt) exr_finish(&ctxt);
+    if (r == EXR_ERR_SUCCESS && complaint.empty()) return {};
+    return damagedHeader(path, complaint.empty() ? exr_get_default_error_message(r) : complaint);
 }
 
 }  // namespace
@@ -135,7 +112,7 @@ bool isCompressionName(const std::string& name) { return compressions().count(na
 void setThreads(int n) { Imf::setGlobalThreadCount(n > 1 ? n : 0); }
 
 std::optional<Expected<ImageSpec>> readSpec(const std::string& path) {
-    if (Status s = checkAttributeSizes(path); !s) return Expected<ImageSpec>(s.error());
+    if (Status s = checkHeader(path); !s) return Expected<ImageSpec>(s.error());
     try {
         Imf::InputFile file(path.c_str());
         PixelType type{};
@@ -150,7 +127,7 @@ std::optional<Expected<ImageSpec>> readSpec(const std::string& path) {
 }
 
 std::optional<Expected<Image>> read(const std::string& path, const ReadLimits& limits) {
-    if (Status s = checkAttributeSizes(path); !s) return Expected<Image>(s.error());
+    if (Status s = checkHeader(path); !s) return Expected<Image>(s.error());
     std::unique_ptr<Imf::InputFile> file;
     try {
         file = std::make_unique<Imf::InputFile>(path.c_str());

@@ -83,7 +83,8 @@ Status checkChunkSizes(std::FILE* f, const std::string& path) {
             // Image data is streamed, not allocated: a cut one is a truncated file, libpng's to
             // report, as is a cut CRC.
             if (claimed > remaining && type != "IDAT")
-                result = claimsMoreThanTheFile(path, "chunk", type, claimed, remaining);
+                result = damagedHeader(path, "its chunk \"" + type + "\" claims " + std::to_string(claimed) +
+                                                 " bytes; the file has " + std::to_string(remaining) + " more");
             break;
         }
         if (type == "IEND") break;
