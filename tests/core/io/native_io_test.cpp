@@ -155,22 +155,36 @@ TEST(NativeIo, PngHeaderOverThePixelLimitIsRefusedBeforeAllocating) {
     EXPECT_NE(r.error().message.find("200x100 pixels, over the limit of 10000"), std::string::npos) << r.error().message;
 }
 
+namespace {
+/// Writes a 4×4 image to `path`, lets `edit` change the file's bytes, and returns the errors of
+/// readImage and readImageSpec on the result.
+template <class Edit>
+std::vector<std::string> errorsAfterEditing(const std::string& path, PixelType type, Edit edit) {
+    EXPECT_TRUE(writeImage(path, pattern(4, 4, 3, type)).ok());
+    std::string bytes;
+    {
+        std::ifstream in(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    edit(bytes);
+    std::ofstream(path, std::ios::binary) << bytes;
+    auto image = readImage(path);
+    auto spec = readImageSpec(path);
+    return {image ? "" : image.error().message, spec ? "" : spec.error().message};
+}
+}  // namespace
+
 TEST(NativeIo, ExrAttributeClaimingMoreThanTheFileIsRefusedBeforeAllocating) {
     // Found by the image_reader fuzz target (tests/corpus/image_reader/): OpenEXR allocated the
     // 1.7 GB a 1 KB file's attribute claimed. OpenEXR's core library names the attribute.
     test::ScratchDir dir;
-    ASSERT_TRUE(writeImage(dir.file("a.exr"), pattern(4, 4, 3, PixelType::Half)).ok());
-    std::string bytes;
-    {
-        std::ifstream in(dir.file("a.exr"), std::ios::binary);
-        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
-    const std::string attribute("compression\0compression\0", 24);
-    const std::size_t at = bytes.find(attribute);
-    ASSERT_NE(at, std::string::npos);
-    bytes.replace(at + attribute.size(), 4, "\xff\xff\xff\x7f");  // 2^31 - 1 bytes
-    std::ofstream(dir.file("a.exr"), std::ios::binary) << bytes;
-    for (const auto& message : {readImage(dir.file("a.exr")).error().message, readImageSpec(dir.file("a.exr")).error().message})
+    const auto errors = errorsAfterEditing(dir.file("a.exr"), PixelType::Half, [](std::string& bytes) {
+        const std::string attribute("compression\0compression\0", 24);
+        const std::size_t at = bytes.find(attribute);
+        ASSERT_NE(at, std::string::npos);
+        bytes.replace(at + attribute.size(), 4, "\xff\xff\xff\x7f");  // 2^31 - 1 bytes
+    });
+    for (const std::string& message : errors)
         EXPECT_TRUE(message.find("the header is damaged (") != std::string::npos &&
                     message.find("compression") != std::string::npos) << message;
 }
@@ -179,17 +193,12 @@ TEST(NativeIo, PngChunkClaimingMoreThanTheFileIsRefusedBeforeAllocating) {
     // Found by the image_reader fuzz target (tests/corpus/image_reader/): libpng allocated the
     // 2 GB a text chunk of a 439-byte file claimed. A cut image data chunk stays "truncated".
     test::ScratchDir dir;
-    ASSERT_TRUE(writeImage(dir.file("a.png"), pattern(4, 4, 3, PixelType::U8)).ok());
-    std::string bytes;
-    {
-        std::ifstream in(dir.file("a.png"), std::ios::binary);
-        bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
-    const std::size_t iend = bytes.find("IEND");
-    ASSERT_NE(iend, std::string::npos);
-    bytes.insert(iend - 4, std::string("\x78\x00\x00\x00tEXtabc", 11));  // claims 2 GB, holds 3 bytes
-    std::ofstream(dir.file("a.png"), std::ios::binary) << bytes;
-    for (const auto& message : {readImage(dir.file("a.png")).error().message, readImageSpec(dir.file("a.png")).error().message})
+    const auto errors = errorsAfterEditing(dir.file("a.png"), PixelType::U8, [](std::string& bytes) {
+        const std::size_t iend = bytes.find("IEND");
+        ASSERT_NE(iend, std::string::npos);
+        bytes.insert(iend - 4, std::string("\x78\x00\x00\x00tEXtabc", 11));  // claims 2 GB, holds 3 bytes
+    });
+    for (const std::string& message : errors)
         EXPECT_NE(message.find("the header is damaged (its chunk \"tEXt\" claims 2013265920 bytes"), std::string::npos)
             << message;
 }
