@@ -1,6 +1,7 @@
 #include "core/io/sequence.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
@@ -96,6 +97,13 @@ Expected<SequenceScan> scanSequence(const SequencePattern& pattern, const std::s
     SequenceScan s;
     s.first = *numbers.begin();
     s.last = *numbers.rbegin();
+    // Every number between the first and last frame is a frame or a gap the scan lists: a stray
+    // file numbered far away (frame_999999999.png beside frame_0001.png) would make a billion
+    // of them, in memory, one by one.
+    if (std::int64_t(s.last) - s.first >= kMaxSequenceSpan)
+        return Error::badInput(quoted(shownPath) + ": its frames are numbered from " + std::to_string(s.first) + " to " +
+                               std::to_string(s.last) + ", more than " + std::to_string(kMaxSequenceSpan) +
+                               " numbers; a stray file of another numbering is in the folder.");
     for (int n = s.first; n <= s.last; ++n)
         if (!numbers.count(n)) s.missing.push_back(n);
     return s;

@@ -37,7 +37,10 @@ struct SequenceScan {
     int count() const { return last - first + 1; }
 };
 
-/// The frames of a sequence on disk; an error when none exists.
+/// The most numbers a sequence spans from its first frame to its last, gaps included.
+constexpr int kMaxSequenceSpan = 10'000'000;
+
+/// The frames of a sequence on disk; an error when none exists or they span over kMaxSequenceSpan.
 Expected<SequenceScan> scanSequence(const SequencePattern& pattern, const std::string& shownPath);
 
 class ImageSequence : public FrameSource {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 
 #include "core/io/image_io.h"
@@ -31,6 +32,15 @@ TEST(SequencePattern, AWidthBeyondAnIntIsAUsageErrorNotAnException) {
     EXPECT_EQ(s.error().kind, ErrorKind::Usage);
     EXPECT_EQ(parseSequencePattern("out_%009d.png")->padding, 9);
     EXPECT_EQ(parseSequencePattern("out_%00d.png")->padding, 0);
+}
+
+TEST(ImageSequence, AStrayFrameNumberedFarAwayIsAClearErrorNotABillionGaps) {
+    test::ScratchDir dir;
+    for (const char* name : {"f_0001.png", "f_999999999.png"}) std::ofstream(dir.file(name)) << "x";
+    auto scan = scanSequence(*parseSequencePattern(dir.file("f_%04d.png")), "f_%04d.png");
+    ASSERT_FALSE(scan);
+    EXPECT_NE(scan.error().message.find("numbered from 1 to 999999999, more than 10000000 numbers"), std::string::npos)
+        << scan.error().message;
 }
 
 TEST(SequencePattern, NumbersMatchTheirPaddingOnly) {
