@@ -1,5 +1,6 @@
 #include "core/document/document.h"
 
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -7,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "core/document/pointer_text.h"
 #include "core/io/atomic_file.h"
 #include "core/io/frame_source.h"
 #include "core/io/regular_file.h"
@@ -30,6 +32,13 @@ std::string jsonTypeName(const nlohmann::json& j) {
 }
 
 namespace {
+/// The longest prefix of s of at most n bytes that ends between two UTF-8 characters: dump()
+/// throws on a cut character (found by the shutter_project fuzz target: a cut "\uAAAA").
+std::size_t utf8Cut(const std::string& s, std::size_t n) {
+    if (n >= s.size()) return s.size();
+    while (n > 0 && (static_cast<unsigned char>(s[n]) & 0xC0) == 0x80) --n;
+    return n;
+}
 /// Appends a short rendering of j to out (compact, as dump() writes it), never descending more than two levels and stopping
 /// once out holds about kExcerptChars: a message quotes a value, never a whole (or a hostile) tree.
 constexpr std::size_t kExcerptChars = 60;
@@ -37,8 +46,11 @@ void appendExcerpt(std::string& out, const nlohmann::json& j, int depth) {
     if (out.size() > kExcerptChars) return;
     if (j.is_string()) {
         const std::string& s = j.get_ref<const std::string&>();
-        if (s.size() <= kExcerptChars) out += nlohmann::json(s).dump();
-        else out += nlohmann::json(s.substr(0, kExcerptChars)).dump() + "...";
+        if (s.size() <= kExcerptChars) {
+            out += nlohmann::json(s).dump();
+            return;
+        }
+        out += nlohmann::json(s.substr(0, utf8Cut(s, kExcerptChars))).dump() + "...";
         return;
     }
     if (!j.is_structured()) {
@@ -73,7 +85,29 @@ void appendExcerpt(std::string& out, const nlohmann::json& j, int depth) {
 std::string jsonExcerpt(const nlohmann::json& j) {
     std::string out;
     appendExcerpt(out, j, 0);
-    if (out.size() > kExcerptChars + 20) out = out.substr(0, kExcerptChars + 17) + "...";
+    if (out.size() > kExcerptChars + 20) out = out.substr(0, utf8Cut(out, kExcerptChars + 17)) + "...";
+    return out;
+}
+
+std::string quotedValue(const std::string& s) { return jsonExcerpt(nlohmann::json(s)); }
+
+std::string pointerInMessage(const std::string& pointer) {
+    std::string out;
+    std::size_t tokenChars = 0;
+    for (unsigned char c : pointer) {
+        // Characters are counted, not bytes: a cut never splits one.
+        if (c == '/') tokenChars = 0;
+        else if ((c & 0xC0) != 0x80 && ++tokenChars == kExcerptChars + 1) out += "...";
+        if (tokenChars > kExcerptChars) continue;
+        if (c == '\n') out += "\\n";
+        else if (c == '\r') out += "\\r";
+        else if (c == '\t') out += "\\t";
+        else if (c < 0x20 || c == 0x7f) {
+            char escaped[8];
+            std::snprintf(escaped, sizeof escaped, "\\u%04x", c);
+            out += escaped;
+        } else out += static_cast<char>(c);
+    }
     return out;
 }
 
@@ -193,16 +227,16 @@ private:
         m_stack.push_back(Frame{object, 0, {}, {}});
         return true;
     }
-    /// The pointer of the value being read.
+    /// The pointer of the value being read, as a message shows it.
     std::string pointer() const {
         std::string p;
         for (const Frame& f : m_stack) {
             p += '/';
             p += f.object ? pointerToken(f.key) : std::to_string(f.count - 1);
         }
-        return p;
+        return pointerInMessage(p);
     }
-    /// The pointer of the value the lexer stopped in (not yet counted).
+    /// The pointer of the value the lexer stopped in (not yet counted), as a message shows it.
     std::string pointerOfNext() const {
         std::string p;
         for (std::size_t i = 0; i < m_stack.size(); ++i) {
@@ -211,7 +245,7 @@ private:
             p += '/';
             p += f.object ? pointerToken(f.key) : std::to_string(last ? f.count : f.count - 1);
         }
-        return p;
+        return pointerInMessage(p);
     }
 
     nlohmann::detail::json_sax_dom_parser<Json> m_dom;

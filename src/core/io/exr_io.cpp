@@ -1,5 +1,7 @@
 #include "core/io/exr_io.h"
 
+#include "core/io/damaged_header.h"
+
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -8,9 +10,11 @@
 #include <ImfOutputFile.h>
 #include <ImfPartType.h>
 #include <ImfThreading.h>
+#include <openexr.h>
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -69,6 +73,28 @@ std::string notReadable(const std::string& path, const char* why) {
     return quoted(path) + ": not a readable image (" + why + ").";
 }
 
+/// The header read first by OpenEXR's core library, which checks every attribute's size against
+/// the file and reports what it finds wrong instead of allocating it: the C++ library allocates
+/// what an attribute claims before reading it (1.7 GB for a 1 KB file, found by the
+/// image_reader fuzz target), and its readers of some types ignore the stated size, so no walk
+/// of the sizes alone stays in step with it. Any complaint is an error, also one the core only
+/// reports (an attribute's bad size) before going on.
+Status checkHeader(const std::string& path) {
+    std::string complaint;
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.user_data = &complaint;
+    init.error_handler_fn = [](exr_const_context_t ctxt, exr_result_t, const char* message) {
+        void* user = nullptr;
+        if (exr_get_user_data(ctxt, &user) == EXR_ERR_SUCCESS && user && static_cast<std::string*>(user)->empty())
+            *static_cast<std::string*>(user) = message ? message : "";
+    };
+    exr_context_t ctxt = nullptr;
+    const exr_result_t r = exr_start_read(&ctxt, path.c_str(), &init);
+    if (ctxt) exr_finish(&ctxt);
+    if (r == EXR_ERR_SUCCESS && complaint.empty()) return {};
+    return damagedHeader(path, complaint.empty() ? exr_get_default_error_message(r) : complaint);
+}
+
 }  // namespace
 
 bool hasSignature(const std::string& path) {
@@ -86,6 +112,7 @@ bool isCompressionName(const std::string& name) { return compressions().count(na
 void setThreads(int n) { Imf::setGlobalThreadCount(n > 1 ? n : 0); }
 
 std::optional<Expected<ImageSpec>> readSpec(const std::string& path) {
+    if (Status s = checkHeader(path); !s) return Expected<ImageSpec>(s.error());
     try {
         Imf::InputFile file(path.c_str());
         PixelType type{};
@@ -100,6 +127,7 @@ std::optional<Expected<ImageSpec>> readSpec(const std::string& path) {
 }
 
 std::optional<Expected<Image>> read(const std::string& path, const ReadLimits& limits) {
+    if (Status s = checkHeader(path); !s) return Expected<Image>(s.error());
     std::unique_ptr<Imf::InputFile> file;
     try {
         file = std::make_unique<Imf::InputFile>(path.c_str());

@@ -1,6 +1,7 @@
 #include "core/io/sequence.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
@@ -43,8 +44,11 @@ std::optional<SequencePattern> parseSequencePattern(const std::string& path) {
         SequencePattern p;
         p.prefix = path.substr(0, nameStart) + m.prefix().str();
         p.suffix = m.suffix().str();
-        p.padding = m[2].matched ? std::stoi(m[2].str()) : 0;
-        if (p.padding > 9) return std::nullopt;
+        // The width is counted before it is converted: "%08888888882d" would overflow an int.
+        std::string width = m[2].str();
+        width.erase(0, std::min(width.find_first_not_of('0'), width.size()));
+        if (width.size() > 1) return std::nullopt;  // over 9 digits
+        p.padding = width.empty() ? 0 : width[0] - '0';
         return p;
     }
     auto hash = name.find('#');
@@ -93,6 +97,13 @@ Expected<SequenceScan> scanSequence(const SequencePattern& pattern, const std::s
     SequenceScan s;
     s.first = *numbers.begin();
     s.last = *numbers.rbegin();
+    // Every number between the first and last frame is a frame or a gap the scan lists: a stray
+    // file numbered far away (frame_999999999.png beside frame_0001.png) would make a billion
+    // of them, in memory, one by one.
+    if (std::int64_t(s.last) - s.first >= kMaxSequenceSpan)
+        return Error::badInput(quoted(shownPath) + ": its frames are numbered from " + std::to_string(s.first) + " to " +
+                               std::to_string(s.last) + ", more than " + std::to_string(kMaxSequenceSpan) +
+                               " numbers; a stray file of another numbering is in the folder.");
     for (int n = s.first; n <= s.last; ++n)
         if (!numbers.count(n)) s.missing.push_back(n);
     return s;

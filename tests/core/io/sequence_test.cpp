@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <random>
 
 #include "core/io/image_io.h"
@@ -21,6 +22,25 @@ TEST(SequencePattern, PrintfAndHashStylesParse) {
     EXPECT_EQ(d->pathOf(12), "f12.png");
     EXPECT_FALSE(parseSequencePattern("dir%03d/plain.png"));  // only the file name holds a pattern
     EXPECT_FALSE(parseSequencePattern("plain.png"));
+}
+
+TEST(SequencePattern, AWidthBeyondAnIntIsAUsageErrorNotAnException) {
+    // Found by the sequence_pattern fuzz target (tests/corpus/sequence_pattern/).
+    EXPECT_FALSE(parseSequencePattern("out_%08888888882d.png"));
+    const Status s = checkSequenceSyntax("out_%08888888882d.png");
+    ASSERT_FALSE(s);
+    EXPECT_EQ(s.error().kind, ErrorKind::Usage);
+    EXPECT_EQ(parseSequencePattern("out_%009d.png")->padding, 9);
+    EXPECT_EQ(parseSequencePattern("out_%00d.png")->padding, 0);
+}
+
+TEST(ImageSequence, AStrayFrameNumberedFarAwayIsAClearErrorNotABillionGaps) {
+    test::ScratchDir dir;
+    for (const char* name : {"f_0001.png", "f_999999999.png"}) std::ofstream(dir.file(name)) << "x";
+    auto scan = scanSequence(*parseSequencePattern(dir.file("f_%04d.png")), "f_%04d.png");
+    ASSERT_FALSE(scan);
+    EXPECT_NE(scan.error().message.find("numbered from 1 to 999999999, more than 10000000 numbers"), std::string::npos)
+        << scan.error().message;
 }
 
 TEST(SequencePattern, NumbersMatchTheirPaddingOnly) {
