@@ -216,31 +216,15 @@ public:
     /// Every hole pixel from the patches over it, weighted by how well each fits (gathered per
     /// pixel, so rows run in parallel).
     void vote() {
-        std::vector<float> d = m_dist;
-        std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
-        const float sigma2 = std::max(d[d.size() / 2], 1e-8f);
-        std::vector<float> weightOf(m_targets.size());
-        for (std::size_t t = 0; t < m_targets.size(); ++t) weightOf[t] = std::exp(-m_dist[t] / (2.0f * sigma2)) + 1e-12f;
+        const std::vector<float> weightOf = patchWeights();
         std::vector<float> out(m_L.img.size());
         const int c = m_L.c;
         parallelFor(m_L.h, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y)
                 for (int x = 0; x < m_L.w; ++x) {
                     const std::size_t i = std::size_t(y) * m_L.w + x;
-                    if (!m_L.hole[i]) continue;
-                    float acc[4] = {0, 0, 0, 0}, weight = 0;
-                    for (int dy = -m_r; dy <= m_r; ++dy)
-                        for (int dx = -m_r; dx <= m_r; ++dx) {
-                            const int px = x - dx, py = y - dy;  // the patch centre whose (dx, dy) is this pixel
-                            if (px < 0 || py < 0 || px >= m_L.w || py >= m_L.h) continue;
-                            const int t = m_targetAt[std::size_t(py) * m_L.w + px];
-                            if (t < 0) continue;
-                            const float wgt = weightOf[std::size_t(t)];
-                            const std::size_t src = std::size_t(m_match[std::size_t(t)] + dy * m_L.w + dx);
-                            for (int k = 0; k < c; ++k) acc[k] += wgt * m_L.img[src * c + k];
-                            weight += wgt;
-                        }
-                    for (int k = 0; k < c; ++k) out[i * c + k] = weight > 0 ? acc[k] / weight : m_L.img[i * c + k];
+                    if (m_L.hole[i] && !gather(x, y, weightOf, &out[i * c]))
+                        for (int k = 0; k < c; ++k) out[i * c + k] = m_L.img[i * c + k];
                 }
         });
         for (std::size_t i = 0; i < m_L.hole.size(); ++i)
@@ -252,9 +236,7 @@ public:
     /// pixel), weighted as in vote(); pixels no patch covers keep their own value. `out` holds
     /// the level's pixels and gets the predictions.
     void predictRing(std::vector<float>& out) const {
-        std::vector<float> d = m_dist;
-        std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
-        const float sigma2 = std::max(d[d.size() / 2], 1e-8f);
+        const std::vector<float> weightOf = patchWeights();
         const int c = m_L.c;
         parallelFor(m_L.h, [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y)
@@ -263,21 +245,7 @@ public:
                     if (!m_L.source[i]) continue;
                     const bool ring = (x > 0 && m_L.hole[i - 1]) || (x + 1 < m_L.w && m_L.hole[i + 1]) ||
                                       (y > 0 && m_L.hole[i - std::size_t(m_L.w)]) || (y + 1 < m_L.h && m_L.hole[i + std::size_t(m_L.w)]);
-                    if (!ring) continue;
-                    float acc[4] = {0, 0, 0, 0}, weight = 0;
-                    for (int dy = -m_r; dy <= m_r; ++dy)
-                        for (int dx = -m_r; dx <= m_r; ++dx) {
-                            const int px = x - dx, py = y - dy;
-                            if (px < 0 || py < 0 || px >= m_L.w || py >= m_L.h) continue;
-                            const int t = m_targetAt[std::size_t(py) * m_L.w + px];
-                            if (t < 0) continue;
-                            const float wgt = std::exp(-m_dist[std::size_t(t)] / (2.0f * sigma2)) + 1e-12f;
-                            const std::size_t src = std::size_t(m_match[std::size_t(t)] + dy * m_L.w + dx);
-                            for (int k = 0; k < c; ++k) acc[k] += wgt * m_L.img[src * c + k];
-                            weight += wgt;
-                        }
-                    if (weight > 0)
-                        for (int k = 0; k < c; ++k) out[i * c + k] = acc[k] / weight;
+                    if (ring) gather(x, y, weightOf, &out[i * c]);
                 }
         });
     }
@@ -297,6 +265,38 @@ public:
 
 private:
     static constexpr int kBandRows = 16;
+
+    /// Each target patch's vote weight, exp(−d / 2σ²) with σ² the median distance: the patches
+    /// that fit best decide.
+    std::vector<float> patchWeights() const {
+        std::vector<float> d = m_dist;
+        std::nth_element(d.begin(), d.begin() + std::ptrdiff_t(d.size() / 2), d.end());
+        const float sigma2 = std::max(d[d.size() / 2], 1e-8f);
+        std::vector<float> w(m_targets.size());
+        for (std::size_t t = 0; t < m_targets.size(); ++t) w[t] = std::exp(-m_dist[t] / (2.0f * sigma2)) + 1e-12f;
+        return w;
+    }
+
+    /// The weighted mean of what the target patches over pixel (x, y) copy there, into `out`
+    /// (c values); false (and `out` untouched) when no patch covers it.
+    bool gather(int x, int y, const std::vector<float>& weightOf, float* out) const {
+        const int c = m_L.c;
+        float acc[4] = {0, 0, 0, 0}, weight = 0;
+        for (int dy = -m_r; dy <= m_r; ++dy)
+            for (int dx = -m_r; dx <= m_r; ++dx) {
+                const int px = x - dx, py = y - dy;  // the patch centre whose (dx, dy) is this pixel
+                if (px < 0 || py < 0 || px >= m_L.w || py >= m_L.h) continue;
+                const int t = m_targetAt[std::size_t(py) * m_L.w + px];
+                if (t < 0) continue;
+                const float wgt = weightOf[std::size_t(t)];
+                const std::size_t src = std::size_t(m_match[std::size_t(t)] + dy * m_L.w + dx);
+                for (int k = 0; k < c; ++k) acc[k] += wgt * m_L.img[src * c + k];
+                weight += wgt;
+            }
+        if (weight <= 0) return false;
+        for (int k = 0; k < c; ++k) out[k] = acc[k] / weight;
+        return true;
+    }
 
     /// Propagation and random search for target t, in a band of rows [y0, y1): neighbours in the
     /// band as they are now, others as `before`.
