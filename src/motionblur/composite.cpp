@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
@@ -114,31 +115,44 @@ ExitAlong exitAlong(const CompositeInput& in, int k, int x, int y, int R) {
     return out;
 }
 
-int mirrorInpaintIn(const CompositeInput& in, int k, ImageView premult, PixelRect box) {
-    const int W = in.photo.width(), H = in.photo.height();
-    const std::vector<std::uint16_t>& depth = *in.depth;
-    const int n = static_cast<int>(in.objects.size());
-    const LayerObject& ok = in.objects[k];
-    bool kMoving = ok.moving();
+/// Where object k can be revealed (step 2): within R = the blurs' reach (O_k's kernel radius +
+/// the largest nearer one + 2 px) of O_k, inside its box grown by R, with each pixel's distance
+/// to O_k. Nothing when no object is nearer or nothing moves.
+struct RevealZone {
+    int R = 0;
+    PixelRect region;
+    cv::Mat dist;  // CV_32F over `region`: distance to the nearest O_k pixel
+};
+std::optional<RevealZone> revealZone(const CompositeInput& in, int k, PixelRect box) {
+    const int W = in.photo.width(), H = in.photo.height(), n = static_cast<int>(in.objects.size());
     bool nearMoving = false;
     float nearReach = 0;
     for (int j = k + 1; j < n; ++j) {
         nearMoving |= in.objects[j].moving();
         nearReach = std::max(nearReach, in.objects[j].reach());
     }
-    if (k == n - 1 || (!kMoving && !nearMoving)) return 0;  // nothing nearer, or nothing revealed
-    const int R = static_cast<int>(std::ceil(ok.reach() + nearReach)) + 2;
-
-    if (box.empty()) return 0;
-    PixelRect region = grow(box, R, W, H);
-    cv::Mat notK(region.height(), region.width(), CV_8U);
-    for (int y = 0; y < region.height(); ++y) {
-        const std::uint16_t* d = depth.data() + static_cast<std::size_t>(y + region.y0) * W + region.x0;
+    if (k == n - 1 || (!in.objects[k].moving() && !nearMoving) || box.empty()) return std::nullopt;
+    RevealZone z;
+    z.R = static_cast<int>(std::ceil(in.objects[k].reach() + nearReach)) + 2;
+    z.region = grow(box, z.R, W, H);
+    cv::Mat notK(z.region.height(), z.region.width(), CV_8U);
+    for (int y = 0; y < z.region.height(); ++y) {
+        const std::uint16_t* d = in.depth->data() + static_cast<std::size_t>(y + z.region.y0) * W + z.region.x0;
         std::uint8_t* m = notK.ptr<std::uint8_t>(y);
-        for (int x = 0; x < region.width(); ++x) m[x] = d[x] == k ? 0 : 255;
+        for (int x = 0; x < z.region.width(); ++x) m[x] = d[x] == k ? 0 : 255;
     }
-    cv::Mat dist;
-    cv::distanceTransform(notK, dist, cv::DIST_L2, 3);
+    cv::distanceTransform(notK, z.dist, cv::DIST_L2, 3);
+    return z;
+}
+
+int mirrorInpaintIn(const CompositeInput& in, int k, ImageView premult, PixelRect box) {
+    const int W = in.photo.width(), H = in.photo.height();
+    const std::vector<std::uint16_t>& depth = *in.depth;
+    const std::optional<RevealZone> zone = revealZone(in, k, box);
+    if (!zone) return 0;
+    const int R = zone->R;
+    const PixelRect region = zone->region;
+    const cv::Mat& dist = zone->dist;
 
     auto depthAt = [&](int x, int y) { return static_cast<int>(depth[static_cast<std::size_t>(y) * W + x]); };
     std::atomic<int> filled{0};
@@ -184,25 +198,13 @@ int mirrorInpaintIn(const CompositeInput& in, int k, ImageView premult, PixelRec
 int patchFillIn(const CompositeInput& in, int k, ImageView premult, PixelRect box, Progress& progress) {
     const int W = in.photo.width(), H = in.photo.height();
     const std::vector<std::uint16_t>& depth = *in.depth;
-    const int n = static_cast<int>(in.objects.size());
-    bool nearMoving = false;
-    float nearReach = 0;
-    for (int j = k + 1; j < n; ++j) {
-        nearMoving |= in.objects[j].moving();
-        nearReach = std::max(nearReach, in.objects[j].reach());
-    }
-    if (k == n - 1 || box.empty() || (!in.objects[k].moving() && !nearMoving)) return 0;
-    const int R = static_cast<int>(std::ceil(in.objects[k].reach() + nearReach)) + 2;
+    const std::optional<RevealZone> zone = revealZone(in, k, box);
+    if (!zone) return 0;
+    const int R = zone->R;
+    const PixelRect region = zone->region;
+    const cv::Mat& dist = zone->dist;
     // The hole: what the blur can reveal, the nearer objects' pixels from which a walk along the
     // motion meets O_k within R (the mirror's pixels).
-    const PixelRect region = grow(box, R, W, H);
-    cv::Mat notK(region.height(), region.width(), CV_8U);
-    for (int y = 0; y < region.height(); ++y) {
-        const std::uint16_t* d = depth.data() + static_cast<std::size_t>(y + region.y0) * W + region.x0;
-        for (int x = 0; x < region.width(); ++x) notK.at<std::uint8_t>(y, x) = d[x] == k ? 0 : 255;
-    }
-    cv::Mat dist;
-    cv::distanceTransform(notK, dist, cv::DIST_L2, 3);
     cv::Mat inHole(region.height(), region.width(), CV_8U, cv::Scalar(0));
     parallelFor(region.height(), [&](int b, int e) {
         for (int y = b; y < e; ++y)
