@@ -10,6 +10,7 @@
 #include <QApplication>
 #include <QPushButton>
 #include <QTest>
+#include <QToolButton>
 #include <QTreeWidget>
 
 #include <cmath>
@@ -220,10 +221,15 @@ TEST(LightpaintEditor, ThePreparationsProblemsAreListedWithTheirFrames) {
     const auto& problems = (*bundle)->problems();
     ASSERT_FALSE(problems.empty()) << "the sample's pole hides the light on each pass";
 
-    // The tool bar's "Capture problems" opens the list: one row per problem, its frames beside it.
+    // A click on the tool bar's "Capture problems" opens the list: one row per problem, its
+    // frames beside it.
     auto* action = studio.window->findChild<QAction*>("window-problems");
     ASSERT_NE(action, nullptr);
-    action->trigger();
+    QToolButton* button = nullptr;
+    for (QToolButton* b : view->findChildren<QToolButton*>())
+        if (b->defaultAction() == action) button = b;
+    ASSERT_NE(button, nullptr);
+    QTest::mouseClick(button, Qt::LeftButton);
     QWidget* window = view->pageWindow("problems");
     ASSERT_NE(window, nullptr);
     EXPECT_TRUE(window->isVisible());
